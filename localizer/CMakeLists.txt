@@ -1,0 +1,15 @@
+# uwb::localization — DDS-free tag multilateration (linear fix, Gauss-Newton, outlier rejection).
+add_library(uwb_localization STATIC
+  src/chi_square.cpp
+  src/crlb.cpp
+  src/localizer.cpp
+  src/options.cpp
+  src/range_set.cpp
+)
+add_library(uwb::localization ALIAS uwb_localization)
+target_include_directories(uwb_localization
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(uwb_localization PUBLIC Eigen3::Eigen)
+target_compile_features(uwb_localization PUBLIC cxx_std_17)
+uwb_warnings(uwb_localization)

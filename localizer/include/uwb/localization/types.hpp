@@ -1,0 +1,75 @@
+// Inputs and outputs of one tag fix: the ranges a tag measured to anchors, the solver options and
+// the resulting fix. Plain data, no heap: a Fix is returned by value on the hot path.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+
+namespace uwb::localization {
+
+// Most anchors one fix takes. More valid ranges than this are refused (FixStatus::kTooManyAnchors)
+// so that the solver never allocates: all work arrays are std::array of this size on the stack.
+inline constexpr int kMaxAnchors = 32;
+
+// One measured range from the tag to an anchor of the current anchor map.
+struct AnchorRange {
+  std::uint16_t anchor_id = 0;                                  // reported back when rejected
+  Eigen::Vector3d anchor_position = Eigen::Vector3d::Zero();    // map frame, metres
+  Eigen::Matrix3d anchor_covariance = Eigen::Matrix3d::Zero();  // map frame, m^2; zero = exact
+  double distance_m = 0.0;
+  double stddev_m = 0.0;  // range noise; 0 = unknown, Options::default_range_stddev_m applies
+};
+
+struct Options {
+  int dimensions = 3;        // 3: full 3-D fix; 2: planar fix with z = tag_height
+  double tag_height = 0.0;   // metres, map frame; used when dimensions == 2
+  double default_range_stddev_m = 0.10;  // for ranges that give stddev_m == 0
+  // Outlier test: chi-square test of the normalised residuals at this false-alarm probability;
+  // with at least outlier_min_anchors usable ranges, a failing fix is re-solved leaving each
+  // anchor out in turn, and the best subset that passes is kept (Fix::rejected_index says which).
+  bool reject_outliers = true;
+  int outlier_min_anchors = 5;
+  double outlier_false_alarm = 1e-3;
+  int max_iterations = 20;   // Gauss-Newton iterations per solve
+  double max_range_m = 1000.0;  // ranges above this (or negative, NaN, inf) are dropped
+  // Ambiguity test: when the anchors lie close to a plane (3-D) or a line (2-D), the mirror image
+  // of the fix is tried too; if it also fits the ranges the fix is refused (kAmbiguous).
+  bool check_mirror = true;
+};
+
+enum class FixStatus : std::uint8_t {
+  kOk = 0,
+  kInvalidOptions,   // Options out of range (see validate_options)
+  kTooFewAnchors,    // fewer than 3 usable ranges (4 in 3-D)
+  kTooManyAnchors,   // more than kMaxAnchors usable ranges
+  kUnobservable,     // geometry leaves a coordinate undetermined (coplanar / collinear anchors)
+  kAmbiguous,        // the mirror image across the anchors' plane / line fits as well
+  kNotConverged,     // Gauss-Newton still moving by more than one standard deviation
+};
+
+// Short static English text for a status; never null.
+const char* to_string(FixStatus status) noexcept;
+
+struct Fix {
+  bool ok = false;
+  FixStatus status = FixStatus::kTooFewAnchors;
+  const char* reason = "";  // static text, never null: why there is no fix, or a note on it
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();    // map frame; z = tag_height in 2-D
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();  // m^2; 2-D: z row and column are 0
+  int anchors_used = 0;     // ranges in the final solve
+  int ranges_dropped = 0;   // inputs dropped as invalid (NaN, negative, absurd, bad stddev)
+  double residual_rms = 0.0;  // metres, RMS of (|p - a_i| - d_i) over the ranges used
+  double chi2 = 0.0;          // sum of squared normalised residuals over the ranges used
+  int dof = 0;                // anchors_used - dimensions
+  // False when the chi-square test failed and no single anchor could be left out to pass it;
+  // the covariance is then scaled by chi2 / dof so that it stays honest.
+  bool consistent = true;
+  std::optional<std::size_t> rejected_index;        // index into the input array
+  std::optional<std::uint16_t> rejected_anchor_id;  // AnchorRange::anchor_id of it
+  int iterations = 0;         // Gauss-Newton iterations of the final solve
+};
+
+}  // namespace uwb::localization

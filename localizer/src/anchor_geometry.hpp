@@ -1,0 +1,60 @@
+// Shape of the anchor set: its centroid and the normal of its best-fit plane (3-D) or, in the
+// xy-plane, of its best-fit line (2-D); degenerate when the anchors lie on that plane / line.
+#pragma once
+
+#include "range_set.hpp"
+
+#include <Eigen/Eigenvalues>
+
+#include <cmath>
+
+namespace uwb::localization::detail {
+
+struct AnchorGeometry {
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  // unit; z = 0 in 2-D
+  bool degenerate = true;  // thickness below 1e-4 of the extent (or fewer than D + 1 anchors)
+};
+
+template <int D>
+AnchorGeometry anchor_geometry(const RangeSet& set, int skip) noexcept {
+  AnchorGeometry g;
+  const int n = set.count - (skip >= 0 ? 1 : 0);
+  if (n < D + 1) return g;
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (int i = 0; i < set.count; ++i) {
+    if (i != skip) sum += set.anchor[i];
+  }
+  g.centroid = sum / n;
+  Eigen::Matrix<double, D, D> scatter = Eigen::Matrix<double, D, D>::Zero();
+  for (int i = 0; i < set.count; ++i) {
+    if (i == skip) continue;
+    const Eigen::Matrix<double, D, 1> a = (set.anchor[i] - g.centroid).template head<D>();
+    scatter.noalias() += a * a.transpose();
+  }
+  constexpr double kDegenerateRatio = 1e-8;  // eigenvalue ratio: thickness / extent < 1e-4
+  if constexpr (D == 2) {
+    const double xx = scatter(0, 0), xy = scatter(0, 1), yy = scatter(1, 1);
+    const double half_sum = 0.5 * (xx + yy);
+    const double radius = std::hypot(0.5 * (xx - yy), xy);
+    const double lambda_min = half_sum - radius;
+    const double lambda_max = half_sum + radius;
+    // Eigenvector of lambda_min: the better conditioned of the two forms.
+    Eigen::Vector2d v1(xy, lambda_min - xx);
+    Eigen::Vector2d v2(lambda_min - yy, xy);
+    Eigen::Vector2d v = v1.squaredNorm() >= v2.squaredNorm() ? v1 : v2;
+    if (v.squaredNorm() == 0.0) v = Eigen::Vector2d::UnitY();  // isotropic: any direction
+    v.normalize();
+    g.normal = Eigen::Vector3d(v.x(), v.y(), 0.0);
+    g.degenerate = !(lambda_max > 0.0) || lambda_min <= kDegenerateRatio * lambda_max;
+  } else {
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver;
+    solver.computeDirect(scatter);
+    const Eigen::Vector3d lambda = solver.eigenvalues();  // ascending
+    g.normal = solver.eigenvectors().col(0).normalized();
+    g.degenerate = !(lambda(2) > 0.0) || lambda(0) <= kDegenerateRatio * lambda(2);
+  }
+  return g;
+}
+
+}  // namespace uwb::localization::detail

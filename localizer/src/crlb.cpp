@@ -1,0 +1,56 @@
+#include "uwb/localization/crlb.hpp"
+
+#include "range_set.hpp"
+#include "uwb/localization/localizer.hpp"
+
+#include <Eigen/Cholesky>
+
+#include <limits>
+
+namespace uwb::localization {
+namespace {
+
+template <int D>
+Crlb crlb_in(const Eigen::Vector3d& tag, const detail::RangeSet& set) noexcept {
+  using MatD = Eigen::Matrix<double, D, D>;
+  Crlb out;
+  out.trace = std::numeric_limits<double>::infinity();
+  MatD fim = MatD::Zero();
+  for (int i = 0; i < set.count; ++i) {
+    const Eigen::Vector3d delta = tag - set.anchor[i];
+    const double r = delta.norm();
+    if (!(r > 1e-9)) continue;
+    const Eigen::Vector3d u = delta / r;
+    const Eigen::Matrix<double, D, 1> ud = u.template head<D>();
+    fim.noalias() += ud * ud.transpose() / detail::range_variance_along(set, i, u);
+  }
+  const Eigen::LLT<MatD> llt(fim);
+  if (llt.info() != Eigen::Success) return out;
+  const Eigen::Matrix<double, D, 1> pivots = llt.matrixLLT().diagonal();
+  if (!(pivots.minCoeff() * pivots.minCoeff() > 1e-12 * fim.diagonal().maxCoeff())) return out;
+  out.ok = true;
+  out.covariance.template topLeftCorner<D, D>() = llt.solve(MatD::Identity());
+  out.trace = out.covariance.trace();
+  return out;
+}
+
+}  // namespace
+
+Crlb crlb(const Eigen::Vector3d& tag, const AnchorRange* ranges, std::size_t count,
+          const Options& options) noexcept {
+  Crlb bad;
+  bad.trace = std::numeric_limits<double>::infinity();
+  if (validate_options(options) != nullptr || !tag.allFinite()) return bad;
+  detail::RangeSet set;
+  Options loose = options;
+  loose.max_range_m = std::numeric_limits<double>::max();  // distances are not used here
+  if (detail::load_ranges(ranges, count, loose, set).too_many) return bad;
+  if (options.dimensions == 2) {
+    Eigen::Vector3d planar = tag;
+    planar.z() = options.tag_height;
+    return crlb_in<2>(planar, set);
+  }
+  return crlb_in<3>(tag, set);
+}
+
+}  // namespace uwb::localization
