@@ -1,0 +1,47 @@
+# uwb-autocal: the two commands a newcomer runs are `make demo` and `make test`.
+# Each does all set-up on a fresh Debian 12 machine (missing packages, CMake configure, build).
+
+JOBS ?= $(shell nproc)
+CMAKE ?= cmake
+BUILD := build
+
+.PHONY: all setup configure build demo test test-sanitize test-tsan bench fuzz clean
+
+all: build
+
+setup:
+	@bash scripts/setup.sh
+
+configure: setup
+	@$(CMAKE) --preset default >/dev/null
+
+build: configure
+	@$(CMAKE) --build --preset default -j $(JOBS)
+
+# A simulated deployment (DWM1001 emulators on pseudo-terminals) through the real bridge,
+# calibrator and localizer processes; ends with a report and plots under build/demo/.
+demo: build
+	@$(BUILD)/bin/uwb_launch deploy/demo.yaml --report $(BUILD)/demo
+
+# Every test: unit, integration over loopback DDS, interop with Cyclone DDS, fuzz smoke runs.
+test: build
+	@bash scripts/fuzz_smoke.sh
+	@ctest --preset default
+
+test-sanitize: setup
+	@$(CMAKE) --preset sanitize >/dev/null
+	@$(CMAKE) --build --preset sanitize -j $(JOBS)
+	@ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+	  ctest --preset sanitize
+
+test-tsan: setup
+	@$(CMAKE) --preset tsan >/dev/null
+	@$(CMAKE) --build --preset tsan -j $(JOBS)
+	@TSAN_OPTIONS=halt_on_error=1 ctest --preset tsan -L threads
+
+# Benchmarks; writes docs/performance.md.
+bench: build
+	@bash scripts/bench.sh
+
+clean:
+	rm -rf build build-sanitize build-tsan build-fuzz

@@ -1,0 +1,121 @@
+// A typed DataReader on its own Subscriber, created from the XML profile "<profile>_reader".
+//
+// The DDS listener thread only wakes a worker thread of the reader's own; the worker takes the
+// samples and calls the handler, so a handler may block (solve, write to a device) without
+// stalling Fast DDS. Samples wait in the reader's history (the profile's depth) meanwhile.
+#pragma once
+
+#include <atomic>
+#include <condition_variable>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+#include <thread>
+
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+
+#include "uwb/dds/participant.hpp"
+#include "uwb/dds/topics.hpp"
+
+namespace uwb::dds {
+
+template <typename PubSubType>
+class Reader : private eprosima::fastdds::dds::DataReaderListener {
+ public:
+  using Message = typename PubSubType::type;
+  using Handler = std::function<void(const Message&)>;
+
+  Reader(Participant& participant, const std::string& ros_name, const std::string& profile, Handler handler)
+      : participant_(participant), handler_(std::move(handler)) {
+    namespace fdds = eprosima::fastdds::dds;
+    topic_ = participant.topic(wire_topic_name(ros_name), fdds::TypeSupport(new PubSubType()));
+    subscriber_ = participant.get()->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+    if (subscriber_ == nullptr) throw std::runtime_error("cannot create a subscriber for " + ros_name);
+    reader_ = subscriber_->create_datareader_with_profile(topic_.get(), profile + "_reader", this,
+                                                          fdds::StatusMask::data_available());
+    if (reader_ == nullptr) {
+      participant.get()->delete_subscriber(subscriber_);
+      throw std::runtime_error("cannot create the reader of " + ros_name + " from QoS profile '" +
+                               profile + "_reader' (is it in the XML profiles?)");
+    }
+    // Samples may have arrived (transient local) before the worker ran: it looks once at start.
+    pending_ = true;
+    worker_ = std::thread([this] { run(); });
+  }
+  Reader(Participant& participant, const TopicSpec& spec, Handler handler)
+      : Reader(participant, spec.ros_name, spec.profile, std::move(handler)) {}
+
+  ~Reader() override {
+    reader_->set_listener(nullptr);
+    stop_worker();
+    subscriber_->delete_datareader(reader_);
+    participant_.get()->delete_subscriber(subscriber_);
+  }
+  Reader(const Reader&) = delete;
+  Reader& operator=(const Reader&) = delete;
+
+  int matched_writers() const {
+    eprosima::fastdds::dds::SubscriptionMatchedStatus status;
+    reader_->get_subscription_matched_status(status);
+    return status.current_count;
+  }
+  // Samples handed to the handler so far.
+  uint64_t received() const { return received_.load(); }
+
+ private:
+  void on_data_available(eprosima::fastdds::dds::DataReader*) override {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      pending_ = true;
+    }
+    wake_.notify_one();
+  }
+
+  void run() {
+    Message msg;
+    eprosima::fastdds::dds::SampleInfo info;
+    std::unique_lock<std::mutex> lock(mutex_);
+    while (true) {
+      wake_.wait(lock, [this] { return pending_ || stopping_; });
+      if (stopping_) return;
+      pending_ = false;
+      lock.unlock();
+      while (reader_->take_next_sample(&msg, &info) == ReturnCode_t::RETCODE_OK) {
+        if (!info.valid_data) continue;
+        ++received_;
+        handler_(msg);
+      }
+      lock.lock();
+    }
+  }
+
+  void stop_worker() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stopping_ = true;
+    }
+    wake_.notify_one();
+    if (worker_.joinable()) worker_.join();
+  }
+
+  using ReturnCode_t = eprosima::fastrtps::types::ReturnCode_t;
+
+  Participant& participant_;
+  Handler handler_;
+  std::shared_ptr<eprosima::fastdds::dds::Topic> topic_;
+  eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
+  eprosima::fastdds::dds::DataReader* reader_ = nullptr;
+  std::thread worker_;
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  bool pending_ = false;
+  bool stopping_ = false;
+  std::atomic<uint64_t> received_{0};
+};
+
+}  // namespace uwb::dds

@@ -1,0 +1,28 @@
+// The contract's topics (CONTRACT.md section 4), in one place. ROS 2 names are what users type
+// (`ros2 topic echo /uwb/anchors`); the wire name is the ROS 2 name with "rt" prefixed. Type names on
+// the wire come from fastddsgen's -typeros2 (uwb_msgs::msg::dds_::AnchorMap_).
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+namespace uwb::dds {
+
+struct TopicSpec {
+  const char* ros_name;  // "/uwb/anchors"
+  const char* profile;   // XML profiles "<profile>_writer" / "<profile>_reader" in qos/uwb_profiles.xml
+};
+
+inline constexpr TopicSpec kRanges{"/uwb/ranges", "ranges"};
+inline constexpr TopicSpec kCalibrationCommand{"/uwb/calibration/command", "calibration_command"};
+inline constexpr TopicSpec kCalibrationStatus{"/uwb/calibration/status", "calibration_status"};
+inline constexpr TopicSpec kAnchors{"/uwb/anchors", "anchors"};
+inline constexpr TopicSpec kTags{"/uwb/tags", "tags"};
+inline constexpr const char* kTagPoseProfile = "tag_pose";
+
+// "/uwb/anchors" -> "rt/uwb/anchors"
+std::string wire_topic_name(const std::string& ros_name);
+// "/uwb/tags/tag_00a3/pose" for tag 0x00A3 (lower-case hex, four digits).
+std::string tag_pose_topic(uint16_t tag);
+
+}  // namespace uwb::dds

@@ -1,0 +1,63 @@
+// A typed DataWriter on its own Publisher, created from the XML profile "<profile>_writer".
+#pragma once
+
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+
+#include "uwb/dds/participant.hpp"
+#include "uwb/dds/topics.hpp"
+
+namespace uwb::dds {
+
+template <typename PubSubType>
+class Writer {
+ public:
+  using Message = typename PubSubType::type;
+
+  Writer(Participant& participant, const std::string& ros_name, const std::string& profile)
+      : participant_(participant) {
+    namespace fdds = eprosima::fastdds::dds;
+    topic_ = participant.topic(wire_topic_name(ros_name), fdds::TypeSupport(new PubSubType()));
+    publisher_ = participant.get()->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+    if (publisher_ == nullptr) throw std::runtime_error("cannot create a publisher for " + ros_name);
+    writer_ = publisher_->create_datawriter_with_profile(topic_.get(), profile + "_writer");
+    if (writer_ == nullptr) {
+      participant.get()->delete_publisher(publisher_);
+      throw std::runtime_error("cannot create the writer of " + ros_name + " from QoS profile '" +
+                               profile + "_writer' (is it in the XML profiles?)");
+    }
+  }
+  Writer(Participant& participant, const TopicSpec& spec)
+      : Writer(participant, spec.ros_name, spec.profile) {}
+
+  ~Writer() {
+    publisher_->delete_datawriter(writer_);
+    participant_.get()->delete_publisher(publisher_);
+  }
+  Writer(const Writer&) = delete;
+  Writer& operator=(const Writer&) = delete;
+
+  // False when the sample could not be queued (e.g. history full of unacknowledged samples past
+  // the reliability's max_blocking_time).
+  bool publish(const Message& msg) { return writer_->write(const_cast<Message*>(&msg)); }
+
+  int matched_readers() const {
+    eprosima::fastdds::dds::PublicationMatchedStatus status;
+    writer_->get_publication_matched_status(status);
+    return status.current_count;
+  }
+
+  eprosima::fastdds::dds::DataWriter* raw() const { return writer_; }
+
+ private:
+  Participant& participant_;
+  std::shared_ptr<eprosima::fastdds::dds::Topic> topic_;
+  eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
+  eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
+};
+
+}  // namespace uwb::dds

@@ -1,0 +1,88 @@
+// The deployment file (CONTRACT.md §2): one YAML file describes a deployment, and every
+// participant reads the parts it needs. load_deployment() validates it and throws ConfigError
+// with one line naming the file, the key and the problem.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <yaml-cpp/yaml.h>
+
+namespace uwb::config {
+
+class ConfigError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct AnchorConfig {
+  uint16_t id = 0;
+  std::optional<double> height;             // known mounting height, metres
+  std::optional<Eigen::Vector3d> position;  // known position, metres
+  bool fixed = false;                       // the position pins the map frame
+};
+
+enum class Protocol { TiersAutocal, PansShell, PansTlv };
+enum class Role { Anchor, Tag };
+
+const char* to_string(Protocol p);
+const char* to_string(Role r);
+
+struct DeviceConfig {
+  std::string port;
+  int baud = 115200;
+  Protocol protocol = Protocol::TiersAutocal;
+  Role role = Role::Anchor;
+  uint16_t id = 0;            // anchor id, or the tag's 16-bit short address
+  double range_scale = 1.0;   // corrected = raw * range_scale + range_offset
+  double range_offset = 0.0;  // metres (the TIERS firmware wants about -0.36)
+};
+
+enum class CalibrationMethod { Robust, Paper };
+
+struct CalibratorConfig {
+  int dimensions = 2;
+  uint16_t measurements_per_pair = 5;
+  bool estimate_bias = false;
+  double period_s = 10.0;        // 0 = only on command
+  std::string state_file;        // empty = none; resolved against the deployment file's folder
+  CalibrationMethod method = CalibrationMethod::Robust;
+  double round_timeout_s = 10.0; // START without a round within this: FAILED "no ranges within N s"
+};
+
+struct LocalizerConfig {
+  int dimensions = 3;
+  double tag_height = 0.0;
+};
+
+struct Deployment {
+  std::filesystem::path file;    // where it was loaded from (absolute)
+  int domain_id = 0;             // as written in the file; see effective_domain_id()
+  std::string network = "net0";  // header.frame_id of everything published
+  std::string qos_profiles;      // absolute path, or empty: the project's own profiles
+  std::vector<AnchorConfig> anchors;
+  CalibratorConfig calibrator;
+  LocalizerConfig localizer;
+  std::vector<DeviceConfig> devices;
+  YAML::Node root;               // the whole document, for sections other tools own (e.g. sim:)
+
+  // Index of an anchor id in `anchors`, or -1.
+  int anchor_index(uint16_t id) const;
+};
+
+// Loads and validates; throws ConfigError("<file>: <key>: <problem>").
+Deployment load_deployment(const std::filesystem::path& file);
+// Parses YAML text; `name` stands for the file in error lines. Relative paths resolve against `base_dir`.
+Deployment parse_deployment(const std::string& yaml_text, const std::string& name,
+                            const std::filesystem::path& base_dir);
+
+// ROS_DOMAIN_ID in the environment overrides the file's domain_id (CONTRACT.md §2).
+// Throws ConfigError when the variable is set but not an integer in 0..232.
+int effective_domain_id(const Deployment& d);
+
+}  // namespace uwb::config

@@ -1,0 +1,255 @@
+#include "uwb/config/deployment.hpp"
+
+#include <cerrno>
+#include <cstring>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+namespace uwb::config {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Error lines read "<file>: <key>: <problem>".
+struct Reader {
+  std::string name;
+  fs::path base_dir;
+
+  [[noreturn]] void fail(const std::string& key, const std::string& problem) const {
+    throw ConfigError(name + ": " + key + ": " + problem);
+  }
+
+  template <typename T>
+  T scalar(const YAML::Node& node, const std::string& key, const char* what) const {
+    if (!node.IsScalar()) fail(key, std::string("expected ") + what);
+    try {
+      return node.as<T>();
+    } catch (const YAML::Exception&) {
+      fail(key, std::string("expected ") + what + ", got '" + node.Scalar() + "'");
+    }
+  }
+
+  double number(const YAML::Node& node, const std::string& key) const {
+    const double v = scalar<double>(node, key, "a number");
+    if (!std::isfinite(v)) fail(key, "expected a finite number, got '" + node.Scalar() + "'");
+    return v;
+  }
+
+  long integer(const YAML::Node& node, const std::string& key, long lo, long hi) const {
+    const long v = scalar<long>(node, key, "an integer");
+    if (v < lo || v > hi)
+      fail(key, "must be in " + std::to_string(lo) + ".." + std::to_string(hi) + ", got " +
+                    std::to_string(v));
+    return v;
+  }
+
+  bool boolean(const YAML::Node& node, const std::string& key) const {
+    return scalar<bool>(node, key, "true or false");
+  }
+
+  std::string string(const YAML::Node& node, const std::string& key) const {
+    return scalar<std::string>(node, key, "a string");
+  }
+
+  void require_map(const YAML::Node& node, const std::string& key) const {
+    if (!node.IsMap()) fail(key, "expected a mapping of keys");
+  }
+
+  std::string path(const YAML::Node& node, const std::string& key) const {
+    const std::string s = string(node, key);
+    if (s.empty()) fail(key, "expected a path, got an empty string");
+    const fs::path p(s);
+    return (p.is_absolute() ? p : base_dir / p).lexically_normal().string();
+  }
+
+  Eigen::Vector3d vec3(const YAML::Node& node, const std::string& key) const {
+    if (!node.IsSequence() || node.size() != 3) fail(key, "expected a list [x, y, z] in metres");
+    Eigen::Vector3d v;
+    for (int i = 0; i < 3; ++i) v[i] = number(node[i], key + "[" + std::to_string(i) + "]");
+    return v;
+  }
+};
+
+AnchorConfig read_anchor(const Reader& r, const YAML::Node& n, const std::string& key) {
+  r.require_map(n, key);
+  AnchorConfig a;
+  if (!n["id"]) r.fail(key + ".id", "missing (every anchor needs an id)");
+  a.id = static_cast<uint16_t>(r.integer(n["id"], key + ".id", 0, 65535));
+  if (n["height"]) a.height = r.number(n["height"], key + ".height");
+  if (n["position"]) a.position = r.vec3(n["position"], key + ".position");
+  if (n["fixed"]) a.fixed = r.boolean(n["fixed"], key + ".fixed");
+  if (a.fixed && !a.position) r.fail(key + ".position", "fixed anchor without a position [x, y, z]");
+  return a;
+}
+
+Protocol read_protocol(const Reader& r, const YAML::Node& n, const std::string& key) {
+  const std::string s = r.string(n, key);
+  if (s == "tiers-autocal") return Protocol::TiersAutocal;
+  if (s == "pans-shell") return Protocol::PansShell;
+  if (s == "pans-tlv") return Protocol::PansTlv;
+  r.fail(key, "unknown protocol '" + s + "' (expected tiers-autocal, pans-shell or pans-tlv)");
+}
+
+Role read_role(const Reader& r, const YAML::Node& n, const std::string& key) {
+  const std::string s = r.string(n, key);
+  if (s == "anchor") return Role::Anchor;
+  if (s == "tag") return Role::Tag;
+  r.fail(key, "unknown role '" + s + "' (expected anchor or tag)");
+}
+
+DeviceConfig read_device(const Reader& r, const YAML::Node& n, const std::string& key) {
+  r.require_map(n, key);
+  DeviceConfig d;
+  if (!n["port"]) r.fail(key + ".port", "missing (the serial device path, e.g. /dev/ttyACM0)");
+  d.port = r.path(n["port"], key + ".port");
+  if (n["baud"]) d.baud = static_cast<int>(r.integer(n["baud"], key + ".baud", 1200, 4000000));
+  if (!n["protocol"]) r.fail(key + ".protocol", "missing (tiers-autocal, pans-shell or pans-tlv)");
+  d.protocol = read_protocol(r, n["protocol"], key + ".protocol");
+  if (n["role"]) d.role = read_role(r, n["role"], key + ".role");
+  if (!n["id"]) r.fail(key + ".id", "missing (anchor id, or the tag's short address)");
+  d.id = static_cast<uint16_t>(r.integer(n["id"], key + ".id", 0, 65535));
+  if (n["range_scale"]) d.range_scale = r.number(n["range_scale"], key + ".range_scale");
+  if (n["range_offset"]) d.range_offset = r.number(n["range_offset"], key + ".range_offset");
+  if (d.range_scale <= 0.0) r.fail(key + ".range_scale", "must be positive");
+  return d;
+}
+
+CalibratorConfig read_calibrator(const Reader& r, const YAML::Node& n) {
+  CalibratorConfig c;
+  if (!n) return c;
+  r.require_map(n, "calibrator");
+  if (n["dimensions"]) c.dimensions = static_cast<int>(r.integer(n["dimensions"], "calibrator.dimensions", 2, 3));
+  if (n["measurements_per_pair"])
+    c.measurements_per_pair = static_cast<uint16_t>(
+        r.integer(n["measurements_per_pair"], "calibrator.measurements_per_pair", 1, 1000));
+  if (n["estimate_bias"]) c.estimate_bias = r.boolean(n["estimate_bias"], "calibrator.estimate_bias");
+  if (n["period_s"]) {
+    c.period_s = r.number(n["period_s"], "calibrator.period_s");
+    if (c.period_s < 0) r.fail("calibrator.period_s", "must be >= 0 (0 = only on command)");
+  }
+  if (n["state_file"]) c.state_file = r.path(n["state_file"], "calibrator.state_file");
+  if (n["method"]) {
+    const std::string m = r.string(n["method"], "calibrator.method");
+    if (m == "robust") c.method = CalibrationMethod::Robust;
+    else if (m == "paper") c.method = CalibrationMethod::Paper;
+    else r.fail("calibrator.method", "unknown method '" + m + "' (expected robust or paper)");
+  }
+  if (n["round_timeout_s"]) {
+    c.round_timeout_s = r.number(n["round_timeout_s"], "calibrator.round_timeout_s");
+    if (c.round_timeout_s <= 0) r.fail("calibrator.round_timeout_s", "must be positive");
+  }
+  return c;
+}
+
+LocalizerConfig read_localizer(const Reader& r, const YAML::Node& n) {
+  LocalizerConfig l;
+  if (!n) return l;
+  r.require_map(n, "localizer");
+  if (n["dimensions"]) l.dimensions = static_cast<int>(r.integer(n["dimensions"], "localizer.dimensions", 2, 3));
+  if (n["tag_height"]) l.tag_height = r.number(n["tag_height"], "localizer.tag_height");
+  return l;
+}
+
+}  // namespace
+
+const char* to_string(Protocol p) {
+  switch (p) {
+    case Protocol::TiersAutocal: return "tiers-autocal";
+    case Protocol::PansShell: return "pans-shell";
+    case Protocol::PansTlv: return "pans-tlv";
+  }
+  return "?";
+}
+
+const char* to_string(Role r) { return r == Role::Anchor ? "anchor" : "tag"; }
+
+int Deployment::anchor_index(uint16_t id) const {
+  for (size_t i = 0; i < anchors.size(); ++i)
+    if (anchors[i].id == id) return static_cast<int>(i);
+  return -1;
+}
+
+Deployment parse_deployment(const std::string& yaml_text, const std::string& name,
+                            const fs::path& base_dir) {
+  const Reader r{name, base_dir};
+  Deployment d;
+  try {
+    d.root = YAML::Load(yaml_text);
+  } catch (const YAML::ParserException& e) {
+    throw ConfigError(name + ": line " + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
+  }
+  if (!d.root.IsMap()) r.fail("(top level)", "expected a mapping with anchors:, calibrator:, ...");
+  const YAML::Node& root = d.root;
+
+  if (root["domain_id"]) d.domain_id = static_cast<int>(r.integer(root["domain_id"], "domain_id", 0, 232));
+  if (root["network"]) {
+    d.network = r.string(root["network"], "network");
+    if (d.network.empty()) r.fail("network", "must not be empty (it is the header.frame_id)");
+  }
+  if (root["qos_profiles"]) {
+    d.qos_profiles = r.path(root["qos_profiles"], "qos_profiles");
+    if (!fs::exists(d.qos_profiles)) r.fail("qos_profiles", "no such file: " + d.qos_profiles);
+  }
+
+  const YAML::Node anchors = root["anchors"];
+  if (!anchors) r.fail("anchors", "missing (list the anchors in calibration order)");
+  if (!anchors.IsSequence()) r.fail("anchors", "expected a list of anchors");
+  std::set<uint16_t> ids;
+  for (size_t i = 0; i < anchors.size(); ++i) {
+    const std::string key = "anchors[" + std::to_string(i) + "]";
+    AnchorConfig a = read_anchor(r, anchors[i], key);
+    if (!ids.insert(a.id).second) r.fail(key + ".id", "duplicate anchor id " + std::to_string(a.id));
+    d.anchors.push_back(a);
+  }
+  if (d.anchors.size() < 3)
+    r.fail("anchors", "needs at least 3 anchors, got " + std::to_string(d.anchors.size()));
+
+  d.calibrator = read_calibrator(r, root["calibrator"]);
+  d.localizer = read_localizer(r, root["localizer"]);
+  if (d.calibrator.dimensions == 3 && d.anchors.size() < 4)
+    r.fail("anchors", "calibrator.dimensions 3 needs at least 4 anchors, got " + std::to_string(d.anchors.size()));
+
+  if (const YAML::Node devices = root["devices"]) {
+    if (!devices.IsSequence()) r.fail("devices", "expected a list of serial devices");
+    std::set<std::string> ports;
+    for (size_t i = 0; i < devices.size(); ++i) {
+      const std::string key = "devices[" + std::to_string(i) + "]";
+      DeviceConfig dev = read_device(r, devices[i], key);
+      if (!ports.insert(dev.port).second) r.fail(key + ".port", "duplicate port " + dev.port);
+      if (dev.role == Role::Anchor && !ids.count(dev.id))
+        r.fail(key + ".id", "anchor device id " + std::to_string(dev.id) + " is not in anchors:");
+      d.devices.push_back(dev);
+    }
+  }
+  return d;
+}
+
+Deployment load_deployment(const fs::path& file) {
+  std::error_code ec;
+  const fs::path abs = fs::absolute(file, ec).lexically_normal();
+  if (!fs::exists(abs)) throw ConfigError(file.string() + ": cannot read: no such file");
+  if (fs::is_directory(abs)) throw ConfigError(file.string() + ": cannot read: is a directory");
+  std::ifstream in(abs);
+  if (!in) throw ConfigError(file.string() + ": cannot read: " + std::strerror(errno));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  Deployment d = parse_deployment(ss.str(), file.string(), abs.parent_path());
+  d.file = abs;
+  return d;
+}
+
+int effective_domain_id(const Deployment& d) {
+  const char* env = std::getenv("ROS_DOMAIN_ID");
+  if (env == nullptr || *env == '\0') return d.domain_id;
+  char* end = nullptr;
+  errno = 0;
+  const long v = std::strtol(env, &end, 10);
+  if (errno != 0 || *end != '\0' || v < 0 || v > 232)
+    throw ConfigError(std::string("ROS_DOMAIN_ID: expected an integer 0..232, got '") + env + "'");
+  return static_cast<int>(v);
+}
+
+}  // namespace uwb::config

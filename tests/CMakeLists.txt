@@ -1,0 +1,12 @@
+# Each component keeps its tests in a folder of its own.
+include(GoogleTest)
+uwb_add_if_present(config)
+uwb_add_if_present(calibrator)
+uwb_add_if_present(localizer)
+uwb_add_if_present(bridge)
+uwb_add_if_present(sim)
+if(UWB_WITH_DDS)
+  uwb_add_if_present(dds)
+  uwb_add_if_present(interop)
+  uwb_add_if_present(integration)
+endif()

@@ -1,0 +1,206 @@
+// The deployment loader: every kind of mistake gives one line naming the file, the key and the problem.
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "uwb/config/deployment.hpp"
+
+namespace {
+using uwb::config::ConfigError;
+using uwb::config::Deployment;
+using uwb::config::parse_deployment;
+namespace fs = std::filesystem;
+
+const char* kAnchors = R"(
+anchors:
+  - id: 1
+  - id: 2
+  - id: 3
+)";
+
+Deployment parse(const std::string& text) { return parse_deployment(text, "site.yaml", "/etc/uwb"); }
+
+// The one-line error for `text`, or "" if it loaded.
+std::string error_of(const std::string& text) {
+  try {
+    parse(text);
+  } catch (const ConfigError& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(what.find('\n'), std::string::npos) << "error must be one line: " << what;
+    return what;
+  }
+  return "";
+}
+
+TEST(Deployment, FullContractExampleLoads) {
+  const Deployment d = parse(R"(
+domain_id: 7
+network: net0
+anchors:
+  - id: 1
+  - id: 2
+  - id: 3
+  - id: 4
+    height: 0.3
+    position: [4.0, 3.0, 0.3]
+    fixed: true
+calibrator:
+  dimensions: 2
+  measurements_per_pair: 5
+  estimate_bias: true
+  period_s: 10
+  state_file: /var/lib/uwb/anchors.yaml
+localizer:
+  dimensions: 3
+  tag_height: 1.5
+devices:
+  - port: /dev/ttyACM0
+    baud: 115200
+    protocol: tiers-autocal
+    role: anchor
+    id: 1
+    range_offset: -0.36
+  - port: tty/tag7
+    protocol: pans-shell
+    role: tag
+    id: 0x22E
+)");
+  EXPECT_EQ(d.domain_id, 7);
+  EXPECT_EQ(d.network, "net0");
+  ASSERT_EQ(d.anchors.size(), 4u);
+  EXPECT_TRUE(d.anchors[3].fixed);
+  EXPECT_DOUBLE_EQ(*d.anchors[3].height, 0.3);
+  EXPECT_DOUBLE_EQ((*d.anchors[3].position)[0], 4.0);
+  EXPECT_FALSE(d.anchors[0].position.has_value());
+  EXPECT_EQ(d.calibrator.dimensions, 2);
+  EXPECT_EQ(d.calibrator.measurements_per_pair, 5);
+  EXPECT_TRUE(d.calibrator.estimate_bias);
+  EXPECT_DOUBLE_EQ(d.calibrator.period_s, 10.0);
+  EXPECT_EQ(d.calibrator.state_file, "/var/lib/uwb/anchors.yaml");
+  EXPECT_EQ(d.localizer.dimensions, 3);
+  EXPECT_DOUBLE_EQ(d.localizer.tag_height, 1.5);
+  ASSERT_EQ(d.devices.size(), 2u);
+  EXPECT_EQ(d.devices[0].protocol, uwb::config::Protocol::TiersAutocal);
+  EXPECT_DOUBLE_EQ(d.devices[0].range_offset, -0.36);
+  EXPECT_EQ(d.devices[1].protocol, uwb::config::Protocol::PansShell);
+  EXPECT_EQ(d.devices[1].role, uwb::config::Role::Tag);
+  EXPECT_EQ(d.devices[1].id, 0x22E);
+  EXPECT_EQ(d.devices[1].port, "/etc/uwb/tty/tag7") << "relative paths resolve against the file's folder";
+  EXPECT_EQ(d.anchor_index(4), 3);
+  EXPECT_EQ(d.anchor_index(9), -1);
+}
+
+TEST(Deployment, DefaultsWhenSectionsAreAbsent) {
+  const Deployment d = parse(kAnchors);
+  EXPECT_EQ(d.domain_id, 0);
+  EXPECT_EQ(d.network, "net0");
+  EXPECT_EQ(d.calibrator.dimensions, 2);
+  EXPECT_EQ(d.calibrator.measurements_per_pair, 5);
+  EXPECT_EQ(d.localizer.dimensions, 3);
+  EXPECT_TRUE(d.devices.empty());
+}
+
+TEST(Deployment, MissingFile) {
+  try {
+    uwb::config::load_deployment("/nonexistent/deploy.yaml");
+    FAIL() << "loaded a missing file";
+  } catch (const ConfigError& e) {
+    EXPECT_STREQ(e.what(), "/nonexistent/deploy.yaml: cannot read: no such file");
+  }
+}
+
+TEST(Deployment, NotYaml) {
+  EXPECT_EQ(error_of("anchors: [1, 2\n"), "site.yaml: line 2: not valid YAML: end of sequence flow not found");
+}
+
+TEST(Deployment, WrongType) {
+  EXPECT_EQ(error_of(std::string(kAnchors) + "domain_id: seven\n"),
+            "site.yaml: domain_id: expected an integer, got 'seven'");
+  EXPECT_EQ(error_of(std::string(kAnchors) + "calibrator:\n  estimate_bias: maybe\n"),
+            "site.yaml: calibrator.estimate_bias: expected true or false, got 'maybe'");
+  EXPECT_EQ(error_of("anchors:\n  - id: 1\n  - id: 2\n  - id: 3\n    position: [1, 2]\n"),
+            "site.yaml: anchors[2].position: expected a list [x, y, z] in metres");
+  EXPECT_EQ(error_of(std::string(kAnchors) + "calibrator: 5\n"),
+            "site.yaml: calibrator: expected a mapping of keys");
+}
+
+TEST(Deployment, OutOfRange) {
+  EXPECT_EQ(error_of(std::string(kAnchors) + "calibrator:\n  dimensions: 4\n"),
+            "site.yaml: calibrator.dimensions: must be in 2..3, got 4");
+  EXPECT_EQ(error_of(std::string(kAnchors) + "calibrator:\n  period_s: -1\n"),
+            "site.yaml: calibrator.period_s: must be >= 0 (0 = only on command)");
+}
+
+TEST(Deployment, UnknownProtocol) {
+  EXPECT_EQ(error_of(std::string(kAnchors) + "devices:\n  - {port: /dev/ttyACM0, protocol: pozyx, id: 1}\n"),
+            "site.yaml: devices[0].protocol: unknown protocol 'pozyx' (expected tiers-autocal, "
+            "pans-shell or pans-tlv)");
+}
+
+TEST(Deployment, UnknownRole) {
+  EXPECT_EQ(error_of(std::string(kAnchors) +
+                     "devices:\n  - {port: /dev/ttyACM0, protocol: pans-tlv, role: beacon, id: 1}\n"),
+            "site.yaml: devices[0].role: unknown role 'beacon' (expected anchor or tag)");
+}
+
+TEST(Deployment, DuplicateAnchorIds) {
+  EXPECT_EQ(error_of("anchors:\n  - id: 1\n  - id: 2\n  - id: 1\n"),
+            "site.yaml: anchors[2].id: duplicate anchor id 1");
+}
+
+TEST(Deployment, FewerThanThreeAnchors) {
+  EXPECT_EQ(error_of("anchors:\n  - id: 1\n  - id: 2\n"), "site.yaml: anchors: needs at least 3 anchors, got 2");
+  EXPECT_EQ(error_of("domain_id: 1\n"), "site.yaml: anchors: missing (list the anchors in calibration order)");
+  EXPECT_EQ(error_of(std::string(kAnchors) + "calibrator:\n  dimensions: 3\n"),
+            "site.yaml: anchors: calibrator.dimensions 3 needs at least 4 anchors, got 3");
+}
+
+TEST(Deployment, FixedAnchorWithoutPosition) {
+  EXPECT_EQ(error_of("anchors:\n  - id: 1\n  - id: 2\n  - id: 3\n    fixed: true\n"),
+            "site.yaml: anchors[2].position: fixed anchor without a position [x, y, z]");
+}
+
+TEST(Deployment, DeviceMistakes) {
+  EXPECT_EQ(error_of(std::string(kAnchors) + "devices:\n  - {protocol: pans-tlv, id: 1}\n"),
+            "site.yaml: devices[0].port: missing (the serial device path, e.g. /dev/ttyACM0)");
+  EXPECT_EQ(error_of(std::string(kAnchors) + "devices:\n  - {port: /dev/a, protocol: pans-tlv, id: 9}\n"),
+            "site.yaml: devices[0].id: anchor device id 9 is not in anchors:");
+  EXPECT_EQ(error_of(std::string(kAnchors) +
+                     "devices:\n  - {port: /dev/a, protocol: pans-tlv, id: 1}\n  - {port: /dev/a, protocol: "
+                     "pans-tlv, id: 2}\n"),
+            "site.yaml: devices[1].port: duplicate port /dev/a");
+  EXPECT_EQ(error_of(std::string(kAnchors) + "devices:\n  - {port: /dev/a, protocol: pans-tlv, id: 1, baud: 12}\n"),
+            "site.yaml: devices[0].baud: must be in 1200..4000000, got 12");
+}
+
+TEST(Deployment, QosProfilesMustExist) {
+  EXPECT_EQ(error_of(std::string(kAnchors) + "qos_profiles: qos/missing.xml\n"),
+            "site.yaml: qos_profiles: no such file: /etc/uwb/qos/missing.xml");
+}
+
+TEST(Deployment, RosDomainIdOverrides) {
+  const Deployment d = parse(std::string(kAnchors) + "domain_id: 3\n");
+  ::unsetenv("ROS_DOMAIN_ID");
+  EXPECT_EQ(uwb::config::effective_domain_id(d), 3);
+  ::setenv("ROS_DOMAIN_ID", "42", 1);
+  EXPECT_EQ(uwb::config::effective_domain_id(d), 42);
+  ::setenv("ROS_DOMAIN_ID", "abc", 1);
+  EXPECT_THROW(uwb::config::effective_domain_id(d), ConfigError);
+  ::unsetenv("ROS_DOMAIN_ID");
+}
+
+TEST(Deployment, LoadsFromDiskAndKeepsOtherSections) {
+  const fs::path dir = fs::temp_directory_path() / ("uwb_cfg_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  {
+    std::ofstream(dir / "d.yaml") << kAnchors << "sim:\n  seed: 11\n";
+  }
+  const Deployment d = uwb::config::load_deployment(dir / "d.yaml");
+  EXPECT_EQ(d.file, dir / "d.yaml");
+  EXPECT_EQ(d.root["sim"]["seed"].as<int>(), 11);
+  fs::remove_all(dir);
+}
+
+}  // namespace
