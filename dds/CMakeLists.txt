@@ -8,10 +8,11 @@ add_library(uwb_dds STATIC
   src/participant.cpp
   src/topics.cpp
   src/stamp.cpp
+  src/participant_options.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/builtin_profiles.cpp)
 add_library(uwb::dds ALIAS uwb_dds)
 target_include_directories(uwb_dds
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(uwb_dds PUBLIC uwb_msgs fastrtps fastcdr Threads::Threads)
+target_link_libraries(uwb_dds PUBLIC uwb_msgs uwb_config uwb_app fastrtps fastcdr Threads::Threads)
 uwb_warnings(uwb_dds)

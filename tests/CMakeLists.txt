@@ -1,5 +1,6 @@
 # Each component keeps its tests in a folder of its own.
 include(GoogleTest)
+uwb_add_if_present(support)
 uwb_add_if_present(config)
 uwb_add_if_present(calibrator)
 uwb_add_if_present(localizer)

@@ -194,6 +194,9 @@ Deployment parse_deployment(const std::string& yaml_text, const std::string& nam
     if (!fs::exists(d.qos_profiles)) r.fail("qos_profiles", "no such file: " + d.qos_profiles);
   }
 
+  if (root["participant_profile"])
+    d.participant_profile = r.string(root["participant_profile"], "participant_profile");
+
   const YAML::Node anchors = root["anchors"];
   if (!anchors) r.fail("anchors", "missing (list the anchors in calibration order)");
   if (!anchors.IsSequence()) r.fail("anchors", "expected a list of anchors");

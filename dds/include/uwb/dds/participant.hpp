@@ -53,3 +53,13 @@ class Participant {
 };
 
 }  // namespace uwb::dds
+
+namespace uwb::config {
+struct Deployment;
+}
+
+namespace uwb::dds {
+// Domain (ROS_DOMAIN_ID overrides), profiles file and participant profile of a deployment.
+// Throws config::ConfigError on a bad ROS_DOMAIN_ID.
+ParticipantOptions participant_options(const config::Deployment& deployment, const std::string& name);
+}  // namespace uwb::dds

@@ -65,6 +65,7 @@ struct Deployment {
   int domain_id = 0;             // as written in the file; see effective_domain_id()
   std::string network = "net0";  // header.frame_id of everything published
   std::string qos_profiles;      // absolute path, or empty: the project's own profiles
+  std::string participant_profile;  // XML participant profile name (e.g. udp_only); empty = default
   std::vector<AnchorConfig> anchors;
   CalibratorConfig calibrator;
   LocalizerConfig localizer;

@@ -1,0 +1,76 @@
+// The localizer participant: anchor maps plus anchor-tag ranges in, tag fixes out.
+//
+// Subscribes /uwb/anchors (transient local: the current map arrives on start) and /uwb/ranges;
+// publishes a TagFix on /uwb/tags and a geometry_msgs/PoseWithCovarianceStamped per tag on
+// /uwb/tags/tag_<hex4>/pose. Always uses the newest map, and keeps the last one when the
+// calibrator goes away. Constructed on a uwb::dds::Participant, which may wrap an application's
+// own DomainParticipant: the node creates and deletes only its own entities.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <mutex>
+
+#include <geometry_msgs/msg/PoseWithCovarianceStampedPubSubTypes.h>
+#include <uwb_msgs/msg/AnchorMapPubSubTypes.h>
+#include <uwb_msgs/msg/RangeArrayPubSubTypes.h>
+#include <uwb_msgs/msg/TagFixPubSubTypes.h>
+
+#include "uwb/config/deployment.hpp"
+#include "uwb/dds/reader.hpp"
+#include "uwb/dds/writer.hpp"
+#include "uwb/localization/localizer.hpp"
+
+namespace uwb::localizer_node {
+
+struct Stats {
+  uint64_t maps = 0;                   // anchor maps received
+  uint64_t tag_updates = 0;            // per-tag groups of ranges received
+  uint64_t fixes = 0;                  // TagFix published
+  uint64_t no_map = 0;                 // tag updates before any map arrived
+  uint64_t too_few_anchors = 0;        // tag updates with < 3 ranges to anchors of the map
+  uint64_t unsolved = 0;               // the solver refused (unobservable, ambiguous, ...)
+  uint64_t unknown_anchor_ranges = 0;  // ranges to anchors not in the map (ignored)
+  uint64_t outliers_rejected = 0;      // fixes that left one range out
+  uint64_t ignored_ranges = 0;         // anchor-anchor ranges on /uwb/ranges (not ours)
+  uint32_t calibration_id = 0;         // the map in use
+};
+
+class LocalizerNode {
+ public:
+  LocalizerNode(dds::Participant& participant, const config::Deployment& deployment);
+  ~LocalizerNode();
+  LocalizerNode(const LocalizerNode&) = delete;
+  LocalizerNode& operator=(const LocalizerNode&) = delete;
+
+  Stats stats() const;
+
+ private:
+  struct Map;
+  void on_map(const uwb_msgs::msg::AnchorMap& msg);
+  void on_ranges(const uwb_msgs::msg::RangeArray& msg);
+  void publish_fix(uint16_t tag, const builtin_interfaces::msg::Time& stamp, const localization::Fix& fix,
+                   uint32_t calibration_id);
+
+  dds::Participant& participant_;
+  const std::string network_;
+  const localization::Localizer solver_;
+
+  mutable std::mutex mutex_;  // guards map_, stats_ and pose_writers_
+  std::shared_ptr<const Map> map_;
+  Stats stats_;
+  std::map<uint16_t, std::unique_ptr<dds::Writer<geometry_msgs::msg::PoseWithCovarianceStampedPubSubType>>>
+      pose_writers_;
+
+  dds::Writer<uwb_msgs::msg::TagFixPubSubType> fix_writer_;
+  // Readers last: they start calling back as soon as they exist, and stop first on destruction.
+  dds::Reader<uwb_msgs::msg::AnchorMapPubSubType> map_reader_;
+  dds::Reader<uwb_msgs::msg::RangeArrayPubSubType> range_reader_;
+};
+
+// Options for the solver from the deployment's localizer: section.
+localization::Options solver_options(const config::Deployment& deployment);
+
+}  // namespace uwb::localizer_node

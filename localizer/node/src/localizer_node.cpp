@@ -1,0 +1,160 @@
+#include "uwb/localizer_node/localizer_node.hpp"
+
+#include <unordered_map>
+#include <vector>
+
+#include <spdlog/spdlog.h>
+
+#include "uwb/dds/convert.hpp"
+#include "uwb/dds/stamp.hpp"
+#include "uwb/dds/topics.hpp"
+
+namespace uwb::localizer_node {
+
+namespace msg = uwb_msgs::msg;
+
+struct LocalizerNode::Map {
+  uint32_t calibration_id = 0;
+  std::unordered_map<uint16_t, localization::AnchorRange> anchors;  // id -> position, covariance
+};
+
+localization::Options solver_options(const config::Deployment& deployment) {
+  localization::Options o;
+  o.dimensions = deployment.localizer.dimensions;
+  o.tag_height = deployment.localizer.tag_height;
+  return o;
+}
+
+LocalizerNode::LocalizerNode(dds::Participant& participant, const config::Deployment& deployment)
+    : participant_(participant),
+      network_(deployment.network),
+      solver_(solver_options(deployment)),
+      fix_writer_(participant, dds::kTags),
+      map_reader_(participant, dds::kAnchors, [this](const msg::AnchorMap& m) { on_map(m); }),
+      range_reader_(participant, dds::kRanges, [this](const msg::RangeArray& r) { on_ranges(r); }) {
+  if (const char* why = localization::validate_options(solver_.options()))
+    throw std::invalid_argument(std::string("localizer options: ") + why);
+}
+
+LocalizerNode::~LocalizerNode() = default;
+
+Stats LocalizerNode::stats() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return stats_;
+}
+
+void LocalizerNode::on_map(const msg::AnchorMap& m) {
+  auto map = std::make_shared<Map>();
+  map->calibration_id = m.calibration_id();
+  for (const msg::Anchor& a : m.anchors()) {
+    localization::AnchorRange ref;
+    ref.anchor_id = a.id();
+    ref.anchor_position = dds::to_vector(a.position());
+    ref.anchor_covariance = dds::from_row_major(a.covariance());
+    map->anchors[a.id()] = ref;
+  }
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (map_ && m.calibration_id() < map_->calibration_id)
+    spdlog::warn("anchor map {} is older than map {} in use; using it as the newest received "
+                 "(a calibrator restarted without its state file?)",
+                 m.calibration_id(), map_->calibration_id);
+  map_ = std::move(map);
+  ++stats_.maps;
+  stats_.calibration_id = m.calibration_id();
+  spdlog::info("anchor map {} with {} anchors (residual {:.3f} m)", m.calibration_id(), m.anchors().size(),
+               m.residual_rms());
+}
+
+void LocalizerNode::on_ranges(const msg::RangeArray& r) {
+  // One tag update is the ranges of one tag (initiator) in one sample.
+  std::map<uint16_t, std::vector<const msg::Range*>> by_tag;
+  uint64_t ignored = 0;
+  for (const msg::Range& range : r.ranges()) {
+    if (range.kind() == msg::Range_Constants::KIND_ANCHOR_TAG) by_tag[range.initiator()].push_back(&range);
+    else ++ignored;
+  }
+  std::shared_ptr<const Map> map;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    map = map_;
+    stats_.ignored_ranges += ignored;
+    stats_.tag_updates += by_tag.size();
+    if (!map) {
+      stats_.no_map += by_tag.size();
+      return;
+    }
+  }
+  std::vector<localization::AnchorRange> input;
+  for (const auto& [tag, ranges] : by_tag) {
+    input.clear();
+    uint64_t unknown = 0;
+    for (const msg::Range* range : ranges) {
+      const auto it = map->anchors.find(range->responder());
+      if (it == map->anchors.end()) {
+        ++unknown;
+        continue;
+      }
+      localization::AnchorRange in = it->second;
+      in.distance_m = range->distance();
+      in.stddev_m = range->stddev();
+      input.push_back(in);
+    }
+    const builtin_interfaces::msg::Time stamp =
+        ranges.front()->stamp().sec() != 0 || ranges.front()->stamp().nanosec() != 0 ? ranges.front()->stamp()
+                                                                                     : r.header().stamp();
+    localization::Fix fix;
+    const bool enough = input.size() >= 3;
+    if (enough) fix = solver_.solve(input);
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stats_.unknown_anchor_ranges += unknown;
+      if (!enough) ++stats_.too_few_anchors;
+      else if (!fix.ok) ++stats_.unsolved;
+      else if (fix.rejected_anchor_id) ++stats_.outliers_rejected;
+    }
+    if (!enough) continue;
+    if (!fix.ok) {
+      spdlog::debug("tag {:04x}: no fix: {}", tag, fix.reason);
+      continue;
+    }
+    publish_fix(tag, stamp, fix, map->calibration_id);
+  }
+}
+
+void LocalizerNode::publish_fix(uint16_t tag, const builtin_interfaces::msg::Time& stamp,
+                                const localization::Fix& fix, uint32_t calibration_id) {
+  msg::TagFix out;
+  out.header(dds::make_header(network_, stamp));
+  out.tag(tag);
+  out.position(dds::to_point(fix.position));
+  out.covariance(dds::to_row_major(fix.covariance));
+  out.calibration_id(calibration_id);
+  out.anchors_used(static_cast<uint8_t>(fix.anchors_used));
+  out.residual_rms(static_cast<float>(fix.residual_rms));
+  fix_writer_.publish(out);
+
+  geometry_msgs::msg::PoseWithCovarianceStamped pose;
+  pose.header(out.header());
+  pose.pose().pose().position(out.position());
+  pose.pose().pose().orientation().w(1.0);
+  std::array<double, 36>& cov = pose.pose().covariance();
+  cov.fill(0.0);
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) cov[static_cast<size_t>(6 * r + c)] = fix.covariance(r, c);
+  // Orientation is not measured: marked unknown with -1 on its diagonal (the sensor_msgs convention).
+  cov[21] = cov[28] = cov[35] = -1.0;
+
+  dds::Writer<geometry_msgs::msg::PoseWithCovarianceStampedPubSubType>* writer = nullptr;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto& slot = pose_writers_[tag];
+    if (!slot)
+      slot = std::make_unique<dds::Writer<geometry_msgs::msg::PoseWithCovarianceStampedPubSubType>>(
+          participant_, dds::tag_pose_topic(tag), dds::kTagPoseProfile);
+    writer = slot.get();
+    ++stats_.fixes;
+  }
+  writer->publish(pose);
+}
+
+}  // namespace uwb::localizer_node

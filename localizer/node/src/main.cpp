@@ -1,0 +1,30 @@
+// uwb_localizer: anchor maps plus tag ranges in, tag fixes out (CONTRACT.md section 4).
+#include <fmt/format.h>
+
+#include "uwb/dds/node_main.hpp"
+#include "uwb/localizer_node/localizer_node.hpp"
+
+int main(int argc, char** argv) {
+  uwb::localizer_node::LocalizerNode* node = nullptr;  // owned by run_node_main
+  uwb::dds::NodeMainSpec spec;
+  spec.program = "uwb_localizer";
+  spec.description =
+      "uwb_localizer: multilaterates tags against the newest anchor map.\n"
+      "Subscribes /uwb/anchors and /uwb/ranges; publishes /uwb/tags (uwb_msgs/msg/TagFix) and\n"
+      "/uwb/tags/tag_<hex4>/pose (geometry_msgs/msg/PoseWithCovarianceStamped).\n"
+      "Reads domain_id, network, qos_profiles and localizer: {dimensions, tag_height} from --config.";
+  spec.make_node = [&](uwb::dds::Participant& p, const uwb::config::Deployment& d) {
+    auto owned = std::make_shared<uwb::localizer_node::LocalizerNode>(p, d);
+    node = owned.get();
+    return std::static_pointer_cast<void>(owned);
+  };
+  spec.summary = [&] {
+    const auto s = node->stats();
+    return fmt::format(
+        "map {} | tag updates {} | fixes {} | no map {} | <3 anchors {} | unsolved {} | unknown-anchor ranges {} "
+        "| outliers left out {}",
+        s.calibration_id, s.tag_updates, s.fixes, s.no_map, s.too_few_anchors, s.unsolved, s.unknown_anchor_ranges,
+        s.outliers_rejected);
+  };
+  return uwb::dds::run_node_main(argc, argv, spec);
+}

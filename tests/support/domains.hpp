@@ -1,0 +1,21 @@
+// DDS domain ids of the tests, one per test so that ctest -j runs them without crosstalk.
+// Interop tests use 30-90 (tests/interop); integration tests use 100-199 listed here.
+#pragma once
+
+namespace uwb::test::domain {
+inline constexpr int kDdsLayer = 100;
+inline constexpr int kDdsLayerEnvProfile = 101;
+inline constexpr int kLocalizerEndToEnd = 110;
+inline constexpr int kLocalizerTwoAnchors = 111;
+inline constexpr int kLocalizerNoMapYet = 112;
+inline constexpr int kCalibratorEndToEnd = 120;
+inline constexpr int kCalibratorStart = 121;
+inline constexpr int kCalibratorStateFile = 122;
+inline constexpr int kCalibratorRefusal = 123;
+inline constexpr int kBridgeTiers = 130;
+inline constexpr int kBridgePansShell = 131;
+inline constexpr int kBridgePansTlv = 132;
+inline constexpr int kBridgeReplug = 133;
+inline constexpr int kDemoShort = 140;
+inline constexpr int kExecutables = 150;
+}  // namespace uwb::test::domain
