@@ -3,8 +3,9 @@
 #pragma once
 
 #include "range_set.hpp"
+#include "spd_inverse.hpp"
 
-#include <Eigen/Eigenvalues>
+#include <Eigen/Core>
 
 #include <cmath>
 
@@ -48,11 +49,25 @@ AnchorGeometry anchor_geometry(const RangeSet& set, int skip) noexcept {
     g.normal = Eigen::Vector3d(v.x(), v.y(), 0.0);
     g.degenerate = !(lambda_max > 0.0) || lambda_min <= kDegenerateRatio * lambda_max;
   } else {
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver;
-    solver.computeDirect(scatter);
-    const Eigen::Vector3d lambda = solver.eigenvalues();  // ascending
-    g.normal = solver.eigenvectors().col(0).normalized();
-    g.degenerate = !(lambda(2) > 0.0) || lambda(0) <= kDegenerateRatio * lambda(2);
+    // Normal = eigenvector of the smallest eigenvalue, by power iteration on the adjugate
+    // adj(S) = sum_k (prod_{j != k} lambda_j) v_k v_k^T, which that eigenvector dominates: its
+    // largest column is already the normal when the anchors are nearly coplanar.
+    const Eigen::Matrix3d& a = scatter;
+    Eigen::Matrix3d adj;
+    adj(0, 0) = a(1, 1) * a(2, 2) - a(1, 2) * a(1, 2);
+    adj(1, 1) = a(0, 0) * a(2, 2) - a(0, 2) * a(0, 2);
+    adj(2, 2) = a(0, 0) * a(1, 1) - a(0, 1) * a(0, 1);
+    adj(0, 1) = adj(1, 0) = a(0, 2) * a(1, 2) - a(0, 1) * a(2, 2);
+    adj(0, 2) = adj(2, 0) = a(0, 1) * a(1, 2) - a(0, 2) * a(1, 1);
+    adj(1, 2) = adj(2, 1) = a(0, 1) * a(0, 2) - a(0, 0) * a(1, 2);
+    Eigen::Index column = 0;
+    const double largest = adj.colwise().squaredNorm().maxCoeff(&column);
+    if (!(largest > 0.0)) return g;  // rank <= 1: anchors collinear (or coincident)
+    Eigen::Vector3d v = adj.col(column).normalized();
+    for (int k = 0; k < 2; ++k) v = times<3>(adj, v).normalized();
+    g.normal = v;
+    const double lambda_min = v.dot(a * v);  // Rayleigh quotient: >= the true smallest
+    g.degenerate = !(a.trace() > 0.0) || lambda_min <= kDegenerateRatio * a.trace();
   }
   return g;
 }

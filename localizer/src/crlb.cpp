@@ -1,9 +1,9 @@
 #include "uwb/localization/crlb.hpp"
 
 #include "range_set.hpp"
+#include "spd_inverse.hpp"
 #include "uwb/localization/localizer.hpp"
 
-#include <Eigen/Cholesky>
 
 #include <limits>
 
@@ -24,12 +24,10 @@ Crlb crlb_in(const Eigen::Vector3d& tag, const detail::RangeSet& set) noexcept {
     const Eigen::Matrix<double, D, 1> ud = u.template head<D>();
     fim.noalias() += ud * ud.transpose() / detail::range_variance_along(set, i, u);
   }
-  const Eigen::LLT<MatD> llt(fim);
-  if (llt.info() != Eigen::Success) return out;
-  const Eigen::Matrix<double, D, 1> pivots = llt.matrixLLT().diagonal();
-  if (!(pivots.minCoeff() * pivots.minCoeff() > 1e-12 * fim.diagonal().maxCoeff())) return out;
+  MatD inverse;
+  if (!detail::spd_inverse(fim, inverse)) return out;
   out.ok = true;
-  out.covariance.template topLeftCorner<D, D>() = llt.solve(MatD::Identity());
+  out.covariance.template topLeftCorner<D, D>() = inverse;
   out.trace = out.covariance.trace();
   return out;
 }

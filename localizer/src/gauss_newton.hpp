@@ -5,7 +5,7 @@
 
 #include "range_set.hpp"
 
-#include <Eigen/Cholesky>
+#include "spd_inverse.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -34,28 +34,53 @@ inline double chi2_at(const RangeSet& set, int skip, const Eigen::Vector3d& p) n
   return chi2;
 }
 
+// One pass over the ranges: residuals, chi-square, and the information matrix and gradient over
+// the D free coordinates (scalar accumulators over the lower triangle: this is the hot loop).
 template <int D>
 void evaluate(const RangeSet& set, int skip, const Eigen::Vector3d& p, Evaluation<D>& out) noexcept {
-  out.chi2 = 0.0;
-  out.sum_sq = 0.0;
-  out.information.setZero();
-  out.gradient.setZero();
+  double chi2 = 0.0, sum_sq = 0.0;
+  double h00 = 0.0, h10 = 0.0, h11 = 0.0, h20 = 0.0, h21 = 0.0, h22 = 0.0;
+  double g0 = 0.0, g1 = 0.0, g2 = 0.0;
+  const double px = p.x(), py = p.y(), pz = p.z();
   for (int i = 0; i < set.count; ++i) {
     if (i == skip) continue;
-    const Eigen::Vector3d delta = p - set.anchor[i];
-    const double r = delta.norm();
+    const Eigen::Vector3d& a = set.anchor[i];
+    const double dx = px - a.x(), dy = py - a.y(), dz = pz - a.z();
+    const double r = std::sqrt(dx * dx + dy * dy + dz * dz);
     const double e = r - set.distance[i];
-    out.sum_sq += e * e;
+    sum_sq += e * e;
     if (!(r > 1e-9)) {  // tag on the anchor: no line of sight direction, range term only
-      out.chi2 += e * e / set.range_variance[i];
+      chi2 += e * e * set.inverse_variance[i];
       continue;
     }
-    const Eigen::Vector3d u = delta / r;
-    const double w = 1.0 / range_variance_along(set, i, u);
-    out.chi2 += w * e * e;
-    const Eigen::Matrix<double, D, 1> ud = u.template head<D>();
-    out.information.noalias() += w * ud * ud.transpose();
-    out.gradient += (w * e) * ud;
+    const double inv_r = 1.0 / r;
+    const double ux = dx * inv_r, uy = dy * inv_r, uz = dz * inv_r;
+    const double w = set.anchor_covariance[i] == nullptr
+                         ? set.inverse_variance[i]
+                         : 1.0 / range_variance_along(set, i, Eigen::Vector3d(ux, uy, uz));
+    const double we = w * e;
+    chi2 += we * e;
+    const double wx = w * ux, wy = w * uy;
+    h00 += wx * ux;
+    h10 += wx * uy;
+    h11 += wy * uy;
+    g0 += we * ux;
+    g1 += we * uy;
+    if constexpr (D == 3) {
+      h20 += wx * uz;
+      h21 += wy * uz;
+      h22 += w * uz * uz;
+      g2 += we * uz;
+    }
+  }
+  out.chi2 = chi2;
+  out.sum_sq = sum_sq;
+  if constexpr (D == 3) {
+    out.information << h00, h10, h20, h10, h11, h21, h20, h21, h22;
+    out.gradient << g0, g1, g2;
+  } else {
+    out.information << h00, h10, h10, h11;
+    out.gradient << g0, g1;
   }
 }
 
@@ -67,38 +92,27 @@ struct Solution {
   int iterations = 0;
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
   Evaluation<D> at;          // at (a negligible step before) position
+  Eigen::Matrix<double, D, D> covariance;  // at.information^-1 when observable
 };
 
 // |step|^2 in the metric of the information matrix, i.e. in standard deviations squared.
-inline constexpr double kConvergedStep2 = 1e-6;
-
-// Information matrix positive definite, with no direction (numerically) without information.
-template <int D>
-bool positive_definite(const Eigen::LLT<Eigen::Matrix<double, D, D>>& llt,
-                       const Eigen::Matrix<double, D, D>& information) noexcept {
-  if (llt.info() != Eigen::Success) return false;
-  const Eigen::Matrix<double, D, 1> pivots = llt.matrixLLT().diagonal();
-  const double smallest = pivots.minCoeff();
-  return smallest * smallest > 1e-12 * information.diagonal().maxCoeff();
-}
+inline constexpr double kConvergedStep2 = 1e-4;  // step below 0.01 standard deviations
 
 template <int D>
 Solution<D> gauss_newton(const RangeSet& set, int skip, const Eigen::Vector3d& start,
                          int max_iterations) noexcept {
   using VecD = Eigen::Matrix<double, D, 1>;
-  using MatD = Eigen::Matrix<double, D, D>;
   Solution<D> s;
   s.position = start;
   evaluate<D>(set, skip, s.position, s.at);
   Evaluation<D> trial;
   for (;;) {
-    const Eigen::LLT<MatD> llt(s.at.information);
-    if (!positive_definite<D>(llt, s.at.information)) {
+    if (!spd_inverse(s.at.information, s.covariance)) {
       s.observable = false;
       return s;
     }
     s.observable = true;
-    const VecD step = -llt.solve(s.at.gradient);
+    const VecD step = -times(s.covariance, s.at.gradient);
     const double step2 = -step.dot(s.at.gradient);
     s.last_step2 = step2;
     if (step2 < kConvergedStep2) {

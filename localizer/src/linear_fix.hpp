@@ -6,7 +6,7 @@
 
 #include "range_set.hpp"
 
-#include <Eigen/Cholesky>
+#include "spd_inverse.hpp"
 
 #include <algorithm>
 
@@ -46,11 +46,9 @@ bool linear_fix(const RangeSet& set, int skip, double tag_height, Eigen::Vector3
   const MatD scatter = sum_waa - sum_w * mean_a * mean_a.transpose();
   const VecD rhs = 0.5 * (sum_wab - sum_w * mean_b * mean_a);
 
-  const Eigen::LLT<MatD> llt(scatter);
-  if (llt.info() != Eigen::Success) return false;
-  const VecD pivots = llt.matrixLLT().diagonal();
-  if (pivots.minCoeff() * pivots.minCoeff() <= 1e-12 * scatter.trace()) return false;
-  const VecD solution = llt.solve(rhs);
+  MatD inverse;
+  if (!spd_inverse(scatter, inverse)) return false;
+  const VecD solution = inverse * rhs;
   p = origin;
   p.template head<D>() += solution;
   if constexpr (D == 2) p.z() = tag_height;

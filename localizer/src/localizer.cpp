@@ -4,7 +4,7 @@
 
 #include "anchor_geometry.hpp"
 #include "gauss_newton.hpp"
-#include "linear_fix.hpp"
+#include "outlier_search.hpp"
 #include "range_set.hpp"
 #include "uwb/localization/chi_square.hpp"
 
@@ -17,9 +17,7 @@ namespace {
 
 using detail::RangeSet;
 using detail::Solution;
-
-// Two solutions closer than this (Mahalanobis length^2, i.e. 3 standard deviations) are one.
-constexpr double kDistinct2 = 9.0;
+using Thresholds = std::array<double, kMaxAnchors + 1>;
 
 Fix failure(FixStatus status, const char* reason, int dropped) noexcept {
   Fix fix;
@@ -30,36 +28,21 @@ Fix failure(FixStatus status, const char* reason, int dropped) noexcept {
   return fix;
 }
 
-template <int D>
-bool solve_subset(const RangeSet& set, int skip, const Options& o, Solution<D>& out) noexcept {
-  Eigen::Vector3d start;
-  if (!detail::linear_fix<D>(set, skip, o.tag_height, start)) return false;
-  out = detail::gauss_newton<D>(set, skip, start, o.max_iterations);
-  return out.observable;
-}
-
-template <int D>
-double mahalanobis2(const Solution<D>& s, const Eigen::Vector3d& other) noexcept {
-  const Eigen::Matrix<double, D, 1> d = (other - s.position).template head<D>();
-  return d.dot(s.at.information * d);
-}
-
 enum class MirrorResult { kUnique, kSwapped, kAmbiguous };
 
 // Reflects the fix across the anchors' best-fit plane (3-D) / line (2-D). When a distinct second
 // minimum is found there, the better of the two is kept in `s`; it is ambiguous when the other
 // one passes the chi-square test too.
 template <int D>
-MirrorResult mirror_test(const RangeSet& set, int skip, const Options& o, double threshold,
-                         Solution<D>& s) noexcept {
-  const detail::AnchorGeometry g = detail::anchor_geometry<D>(set, skip);
+MirrorResult mirror_test(const RangeSet& set, int skip, const detail::AnchorGeometry& g,
+                         const Options& o, double threshold, Solution<D>& s) noexcept {
   const double height = (s.position - g.centroid).dot(g.normal);
   const Eigen::Vector3d mirrored = s.position - 2.0 * height * g.normal;
-  if (mahalanobis2<D>(s, mirrored) <= kDistinct2) return MirrorResult::kUnique;
+  if (detail::mahalanobis2<D>(s, mirrored) <= detail::kDistinct2) return MirrorResult::kUnique;
   // Cheap gate: a mirror image far worse than any consistent fix cannot become one.
   if (detail::chi2_at(set, skip, mirrored) > 10.0 * threshold + 100.0) return MirrorResult::kUnique;
   Solution<D> other = detail::gauss_newton<D>(set, skip, mirrored, o.max_iterations);
-  if (!other.observable || mahalanobis2<D>(s, other.position) <= kDistinct2) {
+  if (!other.observable || detail::mahalanobis2<D>(s, other.position) <= detail::kDistinct2) {
     return MirrorResult::kUnique;
   }
   MirrorResult result = MirrorResult::kUnique;
@@ -72,11 +55,12 @@ MirrorResult mirror_test(const RangeSet& set, int skip, const Options& o, double
 
 template <int D>
 Fix solve_in(const RangeSet& set, const AnchorRange* input, const Options& o,
-             const std::array<double, kMaxAnchors + 1>& threshold, int dropped) noexcept {
+             const Thresholds& threshold, int dropped) noexcept {
   if (set.count < 3) {
     return failure(FixStatus::kTooFewAnchors, "fewer than 3 usable anchors", dropped);
   }
-  if (detail::anchor_geometry<D>(set, -1).degenerate) {
+  const detail::AnchorGeometry geometry = detail::anchor_geometry<D>(set, -1);
+  if (geometry.degenerate) {
     return failure(FixStatus::kUnobservable,
                    D == 3 ? "anchors coplanar (or fewer than 4): z is unobservable in 3-D; use "
                             "dimensions 2 with a known tag_height"
@@ -84,32 +68,48 @@ Fix solve_in(const RangeSet& set, const AnchorRange* input, const Options& o,
                    dropped);
   }
   Solution<D> s;
-  if (!solve_subset<D>(set, -1, o, s)) {
+  if (!detail::solve_subset<D>(set, -1, o, s)) {
     return failure(FixStatus::kUnobservable, "information matrix singular at the fix", dropped);
   }
+
+  // The ranges of the final solve: `*final_set` less `skip` (-1 = none).
+  const RangeSet* final_set = &set;
   int skip = -1;
+  RangeSet reduced;
+  detail::OutlierDecision<D> outlier;
   int dof = set.count - D;
-  bool consistent = s.at.chi2 <= threshold[dof];
-  if (!consistent && o.reject_outliers && set.count >= o.outlier_min_anchors) {
-    Solution<D> best;
-    int best_skip = -1;
-    for (int j = 0; j < set.count; ++j) {
-      Solution<D> candidate;
-      if (!solve_subset<D>(set, j, o, candidate)) continue;
-      if (best_skip < 0 || candidate.at.chi2 < best.at.chi2) {
-        best = candidate;
-        best_skip = j;
-      }
+  if (s.at.chi2 > threshold[dof] && o.reject_outliers && set.count >= o.outlier_min_anchors) {
+    using Kind = typename detail::OutlierDecision<D>::Kind;
+    outlier = detail::search_outlier<D>(set, o, s, threshold);
+    if (outlier.kind == Kind::kUnnameable) {
+      return failure(FixStatus::kAmbiguous,
+                     "a range is an outlier but this geometry cannot tell which one", dropped);
     }
-    if (best_skip >= 0 && best.at.chi2 <= threshold[dof - 1]) {
-      s = best;
-      skip = best_skip;
+    if (outlier.kind == Kind::kSingle) {
+      s = outlier.single;
+      skip = outlier.indices[0];
       dof -= 1;
-      consistent = true;
+    } else if (outlier.kind == Kind::kSeveral) {
+      detail::copy_without(set, outlier.indices.data(), outlier.count, reduced);
+      Solution<D> without;
+      if (!detail::solve_subset<D>(reduced, -1, o, without)) {
+        return failure(FixStatus::kAmbiguous,
+                       "a range is an outlier but this geometry cannot tell which one", dropped);
+      }
+      s = without;
+      final_set = &reduced;
+      dof = reduced.count - D;
     }
   }
   if (o.check_mirror) {
-    if (mirror_test<D>(set, skip, o, threshold[dof], s) == MirrorResult::kAmbiguous) {
+    const bool same_set = final_set == &set && skip < 0;
+    const detail::AnchorGeometry g =
+        same_set ? geometry : detail::anchor_geometry<D>(*final_set, skip);
+    if (g.degenerate) {
+      return failure(FixStatus::kUnobservable,
+                     "the anchors left after outlier rejection are coplanar / collinear", dropped);
+    }
+    if (mirror_test<D>(*final_set, skip, g, o, threshold[dof], s) == MirrorResult::kAmbiguous) {
       return failure(FixStatus::kAmbiguous,
                      D == 3 ? "anchors nearly coplanar: the mirror image across their plane "
                               "fits the ranges as well"
@@ -117,37 +117,42 @@ Fix solve_in(const RangeSet& set, const AnchorRange* input, const Options& o,
                               "fits the ranges as well",
                      dropped);
     }
-    consistent = s.at.chi2 <= threshold[dof];
   }
   if (!s.converged && s.last_step2 > 1.0) {
     return failure(FixStatus::kNotConverged,
                    "Gauss-Newton still moving by more than one standard deviation", dropped);
   }
-
-  using MatD = Eigen::Matrix<double, D, D>;
-  const Eigen::LLT<MatD> llt(s.at.information);
-  MatD covariance = llt.solve(MatD::Identity());
+  const bool consistent = s.at.chi2 <= threshold[dof];
+  Eigen::Matrix<double, D, D> covariance = s.covariance;
   if (!consistent) covariance *= s.at.chi2 / dof;
 
   Fix fix;
   fix.ok = true;
   fix.status = FixStatus::kOk;
-  fix.reason = consistent ? (skip >= 0 ? "one range rejected as an outlier" : "")
-                          : "residuals too large for the stated noise; covariance scaled by "
-                            "chi2/dof";
+  fix.reason = !consistent ? "residuals too large for the stated noise; covariance scaled by "
+                             "chi2/dof"
+               : outlier.count > 1 ? "an outlier could not be named: all candidate ranges left out"
+               : outlier.count == 1 ? "one range rejected as an outlier"
+                                    : "";
   fix.position = s.position;
   fix.covariance.setZero();
   fix.covariance.template topLeftCorner<D, D>() = covariance;
-  fix.anchors_used = set.count - (skip >= 0 ? 1 : 0);
+  fix.anchors_used = final_set->count - (skip >= 0 ? 1 : 0);
   fix.ranges_dropped = dropped;
   fix.residual_rms = std::sqrt(s.at.sum_sq / fix.anchors_used);
   fix.chi2 = s.at.chi2;
   fix.dof = dof;
   fix.consistent = consistent;
   fix.iterations = s.iterations;
-  if (skip >= 0) {
-    fix.rejected_index = set.input_index[skip];
-    fix.rejected_anchor_id = input[set.input_index[skip]].anchor_id;
+  fix.rejected_count = outlier.count;
+  for (int k = 0; k < outlier.count; ++k) {
+    const std::size_t index = set.input_index[outlier.indices[k]];
+    fix.rejected_indices[k] = index;
+    fix.rejected_anchor_ids[k] = input[index].anchor_id;
+  }
+  if (outlier.count > 0) {
+    fix.rejected_index = fix.rejected_indices[0];
+    fix.rejected_anchor_id = fix.rejected_anchor_ids[0];
   }
   return fix;
 }

@@ -1,5 +1,6 @@
 #include "range_set.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace uwb::localization::detail {
@@ -28,7 +29,10 @@ LoadResult load_ranges(const AnchorRange* ranges, std::size_t count, const Optio
     const int i = out.count++;
     out.anchor[i] = r.anchor_position;
     out.distance[i] = r.distance_m;
-    out.range_variance[i] = r.stddev_m > 0.0 ? r.stddev_m * r.stddev_m : default_variance;
+    // Floor of (1 um)^2 so that a tiny stated stddev cannot give an infinite weight.
+    out.range_variance[i] =
+        std::max(r.stddev_m > 0.0 ? r.stddev_m * r.stddev_m : default_variance, 1e-12);
+    out.inverse_variance[i] = 1.0 / out.range_variance[i];
     out.anchor_covariance[i] = r.anchor_covariance.isZero(0.0) ? nullptr : &r.anchor_covariance;
     out.input_index[i] = k;
   }

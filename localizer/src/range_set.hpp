@@ -12,7 +12,8 @@ struct RangeSet {
   int count = 0;
   std::array<Eigen::Vector3d, kMaxAnchors> anchor;
   std::array<double, kMaxAnchors> distance;
-  std::array<double, kMaxAnchors> range_variance;  // stddev^2 (default applied)
+  std::array<double, kMaxAnchors> range_variance;    // stddev^2 (default applied)
+  std::array<double, kMaxAnchors> inverse_variance;  // 1 / range_variance
   std::array<const Eigen::Matrix3d*, kMaxAnchors> anchor_covariance;  // nullptr when zero
   std::array<std::size_t, kMaxAnchors> input_index;
 };
@@ -36,6 +37,28 @@ inline double range_variance_along(const RangeSet& set, int i, const Eigen::Vect
     if (projected > 0.0) variance += projected;
   }
   return variance;
+}
+
+}  // namespace uwb::localization::detail
+
+namespace uwb::localization::detail {
+
+// `set` without the ranges at `removed[0..removed_count)` (indices into `set`).
+inline void copy_without(const RangeSet& set, const int* removed, int removed_count,
+                         RangeSet& out) noexcept {
+  out.count = 0;
+  for (int i = 0; i < set.count; ++i) {
+    bool keep = true;
+    for (int k = 0; k < removed_count; ++k) keep = keep && removed[k] != i;
+    if (!keep) continue;
+    const int n = out.count++;
+    out.anchor[n] = set.anchor[i];
+    out.distance[n] = set.distance[i];
+    out.range_variance[n] = set.range_variance[i];
+    out.inverse_variance[n] = set.inverse_variance[i];
+    out.anchor_covariance[n] = set.anchor_covariance[i];
+    out.input_index[n] = set.input_index[i];
+  }
 }
 
 }  // namespace uwb::localization::detail

@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -13,6 +14,9 @@ namespace uwb::localization {
 // Most anchors one fix takes. More valid ranges than this are refused (FixStatus::kTooManyAnchors)
 // so that the solver never allocates: all work arrays are std::array of this size on the stack.
 inline constexpr int kMaxAnchors = 32;
+
+// Most ranges one fix leaves out as outliers (see Fix::rejected_count).
+inline constexpr int kMaxRejected = 3;
 
 // One measured range from the tag to an anchor of the current anchor map.
 struct AnchorRange {
@@ -29,7 +33,8 @@ struct Options {
   double default_range_stddev_m = 0.10;  // for ranges that give stddev_m == 0
   // Outlier test: chi-square test of the normalised residuals at this false-alarm probability;
   // with at least outlier_min_anchors usable ranges, a failing fix is re-solved leaving each
-  // anchor out in turn, and the best subset that passes is kept (Fix::rejected_index says which).
+  // anchor out in turn; the best subset is kept when it passes the test or lowers chi-square by
+  // more than the 1-dof threshold (Fix::rejected_index says which anchor was left out).
   bool reject_outliers = true;
   int outlier_min_anchors = 5;
   double outlier_false_alarm = 1e-3;
@@ -46,7 +51,7 @@ enum class FixStatus : std::uint8_t {
   kTooFewAnchors,    // fewer than 3 usable ranges (4 in 3-D)
   kTooManyAnchors,   // more than kMaxAnchors usable ranges
   kUnobservable,     // geometry leaves a coordinate undetermined (coplanar / collinear anchors)
-  kAmbiguous,        // the mirror image across the anchors' plane / line fits as well
+  kAmbiguous,        // the mirror image fits as well, or an outlier that cannot be named
   kNotConverged,     // Gauss-Newton still moving by more than one standard deviation
 };
 
@@ -67,8 +72,14 @@ struct Fix {
   // False when the chi-square test failed and no single anchor could be left out to pass it;
   // the covariance is then scaled by chi2 / dof so that it stays honest.
   bool consistent = true;
-  std::optional<std::size_t> rejected_index;        // index into the input array
+  // The range left out as an outlier (the most likely one), as index into the input array.
+  std::optional<std::size_t> rejected_index;
   std::optional<std::uint16_t> rejected_anchor_id;  // AnchorRange::anchor_id of it
+  // Ranges left out: 1 when the outlier was named; 2..kMaxRejected when several ranges each
+  // explained the misfit equally well with distinct positions, so all of them were left out.
+  int rejected_count = 0;
+  std::array<std::size_t, kMaxRejected> rejected_indices{};
+  std::array<std::uint16_t, kMaxRejected> rejected_anchor_ids{};
   int iterations = 0;         // Gauss-Newton iterations of the final solve
 };
 

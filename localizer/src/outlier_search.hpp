@@ -1,0 +1,85 @@
+// Leave-one-out search for one bad range (NLOS): re-solve without each range in turn and decide
+// which to leave out. The decision statistic for "range j is the outlier" is the chi-square drop
+// chi2_full - chi2_without_j (chi-square with 1 dof when j is good), plus the consistency of the
+// subset. Leaving out j instead of the best candidate is a rival explanation when its chi-square
+// is within the 1-dof threshold of the best (likelihood ratio) and it puts the tag at a distinct
+// place: the data then cannot name the outlier, and all of those ranges are left out (or the fix
+// is refused when too few would remain).
+#pragma once
+
+#include "gauss_newton.hpp"
+#include "linear_fix.hpp"
+#include "range_set.hpp"
+
+#include <array>
+
+namespace uwb::localization::detail {
+
+// Two solutions closer than this (Mahalanobis length^2, i.e. 3 standard deviations) are one.
+inline constexpr double kDistinct2 = 9.0;
+// A rival outlier explanation must move the fix by more than 5 standard deviations.
+inline constexpr double kRivalDistinct2 = 25.0;
+
+template <int D>
+bool solve_subset(const RangeSet& set, int skip, const Options& o, Solution<D>& out) noexcept {
+  Eigen::Vector3d start;
+  if (!linear_fix<D>(set, skip, o.tag_height, start)) return false;
+  out = gauss_newton<D>(set, skip, start, o.max_iterations);
+  return out.observable;
+}
+
+template <int D>
+double mahalanobis2(const Solution<D>& s, const Eigen::Vector3d& other) noexcept {
+  const Eigen::Matrix<double, D, 1> d = (other - s.position).template head<D>();
+  return d.dot(times<D>(s.at.information, d));
+}
+
+template <int D>
+struct OutlierDecision {
+  enum class Kind { kNone, kSingle, kSeveral, kUnnameable };
+  Kind kind = Kind::kNone;
+  int count = 0;                            // ranges to leave out
+  std::array<int, kMaxRejected> indices{};  // into the RangeSet; [0] the most likely outlier
+  Solution<D> single;                       // the solution without indices[0] (kSingle)
+};
+
+// `full` is the solution over all ranges with chi2 above threshold[dof]; dof = count - D.
+template <int D>
+OutlierDecision<D> search_outlier(const RangeSet& set, const Options& o, const Solution<D>& full,
+                                  const std::array<double, kMaxAnchors + 1>& threshold) noexcept {
+  using Kind = typename OutlierDecision<D>::Kind;
+  OutlierDecision<D> decision;
+  const int dof_subset = set.count - 1 - D;
+  std::array<Solution<D>, kMaxAnchors> candidate;
+  std::array<bool, kMaxAnchors> solved{};
+  int best = -1;
+  for (int j = 0; j < set.count; ++j) {
+    solved[j] = solve_subset<D>(set, j, o, candidate[j]);
+    if (solved[j] && (best < 0 || candidate[j].at.chi2 < candidate[best].at.chi2)) best = j;
+  }
+  if (best < 0) return decision;
+  const double best_chi2 = candidate[best].at.chi2;
+  const bool best_consistent = best_chi2 <= threshold[dof_subset];
+  if (!best_consistent && full.at.chi2 - best_chi2 <= threshold[1]) return decision;
+
+  decision.indices[0] = best;
+  decision.count = 1;
+  for (int j = 0; j < set.count; ++j) {
+    if (j == best || !solved[j] || candidate[j].at.chi2 - best_chi2 > threshold[1]) continue;
+    if (mahalanobis2<D>(candidate[best], candidate[j].position) <= kRivalDistinct2) continue;
+    if (decision.count == kMaxRejected) {
+      decision.kind = Kind::kUnnameable;
+      return decision;
+    }
+    decision.indices[decision.count++] = j;
+  }
+  if (decision.count == 1) {
+    decision.kind = Kind::kSingle;
+    decision.single = candidate[best];
+  } else {
+    decision.kind = set.count - decision.count >= D + 1 ? Kind::kSeveral : Kind::kUnnameable;
+  }
+  return decision;
+}
+
+}  // namespace uwb::localization::detail
