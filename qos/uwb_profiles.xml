@@ -7,11 +7,14 @@
   `qos_profiles:` key (or in FASTRTPS_DEFAULT_PROFILES_FILE).
 
   Participant profiles:
-    uwb_participant     default: shared memory + UDPv4 (same host and across hosts)
+    uwb_participant     shared memory + UDPv4 (same host and across hosts): Fast DDS's defaults,
+                        used when no profile is named. The default participant profile
+                        (is_default_profile) of FASTRTPS_DEFAULT_PROFILES_FILE applies instead.
     udp_only            UDPv4 only: containers that share a network but not /dev/shm
                         (with SHM they match over discovery and then exchange nothing)
     discovery_client    client of a Fast DDS Discovery Server at 127.0.0.1:11811, UDPv4 only
                         (ROS_DISCOVERY_SERVER in the environment also turns any profile into a client)
+  Choose one with the deployment file's `participant_profile:` key or UWB_PARTICIPANT_PROFILE.
   Topic profiles: <topic>_writer and <topic>_reader. Writers are all RELIABLE so both reliable
   and best-effort readers match; durability and history are the contract's.
 -->
@@ -24,7 +27,7 @@
       </transport_descriptor>
     </transport_descriptors>
 
-    <participant profile_name="uwb_participant" is_default_profile="true">
+    <participant profile_name="uwb_participant">
       <rtps>
         <name>uwb</name>
       </rtps>

@@ -1,0 +1,10 @@
+add_executable(test_dds_layer dds_layer_test.cpp)
+target_link_libraries(test_dds_layer PRIVATE uwb_dds uwb_test_support GTest::gtest_main)
+uwb_warnings(test_dds_layer)
+gtest_discover_tests(test_dds_layer DISCOVERY_TIMEOUT 60 PROPERTIES LABELS dds)
+
+add_executable(test_dds_env_profile env_profile_test.cpp)
+target_link_libraries(test_dds_env_profile PRIVATE uwb_dds uwb_test_support GTest::gtest_main)
+uwb_warnings(test_dds_env_profile)
+gtest_discover_tests(test_dds_env_profile DISCOVERY_TIMEOUT 60 PROPERTIES LABELS dds
+  ENVIRONMENT "FASTRTPS_DEFAULT_PROFILES_FILE=${CMAKE_CURRENT_SOURCE_DIR}/env_profiles.xml")

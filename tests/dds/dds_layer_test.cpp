@@ -1,0 +1,135 @@
+// The thin DDS layer: entities come from the XML profiles with the contract's QoS, samples
+// round-trip, transient local reaches late joiners, topics are shared between nodes.
+#include <atomic>
+#include <mutex>
+
+#include <gtest/gtest.h>
+
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <uwb_msgs/msg/AnchorMapPubSubTypes.h>
+#include <uwb_msgs/msg/CalibrationCommandPubSubTypes.h>
+#include <uwb_msgs/msg/CalibrationStatusPubSubTypes.h>
+#include <uwb_msgs/msg/RangeArrayPubSubTypes.h>
+#include <uwb_msgs/msg/TagFixPubSubTypes.h>
+
+#include "domains.hpp"
+#include "process.hpp"
+#include "uwb/dds/reader.hpp"
+#include "uwb/dds/writer.hpp"
+
+namespace {
+using namespace std::chrono_literals;
+namespace fdds = eprosima::fastdds::dds;
+namespace msg = uwb_msgs::msg;
+
+uwb::dds::ParticipantOptions options() {
+  uwb::dds::ParticipantOptions o;
+  o.domain_id = uwb::test::domain::kDdsLayer;
+  o.name = "dds_layer_test";
+  return o;
+}
+
+struct Expected {
+  fdds::DurabilityQosPolicyKind durability;
+  int32_t depth;
+};
+
+template <typename T>
+void expect_writer_qos(uwb::dds::Participant& p, const uwb::dds::TopicSpec& spec, Expected e) {
+  uwb::dds::Writer<T> w(p, spec);
+  const fdds::DataWriterQos q = w.raw()->get_qos();
+  EXPECT_EQ(q.reliability().kind, fdds::RELIABLE_RELIABILITY_QOS) << spec.ros_name;
+  EXPECT_EQ(q.durability().kind, e.durability) << spec.ros_name;
+  EXPECT_EQ(q.history().kind, fdds::KEEP_LAST_HISTORY_QOS) << spec.ros_name;
+  EXPECT_EQ(q.history().depth, e.depth) << spec.ros_name;
+  EXPECT_EQ(w.raw()->get_topic()->get_name(), uwb::dds::wire_topic_name(spec.ros_name));
+}
+
+TEST(DdsLayer, WireNames) {
+  EXPECT_EQ(uwb::dds::wire_topic_name("/uwb/anchors"), "rt/uwb/anchors");
+  EXPECT_EQ(uwb::dds::tag_pose_topic(0x00A3), "/uwb/tags/tag_00a3/pose");
+  msg::AnchorMapPubSubType t;
+  EXPECT_STREQ(t.getName(), "uwb_msgs::msg::dds_::AnchorMap_");
+  msg::RangeArrayPubSubType r;
+  EXPECT_STREQ(r.getName(), "uwb_msgs::msg::dds_::RangeArray_");
+  EXPECT_FALSE(t.m_isGetKeyDefined) << "types must be unkeyed";
+}
+
+TEST(DdsLayer, WritersHaveTheContractsQos) {
+  uwb::dds::Participant p(options());
+  expect_writer_qos<msg::RangeArrayPubSubType>(p, uwb::dds::kRanges, {fdds::VOLATILE_DURABILITY_QOS, 100});
+  expect_writer_qos<msg::CalibrationCommandPubSubType>(p, uwb::dds::kCalibrationCommand,
+                                                       {fdds::VOLATILE_DURABILITY_QOS, 10});
+  expect_writer_qos<msg::CalibrationStatusPubSubType>(p, uwb::dds::kCalibrationStatus,
+                                                      {fdds::TRANSIENT_LOCAL_DURABILITY_QOS, 1});
+  expect_writer_qos<msg::AnchorMapPubSubType>(p, uwb::dds::kAnchors, {fdds::TRANSIENT_LOCAL_DURABILITY_QOS, 1});
+  expect_writer_qos<msg::TagFixPubSubType>(p, uwb::dds::kTags, {fdds::VOLATILE_DURABILITY_QOS, 100});
+}
+
+TEST(DdsLayer, TransientLocalReachesALateReaderAndTopicsAreShared) {
+  uwb::dds::Participant p(options());
+  uwb::dds::Writer<msg::AnchorMapPubSubType> w(p, uwb::dds::kAnchors);
+  msg::AnchorMap m;
+  m.calibration_id(41);
+  ASSERT_TRUE(w.publish(m));
+  m.calibration_id(42);
+  ASSERT_TRUE(w.publish(m));
+  std::mutex mu;
+  std::vector<uint32_t> got;
+  // Same participant, same topic: the topic is shared, not created twice.
+  uwb::dds::Reader<msg::AnchorMapPubSubType> r(p, uwb::dds::kAnchors, [&](const msg::AnchorMap& x) {
+    std::lock_guard<std::mutex> l(mu);
+    got.push_back(x.calibration_id());
+  });
+  ASSERT_TRUE(uwb::test::eventually(
+      [&] {
+        std::lock_guard<std::mutex> l(mu);
+        return !got.empty();
+      },
+      5s));
+  std::this_thread::sleep_for(100ms);
+  std::lock_guard<std::mutex> l(mu);
+  ASSERT_EQ(got.size(), 1u) << "keep last 1: only the newest map";
+  EXPECT_EQ(got[0], 42u);
+}
+
+TEST(DdsLayer, AHandlerThatBlocksDoesNotLoseReliableSamples) {
+  uwb::dds::Participant p(options());
+  std::atomic<int> count{0};
+  uwb::dds::Reader<msg::RangeArrayPubSubType> r(p, uwb::dds::kRanges, [&](const msg::RangeArray&) {
+    std::this_thread::sleep_for(1ms);
+    ++count;
+  });
+  uwb::dds::Writer<msg::RangeArrayPubSubType> w(p, uwb::dds::kRanges);
+  ASSERT_TRUE(uwb::test::eventually([&] { return w.matched_readers() == 1; }, 5s));
+  for (int i = 0; i < 50; ++i) {
+    msg::RangeArray a;
+    a.round(static_cast<uint32_t>(i + 1));
+    ASSERT_TRUE(w.publish(a));
+  }
+  EXPECT_TRUE(uwb::test::eventually([&] { return count.load() == 50; }, 5s)) << count.load();
+}
+
+TEST(DdsLayer, UnknownParticipantProfileIsRefusedWithItsName) {
+  uwb::dds::ParticipantOptions o = options();
+  o.participant_profile = "no_such_profile";
+  try {
+    uwb::dds::Participant p(o);
+    FAIL() << "created a participant from a missing profile";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("no_such_profile"), std::string::npos) << e.what();
+  }
+}
+
+TEST(DdsLayer, UdpOnlyProfileDisablesSharedMemory) {
+  uwb::dds::ParticipantOptions o = options();
+  o.participant_profile = "udp_only";
+  uwb::dds::Participant p(o);
+  const auto qos = p.get()->get_qos();
+  EXPECT_FALSE(qos.transport().use_builtin_transports);
+  ASSERT_EQ(qos.transport().user_transports.size(), 1u);
+}
+
+}  // namespace
