@@ -13,7 +13,7 @@ target_link_libraries(uwb_sim_world PUBLIC Eigen3::Eigen)
 uwb_warnings(uwb_sim_world)
 
 # The emulator needs the deployment file loader (qos/, target uwb_config).
-if(TARGET uwb_config AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/main/uwb_sim.cpp)
+if(TARGET uwb_config)
   add_library(uwb_sim_emulator
     src/scenario.cpp
     src/yaml_section.cpp

@@ -1,0 +1,134 @@
+# uwb-autocal demo: the set-up of the TIERS 2020 paper ("Autocalibration of a Mobile UWB
+# Localization System for Ad-Hoc Multi-Robot Deployments in GNSS-Denied Environments"), simulated.
+# Four anchors ride on robots that drift (a constant direction plus noise, at most 0.1 m per step
+# and axis); three tags stay inside their hull. The anchors run the TIERS autocalibration firmware
+# (anchor 1, the first, is the initiator); the tags run Decawave PANS, two spoken to over the shell
+# and one over the TLV API. uwb_sim (`uwb_sim --config deploy/demo.yaml`) creates the device ports
+# under /tmp/uwb-demo/ as symlinks to pseudo-terminals; uwb_bridge reads the same file.
+# 60 steps of 0.5 s: the demo runs for 30 s; the calibrator recalibrates every 10 steps (5 s).
+#
+# ---- The sim: section (read by uwb_sim only; see also sim/README.md) -------------------------
+# sim:
+#   seed: 7                 # std::mt19937_64 seed; the same seed gives the same run
+#   step_s: 0.5             # world step period, seconds (the emulator steps in real time)
+#   steps: 60               # stop after this many steps (0 = until SIGINT/SIGTERM) ...
+#   duration_s: 0           # ... or after this many seconds (give one of the two)
+#   ground_truth: FILE      # CSV time,step,kind,id,x,y,z per entity per step (time = Unix time);
+#                           #   relative paths are relative to this file
+#   area: {min: [x, y, z], max: [x, y, z]}   # everything stays inside (reflected at the faces);
+#                           #   default: the initial positions' box grown by 5 m (x, y), 0.5 m (z)
+#   anchors:                # true positions and motion, by id (every id of anchors:, unless
+#     - id: 1               #   anchors[].position gives the true position)
+#       position: [x, y, z]
+#       motion: static | {model: paper, velocity: [vx, vy, vz] m/s, noise: m (uniform +-, x,y,
+#                per step), max_step: 0.1 (per axis, per step)}
+#             | {model: random_walk, noise: m (Gaussian sigma per step, x,y), max_step: m}
+#   tags:                   # every tag device needs one; more are fine (ground truth only)
+#     - id: 0x1A01          # the tag's 16-bit short address
+#       position: [x, y, z]
+#       motion: static | paper | random_walk (as above)
+#             | {model: in_hull, weights: [w per anchor] (default: from position, or equal),
+#                noise: sigma of the weights' random walk per step}   # a convex combination of
+#                                                                      # the anchors; z stays
+#   ranging:                # what a measurement of true distance d looks like
+#     anchors:              # anchor <-> anchor (the TIERS rounds); defaults shown
+#       sigma: 0.04         #   noise stddev sigma + sigma_per_m * d, metres
+#       sigma_per_m: 0.0
+#       offset: 0.0         #   site-wide constant offset (antenna delay); bias = offset + bias_per_m * d
+#       bias_per_m: 0.0
+#       quantum: 0.01       #   values truncated to this (the firmware's (int)(m*100)); 0 = none
+#       nlos_probability: 0 #   chance a link is NLOS for a measurement: + uniform [nlos_min, nlos_max]
+#       nlos_min: 0.3
+#       nlos_max: 3.0
+#       dropout_probability: 0   # chance a measurement (a whole pair in a round) is missing
+#       max_range: 0        #   nothing beyond this true distance (0 = no limit)
+#     tags: {...}           # tag <-> anchor (PANS); same keys; defaults sigma 0.05, quantum 0.001
+#   tiers:                  # timing of a round: N(N-1) pairs x (pair_timeout_s + M x interval)
+#     measurements_per_pair: M   # default calibrator.measurements_per_pair
+#     pair_timeout_s: 0.065
+#     measurement_interval_s: 0.0035
+#   pans:
+#     max_anchors: 4        # PANS ranges with at most this many (the nearest); 0 = all
+#     anchor_positions: initial  # what the tags' PANS believes: initial (true at step 0) | true | configured
+#     stream_period_s: 0.1  # lec/les/lep rate (10 Hz; the shell's `aurs` changes it)
+#   faults:                 # schedule; the same faults can be sent at run time (--control FIFO)
+#     - {at_s: 10, port: /tmp/uwb-demo/tag1, kind: garbage, count: 64}     # random bytes
+#     - {at_step: 30, port: ..., kind: truncate, count: 2}    # next 2 lines/frames cut short
+#     - {at_s: 12, port: ..., kind: vanish, duration_s: 3}    # unplugged; back after 3 s (0 = never)
+#     - {at_s: 15, port: ..., kind: stuck_tlv, duration_s: 5} # PANS ignores shell entry
+#     - {at_s: 20, port: ..., kind: hang, duration_s: 2}      # silent, then reboots
+# -------------------------------------------------------------------------------------------------
+
+domain_id: 0
+network: demo
+
+anchors:                     # calibration order: 1 is the origin, 2 defines +x, 3 and 4 lie at +y
+  - id: 1
+    height: 0.3              # antennas on the robots, all at 0.3 m
+  - id: 2
+    height: 0.3
+  - id: 3
+    height: 0.3
+  - id: 4
+    height: 0.3
+
+calibrator:
+  dimensions: 2
+  measurements_per_pair: 5   # the firmware's MAX_ITER: a round takes about 1 s
+  estimate_bias: false
+  period_s: 5                # every 10 steps of 0.5 s
+
+localizer:
+  dimensions: 2              # the anchors are coplanar: z is not observable
+  tag_height: 1.0
+
+devices:
+  - {port: /tmp/uwb-demo/anchor1, protocol: tiers-autocal, role: anchor, id: 1, range_offset: -0.3574}
+  - {port: /tmp/uwb-demo/anchor2, protocol: tiers-autocal, role: anchor, id: 2, range_offset: -0.3574}
+  - {port: /tmp/uwb-demo/anchor3, protocol: tiers-autocal, role: anchor, id: 3, range_offset: -0.3574}
+  - {port: /tmp/uwb-demo/anchor4, protocol: tiers-autocal, role: anchor, id: 4, range_offset: -0.3574}
+  - {port: /tmp/uwb-demo/tag1, protocol: pans-shell, role: tag, id: 0x1A01}
+  - {port: /tmp/uwb-demo/tag2, protocol: pans-shell, role: tag, id: 0x1A02}
+  - {port: /tmp/uwb-demo/tag3, protocol: pans-tlv, role: tag, id: 0x1A03}
+
+sim:
+  seed: 7
+  step_s: 0.5
+  steps: 60
+  ground_truth: /tmp/uwb-demo/ground_truth.csv
+  area: {min: [-5.0, -5.0, 0.0], max: [20.0, 12.0, 2.0]}
+  anchors:                   # a formation drifting along +x, each robot with its own heading
+    - {id: 1, position: [0.0, 0.0, 0.3], motion: {model: paper, velocity: [0.08, 0.02, 0.0], noise: 0.03, max_step: 0.1}}
+    - {id: 2, position: [8.0, 0.0, 0.3], motion: {model: paper, velocity: [0.10, -0.02, 0.0], noise: 0.03, max_step: 0.1}}
+    - {id: 3, position: [8.0, 6.0, 0.3], motion: {model: paper, velocity: [0.06, 0.04, 0.0], noise: 0.03, max_step: 0.1}}
+    - {id: 4, position: [0.0, 6.0, 0.3], motion: {model: paper, velocity: [0.08, 0.00, 0.0], noise: 0.03, max_step: 0.1}}
+  tags:                      # inside the anchors' hull, following it
+    - {id: 0x1A01, position: [2.5, 2.0, 1.0], motion: {model: in_hull, noise: 0.01}}
+    - {id: 0x1A02, position: [5.5, 4.0, 1.0], motion: {model: in_hull, noise: 0.01}}
+    - {id: 0x1A03, position: [4.0, 3.0, 1.0], motion: {model: in_hull, noise: 0.01}}
+  ranging:
+    anchors:                 # the TIERS firmware's raw ranges: +35.74 cm antenna delay, which the
+      sigma: 0.035           # devices' range_offset removes, and DWM1001-like noise
+      sigma_per_m: 0.001
+      offset: 0.3574
+      quantum: 0.01
+      nlos_probability: 0.02
+      nlos_min: 0.3
+      nlos_max: 2.0
+      dropout_probability: 0.01
+    tags:
+      sigma: 0.04
+      sigma_per_m: 0.001
+      offset: 0.0
+      quantum: 0.001
+      nlos_probability: 0.02
+      nlos_min: 0.3
+      nlos_max: 2.0
+      dropout_probability: 0.02
+  pans:
+    max_anchors: 4
+    anchor_positions: initial
+  faults:                    # mild wire faults the bridge must skip and count
+    - {at_s: 8, port: /tmp/uwb-demo/tag1, kind: garbage, count: 48}
+    - {at_s: 14, port: /tmp/uwb-demo/tag2, kind: truncate, count: 2}
+    # - {at_s: 20, port: /tmp/uwb-demo/tag3, kind: vanish, duration_s: 3}
