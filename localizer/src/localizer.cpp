@@ -42,7 +42,8 @@ MirrorResult mirror_test(const RangeSet& set, int skip, const detail::AnchorGeom
   // Cheap gate: a mirror image far worse than any consistent fix cannot become one.
   if (detail::chi2_at(set, skip, mirrored) > 10.0 * threshold + 100.0) return MirrorResult::kUnique;
   Solution<D> other = detail::gauss_newton<D>(set, skip, mirrored, o.max_iterations);
-  if (!other.observable || detail::mahalanobis2<D>(s, other.position) <= detail::kDistinct2) {
+  if (!other.observable || !other.converged ||
+      detail::mahalanobis2<D>(s, other.position) <= detail::kDistinct2) {
     return MirrorResult::kUnique;
   }
   MirrorResult result = MirrorResult::kUnique;

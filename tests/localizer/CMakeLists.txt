@@ -1,7 +1,18 @@
+# Monte Carlo accuracy / outlier / covariance tests (fixed seeds, ~1 s in RelWithAsserts) and the
+# degenerate-input tests.
 add_executable(test_localizer
   test_accuracy.cpp
+  test_chi_square.cpp
+  test_covariance.cpp
+  test_degenerate.cpp
   test_outliers.cpp
 )
 target_link_libraries(test_localizer PRIVATE uwb::localization GTest::gtest_main)
 uwb_warnings(test_localizer)
 gtest_discover_tests(test_localizer DISCOVERY_TIMEOUT 60)
+
+# Replaces global operator new to prove the hot path allocation-free: its own executable.
+add_executable(test_localizer_allocation test_allocation.cpp)
+target_link_libraries(test_localizer_allocation PRIVATE uwb::localization GTest::gtest_main)
+uwb_warnings(test_localizer_allocation)
+gtest_discover_tests(test_localizer_allocation DISCOVERY_TIMEOUT 60)
