@@ -102,8 +102,8 @@ void DevicePort::write(std::string_view bytes) { send(bytes); }
 void DevicePort::write_record(std::string_view body, std::string_view terminator) {
   if (truncate_pending_ > 0 && !body.empty()) {
     --truncate_pending_;
-    // Keep a random prefix shorter than the body: the rest was lost on the wire.
-    std::uniform_int_distribution<std::size_t> keep(0, body.size() - 1);
+    // Keep a random prefix of at most three quarters of the body: the rest was lost on the wire.
+    std::uniform_int_distribution<std::size_t> keep(0, body.size() * 3 / 4);
     body = body.substr(0, keep(rng_));
   }
   std::string record(body);

@@ -131,7 +131,8 @@ Scenario scenario_from_deployment(config::Deployment deployment) {
     r.only_keys(sim, "sim", {"seed", "step_s", "steps", "duration_s", "ground_truth", "area", "anchors",
                              "tags", "ranging", "tiers", "pans", "faults"});
   }
-  auto key = [&](const char* k) { return sim ? sim[k] : YAML::Node(); };
+  const YAML::Node no_sim = YAML::Load("{}");
+  auto key = [&](const char* k) { return sim ? sim[k] : no_sim[k]; };  // missing keys stay undefined
 
   WorldConfig& w = s.world;
   if (key("seed")) w.seed = static_cast<uint64_t>(r.integer(key("seed"), "sim.seed", 0, 0x7FFFFFFFFFFFFFFFL));

@@ -7,3 +7,32 @@ add_executable(uwb_sim_world_test
 target_link_libraries(uwb_sim_world_test PRIVATE uwb_sim_world GTest::gtest_main)
 uwb_warnings(uwb_sim_world_test)
 gtest_discover_tests(uwb_sim_world_test DISCOVERY_TIMEOUT 60)
+
+if(TARGET uwb_sim_emulator)
+  # The firmware emulations and the sim: section, without ptys.
+  add_executable(uwb_sim_emulator_test
+    test_tiers.cpp
+    test_pans_format.cpp
+    test_pans_device.cpp
+    test_scenario.cpp)
+  target_link_libraries(uwb_sim_emulator_test PRIVATE uwb_sim_emulator GTest::gtest_main)
+  target_compile_definitions(uwb_sim_emulator_test PRIVATE
+    UWB_DEMO_YAML="${PROJECT_SOURCE_DIR}/deploy/demo.yaml")
+  uwb_warnings(uwb_sim_emulator_test)
+  gtest_discover_tests(uwb_sim_emulator_test DISCOVERY_TIMEOUT 60)
+
+  # Over real pseudo-terminals, in process.
+  add_executable(uwb_sim_pty_test test_emulator_pty.cpp)
+  target_link_libraries(uwb_sim_pty_test PRIVATE uwb_sim_emulator GTest::gtest_main Threads::Threads)
+  uwb_warnings(uwb_sim_pty_test)
+  gtest_discover_tests(uwb_sim_pty_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "pty")
+
+  # uwb_sim as a process.
+  add_executable(uwb_sim_process_test test_uwb_sim_process.cpp)
+  target_link_libraries(uwb_sim_process_test PRIVATE GTest::gtest_main)
+  target_include_directories(uwb_sim_process_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(uwb_sim_process_test PRIVATE UWB_SIM_BINARY="$<TARGET_FILE:uwb_sim>")
+  add_dependencies(uwb_sim_process_test uwb_sim)
+  uwb_warnings(uwb_sim_process_test)
+  gtest_discover_tests(uwb_sim_process_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "pty")
+endif()

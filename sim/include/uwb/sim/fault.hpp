@@ -10,7 +10,7 @@ namespace uwb::sim {
 
 enum class FaultKind {
   Garbage,   // `count` random bytes on the device's output now
-  Truncate,  // the device's next `count` lines (or TLV frames) are cut short
+  Truncate,  // the next `count` lines (or TLV frames) lose at least their last quarter
   Vanish,    // the device is unplugged: pty closed, link removed; back after duration_s (0 = never)
   StuckTlv,  // a PANS device ignores shell entry (answers 40 01 01) for duration_s
   Hang,      // the device neither reads nor writes for duration_s, then reboots (watchdog)
