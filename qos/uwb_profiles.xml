@@ -175,6 +175,25 @@
         </durability>
       </qos>
     </data_reader>
+
+    <!-- /uwb/calibration/status for monitors (uwb_ctl, tests) that want every transition, not just
+         the latest: same QoS as calibration_status_reader but a deeper history. -->
+    <data_reader profile_name="calibration_status_log_reader">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>100</depth>
+        </historyQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>TRANSIENT_LOCAL</kind>
+        </durability>
+      </qos>
+    </data_reader>
     <!-- /uwb/anchors: transient local, keep last 1 -->
     <data_writer profile_name="anchors_writer">
       <topic>

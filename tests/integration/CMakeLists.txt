@@ -10,3 +10,8 @@ if(TARGET uwb_localizer)
   uwb_integration_test(test_localizer_e2e localizer_e2e_test.cpp)
   add_dependencies(test_localizer_e2e uwb_localizer)
 endif()
+
+if(TARGET uwb_calibrator)
+  uwb_integration_test(test_calibrator_e2e calibrator_e2e_test.cpp)
+  add_dependencies(test_calibrator_e2e uwb_calibrator)
+endif()

@@ -19,6 +19,8 @@ inline constexpr TopicSpec kCalibrationStatus{"/uwb/calibration/status", "calibr
 inline constexpr TopicSpec kAnchors{"/uwb/anchors", "anchors"};
 inline constexpr TopicSpec kTags{"/uwb/tags", "tags"};
 inline constexpr const char* kTagPoseProfile = "tag_pose";
+// Every status transition for monitors (uwb_ctl): a reader profile "calibration_status_log_reader".
+inline constexpr TopicSpec kCalibrationStatusLog{"/uwb/calibration/status", "calibration_status_log"};
 
 // "/uwb/anchors" -> "rt/uwb/anchors"
 std::string wire_topic_name(const std::string& ros_name);

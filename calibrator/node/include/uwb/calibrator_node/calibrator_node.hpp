@@ -1,0 +1,96 @@
+// The calibrator participant: inter-anchor ranges in, anchor maps out (CONTRACT.md section 4).
+//
+// START on /uwb/calibration/command: status MEASURING (the bridge writes `S` to the origin
+// anchor's device), then the round arrives on /uwb/ranges: SOLVING, then one AnchorMap with the
+// command's request_id and DONE — or FAILED with the reason (degenerate geometry, too few
+// anchors, no ranges within calibrator.round_timeout_s). A round published by anyone (round != 0)
+// is solved too and published with request_id 0. Every calibrator.period_s the node asks for a
+// round itself (START with request_id 0). The last map is kept in calibrator.state_file and
+// republished on start, and calibration_id keeps increasing across restarts.
+#pragma once
+
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <uwb_msgs/msg/AnchorMapPubSubTypes.h>
+#include <uwb_msgs/msg/CalibrationCommandPubSubTypes.h>
+#include <uwb_msgs/msg/CalibrationStatusPubSubTypes.h>
+#include <uwb_msgs/msg/RangeArrayPubSubTypes.h>
+
+#include "uwb/calibration/calibrator.hpp"
+#include "uwb/calibrator_node/state_file.hpp"
+#include "uwb/config/deployment.hpp"
+#include "uwb/dds/reader.hpp"
+#include "uwb/dds/writer.hpp"
+
+namespace uwb::calibrator_node {
+
+struct Stats {
+  uint64_t commands = 0;         // START/ABORT received
+  uint64_t unknown_commands = 0; // other command codes (refused with FAILED)
+  uint64_t rounds = 0;           // inter-anchor rounds received
+  uint64_t maps = 0;             // AnchorMaps published
+  uint64_t failures = 0;         // FAILED statuses published
+  uint64_t timeouts = 0;         // START without a round in time
+  uint32_t calibration_id = 0;   // of the last map
+};
+
+// The deployment's anchors and calibrator: section as the library wants them.
+std::vector<calibration::AnchorSpec> anchor_specs(const config::Deployment& deployment);
+calibration::Options calibration_options(const config::Deployment& deployment);
+
+class CalibratorNode {
+ public:
+  // Throws std::runtime_error when the state file exists but cannot be read.
+  CalibratorNode(dds::Participant& participant, const config::Deployment& deployment);
+  ~CalibratorNode();
+  CalibratorNode(const CalibratorNode&) = delete;
+  CalibratorNode& operator=(const CalibratorNode&) = delete;
+
+  Stats stats() const;
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  enum class Phase { Idle, Measuring, Solving };
+
+  void on_command(const uwb_msgs::msg::CalibrationCommand& cmd);
+  void on_round(const uwb_msgs::msg::RangeArray& round);
+  void start_request(uint32_t request_id, uint16_t measurements_per_pair, std::unique_lock<std::mutex>& lock);
+  void run_timer();
+  void publish_status(uint32_t request_id, uint8_t state, float progress, const std::string& message);
+  void publish_map(const StoredMap& map);
+  void restore_state();
+  double expected_round_s(uint16_t measurements_per_pair) const;
+
+  const config::Deployment deployment_;
+  const std::vector<calibration::AnchorSpec> specs_;
+  calibration::Calibrator solver_;  // used under solve_mutex_
+
+  mutable std::mutex mutex_;  // guards everything below but solver_
+  std::mutex solve_mutex_;
+  Phase phase_ = Phase::Idle;
+  uint32_t request_id_ = 0;
+  uint16_t measurements_per_pair_ = 0;
+  Clock::time_point measuring_since_{};
+  Clock::time_point last_round_{Clock::now()};
+  std::optional<StoredMap> last_map_;
+  Stats stats_;
+  bool stopping_ = false;
+  std::condition_variable wake_;
+
+  dds::Writer<uwb_msgs::msg::CalibrationStatusPubSubType> status_writer_;
+  dds::Writer<uwb_msgs::msg::AnchorMapPubSubType> map_writer_;
+  dds::Writer<uwb_msgs::msg::CalibrationCommandPubSubType> command_writer_;  // periodic START
+  std::thread timer_;
+  // Readers last: they call back as soon as they exist, and stop first on destruction.
+  dds::Reader<uwb_msgs::msg::CalibrationCommandPubSubType> command_reader_;
+  dds::Reader<uwb_msgs::msg::RangeArrayPubSubType> range_reader_;
+};
+
+}  // namespace uwb::calibrator_node

@@ -1,0 +1,27 @@
+// The calibrator's state file: the last anchor map, kept across restarts (calibrator.state_file).
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "uwb/calibration/types.hpp"
+
+namespace uwb::calibrator_node {
+
+struct StoredMap {
+  uint32_t calibration_id = 0;
+  uint32_t request_id = 0;
+  double residual_rms = 0.0;
+  double stamp_s = 0.0;  // seconds since the epoch
+  std::vector<calibration::AnchorEstimate> anchors;
+};
+
+// Writes atomically (a temporary file renamed over the old one). Throws std::runtime_error.
+void save_state(const std::string& path, const StoredMap& map);
+// nullopt when the file does not exist; throws std::runtime_error("<path>: <problem>") when it is
+// unreadable or malformed.
+std::optional<StoredMap> load_state(const std::string& path);
+
+}  // namespace uwb::calibrator_node

@@ -1,0 +1,304 @@
+#include "uwb/calibrator_node/calibrator_node.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include "uwb/dds/convert.hpp"
+#include "uwb/dds/stamp.hpp"
+#include "uwb/dds/topics.hpp"
+
+namespace uwb::calibrator_node {
+
+namespace msg = uwb_msgs::msg;
+namespace st = msg::CalibrationStatus_Constants;
+namespace cmd = msg::CalibrationCommand_Constants;
+
+std::vector<calibration::AnchorSpec> anchor_specs(const config::Deployment& deployment) {
+  std::vector<calibration::AnchorSpec> specs;
+  for (const auto& a : deployment.anchors) {
+    calibration::AnchorSpec s;
+    s.id = a.id;
+    s.height = a.height;
+    s.position = a.position;
+    s.fixed = a.fixed;
+    specs.push_back(s);
+  }
+  return specs;
+}
+
+calibration::Options calibration_options(const config::Deployment& deployment) {
+  calibration::Options o;
+  o.method = deployment.calibrator.method == config::CalibrationMethod::Paper ? calibration::Method::Paper
+                                                                              : calibration::Method::Robust;
+  o.dimensions = deployment.calibrator.dimensions;
+  o.estimate_bias = deployment.calibrator.estimate_bias;
+  return o;
+}
+
+CalibratorNode::CalibratorNode(dds::Participant& participant, const config::Deployment& deployment)
+    : deployment_(deployment),
+      specs_(anchor_specs(deployment)),
+      solver_(calibration_options(deployment)),
+      status_writer_(participant, dds::kCalibrationStatus),
+      map_writer_(participant, dds::kAnchors),
+      command_writer_(participant, dds::kCalibrationCommand),
+      command_reader_(participant, dds::kCalibrationCommand,
+                      [this](const msg::CalibrationCommand& c) { on_command(c); }),
+      range_reader_(participant, dds::kRanges, [this](const msg::RangeArray& r) { on_round(r); }) {
+  restore_state();
+  timer_ = std::thread([this] { run_timer(); });
+}
+
+CalibratorNode::~CalibratorNode() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stopping_ = true;
+  }
+  wake_.notify_all();
+  timer_.join();
+}
+
+Stats CalibratorNode::stats() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return stats_;
+}
+
+void CalibratorNode::restore_state() {
+  const std::string& path = deployment_.calibrator.state_file;
+  if (path.empty()) {
+    publish_status(0, st::IDLE, 0.0f, "");
+    return;
+  }
+  std::optional<StoredMap> stored;
+  try {
+    stored = load_state(path);
+  } catch (const std::runtime_error& e) {
+    // A broken state file must not stop calibration: start from scratch, keep the file aside.
+    spdlog::error("{}; starting without a previous map", e.what());
+    std::error_code ec;
+    std::filesystem::rename(path, path + ".broken", ec);
+  }
+  if (stored) {
+    std::vector<uint16_t> want, have;
+    for (const auto& s : specs_) want.push_back(s.id);
+    for (const auto& a : stored->anchors) have.push_back(a.id);
+    if (want != have) {
+      spdlog::warn("{}: its anchors are not this deployment's; starting without a previous map "
+                   "(calibration ids continue from {})", path, stored->calibration_id);
+      std::lock_guard<std::mutex> lock(mutex_);
+      stats_.calibration_id = stored->calibration_id;
+      stored.reset();
+    }
+  }
+  if (stored) {
+    spdlog::info("restored anchor map {} from {}", stored->calibration_id, path);
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      last_map_ = stored;
+      stats_.calibration_id = stored->calibration_id;
+    }
+    publish_map(*stored);
+    publish_status(stored->request_id, st::DONE, 1.0f, "restored from " + path);
+  } else {
+    publish_status(0, st::IDLE, 0.0f, "");
+  }
+}
+
+double CalibratorNode::expected_round_s(uint16_t mpp) const {
+  // The TIERS firmware: every ordered pair waits out a receive timeout (~65 ms) plus its exchanges.
+  const double n = static_cast<double>(specs_.size());
+  return 0.2 + n * (n - 1.0) * (0.065 + 0.004 * mpp);
+}
+
+void CalibratorNode::on_command(const msg::CalibrationCommand& c) {
+  std::unique_lock<std::mutex> lock(mutex_);
+  ++stats_.commands;
+  if (c.command() == cmd::START) {
+    const uint16_t mpp = c.measurements_per_pair() != 0 ? c.measurements_per_pair()
+                                                        : deployment_.calibrator.measurements_per_pair;
+    if (phase_ == Phase::Measuring && request_id_ != c.request_id()) {
+      const uint32_t old = request_id_;
+      lock.unlock();
+      publish_status(old, st::FAILED, 0.0f, fmt::format("superseded by request {}", c.request_id()));
+      lock.lock();
+      ++stats_.failures;
+    }
+    start_request(c.request_id(), mpp, lock);
+  } else if (c.command() == cmd::ABORT) {
+    if (phase_ != Phase::Measuring) return;
+    const uint32_t id = request_id_;
+    phase_ = Phase::Idle;
+    lock.unlock();
+    spdlog::info("request {} aborted", id);
+    publish_status(id, st::IDLE, 0.0f, fmt::format("aborted by request {}", c.request_id()));
+  } else {
+    ++stats_.unknown_commands;
+    ++stats_.failures;
+    lock.unlock();
+    spdlog::warn("refused command code {} (request {}): only START (0) and ABORT (1) exist", c.command(),
+                 c.request_id());
+    publish_status(c.request_id(), st::FAILED, 0.0f,
+                   fmt::format("unknown command code {} (expected START=0 or ABORT=1)", c.command()));
+  }
+}
+
+void CalibratorNode::start_request(uint32_t request_id, uint16_t mpp, std::unique_lock<std::mutex>& lock) {
+  phase_ = Phase::Measuring;
+  request_id_ = request_id;
+  measurements_per_pair_ = mpp;
+  measuring_since_ = Clock::now();
+  last_round_ = measuring_since_;  // a period starts again from a request
+  lock.unlock();
+  spdlog::info("request {}: measuring ({} measurements per pair)", request_id, mpp);
+  publish_status(request_id, st::MEASURING, 0.0f, "");
+  lock.lock();
+  wake_.notify_all();
+}
+
+void CalibratorNode::on_round(const msg::RangeArray& round) {
+  if (round.round() == 0) return;  // streamed tag ranges: the localizer's
+  std::vector<calibration::PairRange> pairs;
+  for (const msg::Range& r : round.ranges()) {
+    if (r.kind() != msg::Range_Constants::KIND_ANCHOR_ANCHOR) continue;
+    calibration::PairRange p;
+    p.from = r.initiator();
+    p.to = r.responder();
+    p.distance_m = r.distance();
+    p.stddev_m = r.stddev();
+    p.samples = std::max<uint32_t>(1, r.samples());
+    pairs.push_back(p);
+  }
+  if (pairs.empty()) return;
+
+  std::unique_lock<std::mutex> lock(mutex_);
+  ++stats_.rounds;
+  const uint32_t request_id = phase_ == Phase::Measuring ? request_id_ : 0;
+  phase_ = Phase::Solving;
+  std::vector<calibration::AnchorPosition> previous;
+  if (last_map_)
+    for (const auto& a : last_map_->anchors) previous.push_back({a.id, a.position});
+  lock.unlock();
+
+  publish_status(request_id, st::SOLVING, 0.9f, "");
+  calibration::Result result;
+  {
+    std::lock_guard<std::mutex> solve_lock(solve_mutex_);
+    result = solver_.calibrate(specs_, pairs, previous.empty() ? nullptr : &previous);
+  }
+
+  lock.lock();
+  last_round_ = Clock::now();
+  phase_ = Phase::Idle;
+  if (!result.ok) {
+    ++stats_.failures;
+    lock.unlock();
+    spdlog::warn("round {} (request {}) not solved: {}", round.round(), request_id, result.reason);
+    publish_status(request_id, st::FAILED, 0.0f, result.reason);
+    return;
+  }
+  StoredMap map;
+  map.calibration_id = stats_.calibration_id + 1;
+  map.request_id = request_id;
+  map.residual_rms = result.residual_rms_m;
+  map.stamp_s = std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+  map.anchors = result.anchors;
+  stats_.calibration_id = map.calibration_id;
+  ++stats_.maps;
+  last_map_ = map;
+  lock.unlock();
+
+  publish_map(map);
+  std::string note;
+  if (!result.discounted.empty()) {
+    note = fmt::format("{} pair(s) discounted as NLOS:", result.discounted.size());
+    for (const auto& d : result.discounted) note += fmt::format(" {}-{} ({:+.2f} m)", d.from, d.to, d.residual_m);
+  }
+  if (result.bias_estimated) note += fmt::format("{}range bias {:+.3f} m", note.empty() ? "" : "; ", result.bias_m);
+  publish_status(request_id, st::DONE, 1.0f, note);
+  spdlog::info("map {} from round {} (request {}): residual {:.3f} m, {} iterations{}{}", map.calibration_id,
+               round.round(), request_id, result.residual_rms_m, result.iterations, note.empty() ? "" : "; ",
+               note);
+  if (!deployment_.calibrator.state_file.empty()) {
+    try {
+      save_state(deployment_.calibrator.state_file, map);
+    } catch (const std::exception& e) {
+      spdlog::error("{}", e.what());
+    }
+  }
+}
+
+void CalibratorNode::run_timer() {
+  const double timeout_s = deployment_.calibrator.round_timeout_s;
+  const double period_s = deployment_.calibrator.period_s;
+  std::unique_lock<std::mutex> lock(mutex_);
+  auto last_progress = Clock::now();
+  while (!stopping_) {
+    wake_.wait_for(lock, std::chrono::milliseconds(100));
+    if (stopping_) break;
+    const auto now = Clock::now();
+    if (phase_ == Phase::Measuring) {
+      const double elapsed = std::chrono::duration<double>(now - measuring_since_).count();
+      if (elapsed > timeout_s) {
+        const uint32_t id = request_id_;
+        phase_ = Phase::Idle;
+        ++stats_.timeouts;
+        ++stats_.failures;
+        lock.unlock();
+        spdlog::warn("request {}: no ranges within {:g} s", id, timeout_s);
+        publish_status(id, st::FAILED, 0.0f, fmt::format("no ranges within {:g} s", timeout_s));
+        lock.lock();
+      } else if (now - last_progress >= std::chrono::milliseconds(200)) {
+        last_progress = now;
+        const uint32_t id = request_id_;
+        const float progress =
+            static_cast<float>(std::min(0.85, 0.85 * elapsed / expected_round_s(measurements_per_pair_)));
+        lock.unlock();
+        publish_status(id, st::MEASURING, progress, "");
+        lock.lock();
+      }
+    } else if (phase_ == Phase::Idle && period_s > 0 &&
+               std::chrono::duration<double>(now - last_round_).count() >= period_s) {
+      last_round_ = now;
+      lock.unlock();
+      msg::CalibrationCommand c;
+      c.header(dds::make_header(deployment_.network));
+      c.command(cmd::START);
+      c.request_id(0);
+      c.measurements_per_pair(0);
+      command_writer_.publish(c);  // our own reader sees it too, like the bridge does
+      lock.lock();
+    }
+  }
+}
+
+void CalibratorNode::publish_status(uint32_t request_id, uint8_t state, float progress, const std::string& message) {
+  msg::CalibrationStatus s;
+  s.header(dds::make_header(deployment_.network));
+  s.request_id(request_id);
+  s.state(state);
+  s.progress(progress);
+  s.message(message);
+  status_writer_.publish(s);
+}
+
+void CalibratorNode::publish_map(const StoredMap& map) {
+  msg::AnchorMap m;
+  m.header(dds::make_header(deployment_.network));
+  m.calibration_id(map.calibration_id);
+  m.request_id(map.request_id);
+  m.residual_rms(static_cast<float>(map.residual_rms));
+  for (const auto& a : map.anchors) {
+    msg::Anchor out;
+    out.id(a.id);
+    out.position(dds::to_point(a.position));
+    out.covariance(dds::to_row_major(a.covariance));
+    out.is_fixed(a.is_fixed);
+    m.anchors().push_back(out);
+  }
+  map_writer_.publish(m);
+}
+
+}  // namespace uwb::calibrator_node
