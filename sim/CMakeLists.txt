@@ -42,3 +42,10 @@ if(TARGET uwb_config)
 else()
   message(STATUS "sim: uwb_config not available yet; building uwb_sim_world only")
 endif()
+
+# What the world costs (Google Benchmark): build/bin/uwb_sim_bench
+if(UWB_BUILD_BENCH AND TARGET benchmark::benchmark)
+  add_executable(uwb_sim_bench bench/bench_world.cpp)
+  target_link_libraries(uwb_sim_bench PRIVATE uwb_sim_world benchmark::benchmark)
+  uwb_warnings(uwb_sim_bench)
+endif()

@@ -54,12 +54,10 @@ std::string validate(const MotionSpec& spec, std::size_t anchor_count) {
 
 namespace {
 
-std::vector<double> normalised(const std::vector<double>& w) {
+void normalise(std::vector<double>& w) {
   double sum = 0.0;
   for (double v : w) sum += v;
-  std::vector<double> out(w.size());
-  for (std::size_t i = 0; i < w.size(); ++i) out[i] = w[i] / sum;
-  return out;
+  for (double& v : w) v /= sum;
 }
 
 void place_in_hull(MotionState& state, const std::vector<Eigen::Vector3d>& anchors) {
@@ -100,7 +98,8 @@ MotionState initial_state(const MotionSpec& spec, const Eigen::Vector3d& positio
   s.position = position;
   s.velocity = spec.velocity;
   if (spec.kind == MotionKind::InHull) {
-    s.weights = normalised(spec.weights);
+    s.weights = spec.weights;
+    normalise(s.weights);
     place_in_hull(s, anchors);
   }
   return s;
@@ -137,7 +136,7 @@ void advance(const MotionSpec& spec, MotionState& state, double dt, const Box& a
       if (spec.noise > 0.0) {
         std::normal_distribution<double> n(0.0, spec.noise);
         for (double& w : state.weights) w = std::max(0.01, w + n(rng));
-        state.weights = normalised(state.weights);
+        normalise(state.weights);
       }
       place_in_hull(state, anchors);
       return;

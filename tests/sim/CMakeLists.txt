@@ -36,3 +36,12 @@ if(TARGET uwb_sim_emulator)
   uwb_warnings(uwb_sim_process_test)
   gtest_discover_tests(uwb_sim_process_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "pty")
 endif()
+
+# Round trips through the bridge's parsers (bridge/, read-only for sim), when they are built.
+if(TARGET uwb_sim_emulator AND TARGET uwb_bridge_io)
+  add_executable(uwb_sim_bridge_roundtrip_test test_bridge_roundtrip.cpp)
+  target_link_libraries(uwb_sim_bridge_roundtrip_test PRIVATE uwb_sim_emulator uwb_bridge_io
+                        GTest::gtest_main Threads::Threads)
+  uwb_warnings(uwb_sim_bridge_roundtrip_test)
+  gtest_discover_tests(uwb_sim_bridge_roundtrip_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "pty")
+endif()
