@@ -67,6 +67,7 @@ uwb_add_if_present(calibrator)     # anchor self-calibration (Ceres)
 uwb_add_if_present(localizer)      # tag multilateration
 uwb_add_if_present(bridge)         # DWM1001 protocol parsers and serial I/O
 uwb_add_if_present(sim)            # simulated world and DWM1001 emulator (uwb_sim)
+uwb_add_if_present(propagation)    # odometry propagation of anchors between calibrations
 uwb_add_if_present(study)          # the paper's evaluation, offline
 
 if(UWB_WITH_DDS)
