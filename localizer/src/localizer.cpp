@@ -32,10 +32,11 @@ enum class MirrorResult { kUnique, kSwapped, kAmbiguous };
 
 // Reflects the fix across the anchors' best-fit plane (3-D) / line (2-D). When a distinct second
 // minimum is found there, the better of the two is kept in `s`; it is ambiguous when the other
-// one passes the chi-square test too.
+// one passes the chi-square test too, and `mixture` then covers both.
 template <int D>
 MirrorResult mirror_test(const RangeSet& set, int skip, const detail::AnchorGeometry& g,
-                         const Options& o, double threshold, Solution<D>& s) noexcept {
+                         const Options& o, double threshold, Solution<D>& s,
+                         Eigen::Matrix<double, D, D>& mixture) noexcept {
   const double height = (s.position - g.centroid).dot(g.normal);
   const Eigen::Vector3d mirrored = s.position - 2.0 * height * g.normal;
   if (detail::mahalanobis2<D>(s, mirrored) <= detail::kDistinct2) return MirrorResult::kUnique;
@@ -51,7 +52,11 @@ MirrorResult mirror_test(const RangeSet& set, int skip, const detail::AnchorGeom
     std::swap(s, other);
     result = MirrorResult::kSwapped;
   }
-  return other.at.chi2 <= threshold ? MirrorResult::kAmbiguous : result;
+  if (other.at.chi2 > threshold) return result;
+  detail::MixtureCovariance<D> both(s);
+  both.add(other);
+  mixture = both.covariance();
+  return MirrorResult::kAmbiguous;
 }
 
 template <int D>
@@ -79,24 +84,35 @@ Fix solve_in(const RangeSet& set, const AnchorRange* input, const Options& o,
   RangeSet reduced;
   detail::OutlierDecision<D> outlier;
   int dof = set.count - D;
+  // Set when other solutions fit too and the caller wants a fix anyway (!refuse_ambiguous).
+  bool ambiguous = false;
+  Eigen::Matrix<double, D, D> ambiguous_covariance;
   if (s.at.chi2 > threshold[dof] && o.reject_outliers && set.count >= o.outlier_min_anchors) {
     using Kind = typename detail::OutlierDecision<D>::Kind;
     outlier = detail::search_outlier<D>(set, o, s, threshold);
-    if (outlier.kind == Kind::kUnnameable) {
-      return failure(FixStatus::kAmbiguous,
-                     "a range is an outlier but this geometry cannot tell which one", dropped);
+    Solution<D> without;
+    if (outlier.kind == Kind::kSeveral) {
+      // Leave out every candidate; when the rest cannot be solved (e.g. collinear), it is
+      // unnameable after all.
+      detail::copy_without(set, outlier.indices.data(), outlier.count, reduced);
+      if (!detail::solve_subset<D>(reduced, -1, o, without)) {
+        outlier.kind = Kind::kUnnameable;
+        outlier.count = 1;
+      }
     }
-    if (outlier.kind == Kind::kSingle) {
+    if (outlier.kind == Kind::kUnnameable) {
+      if (o.refuse_ambiguous) {
+        return failure(FixStatus::kAmbiguous,
+                       "a range is an outlier but this geometry cannot tell which one", dropped);
+      }
+      ambiguous = true;
+      ambiguous_covariance = outlier.mixture_covariance;
+    }
+    if (outlier.kind == Kind::kSingle || outlier.kind == Kind::kUnnameable) {
       s = outlier.single;
       skip = outlier.indices[0];
       dof -= 1;
     } else if (outlier.kind == Kind::kSeveral) {
-      detail::copy_without(set, outlier.indices.data(), outlier.count, reduced);
-      Solution<D> without;
-      if (!detail::solve_subset<D>(reduced, -1, o, without)) {
-        return failure(FixStatus::kAmbiguous,
-                       "a range is an outlier but this geometry cannot tell which one", dropped);
-      }
       s = without;
       final_set = &reduced;
       dof = reduced.count - D;
@@ -110,13 +126,21 @@ Fix solve_in(const RangeSet& set, const AnchorRange* input, const Options& o,
       return failure(FixStatus::kUnobservable,
                      "the anchors left after outlier rejection are coplanar / collinear", dropped);
     }
-    if (mirror_test<D>(*final_set, skip, g, o, threshold[dof], s) == MirrorResult::kAmbiguous) {
-      return failure(FixStatus::kAmbiguous,
-                     D == 3 ? "anchors nearly coplanar: the mirror image across their plane "
-                              "fits the ranges as well"
-                            : "anchors nearly collinear: the mirror image across their line "
-                              "fits the ranges as well",
-                     dropped);
+    Eigen::Matrix<double, D, D> mixture;
+    if (mirror_test<D>(*final_set, skip, g, o, threshold[dof], s, mixture) ==
+        MirrorResult::kAmbiguous) {
+      if (o.refuse_ambiguous) {
+        return failure(FixStatus::kAmbiguous,
+                       D == 3 ? "anchors nearly coplanar: the mirror image across their plane "
+                                "fits the ranges as well"
+                              : "anchors nearly collinear: the mirror image across their line "
+                                "fits the ranges as well",
+                       dropped);
+      }
+      ambiguous_covariance = ambiguous ? Eigen::Matrix<double, D, D>(ambiguous_covariance + mixture -
+                                                                   s.covariance)
+                                       : mixture;
+      ambiguous = true;
     }
   }
   if (!s.converged && s.last_step2 > 1.0) {
@@ -124,14 +148,15 @@ Fix solve_in(const RangeSet& set, const AnchorRange* input, const Options& o,
                    "Gauss-Newton still moving by more than one standard deviation", dropped);
   }
   const bool consistent = s.at.chi2 <= threshold[dof];
-  Eigen::Matrix<double, D, D> covariance = s.covariance;
+  Eigen::Matrix<double, D, D> covariance = ambiguous ? ambiguous_covariance : s.covariance;
   if (!consistent) covariance *= s.at.chi2 / dof;
 
   Fix fix;
   fix.ok = true;
   fix.status = FixStatus::kOk;
-  fix.reason = !consistent ? "residuals too large for the stated noise; covariance scaled by "
-                             "chi2/dof"
+  fix.reason = ambiguous ? "other solutions fit as well; the covariance is widened to cover them"
+               : !consistent ? "residuals too large for the stated noise; covariance scaled by "
+                               "chi2/dof"
                : outlier.count > 1 ? "an outlier could not be named: all candidate ranges left out"
                : outlier.count == 1 ? "one range rejected as an outlier"
                                     : "";
@@ -144,6 +169,7 @@ Fix solve_in(const RangeSet& set, const AnchorRange* input, const Options& o,
   fix.chi2 = s.at.chi2;
   fix.dof = dof;
   fix.consistent = consistent;
+  fix.ambiguous = ambiguous;
   fix.iterations = s.iterations;
   fix.rejected_count = outlier.count;
   for (int k = 0; k < outlier.count; ++k) {

@@ -12,6 +12,7 @@
 #include "range_set.hpp"
 
 #include <array>
+#include <cmath>
 
 namespace uwb::localization::detail {
 
@@ -34,13 +35,36 @@ double mahalanobis2(const Solution<D>& s, const Eigen::Vector3d& other) noexcept
   return d.dot(times<D>(s.at.information, d));
 }
 
+// Covariance about `chosen` of a likelihood-weighted mixture of solutions (weights
+// exp(-chi2 / 2)): sum_j w_j (C_j + (p_j - p)(p_j - p)^T). Honest when several fit.
+template <int D>
+struct MixtureCovariance {
+  Eigen::Vector3d chosen;
+  double best_chi2;
+  double total_weight = 0.0;
+  Eigen::Matrix<double, D, D> sum = Eigen::Matrix<double, D, D>::Zero();
+
+  explicit MixtureCovariance(const Solution<D>& best) : chosen(best.position), best_chi2(best.at.chi2) {
+    add(best);
+  }
+  void add(const Solution<D>& s) noexcept {
+    const double w = std::exp(-0.5 * (s.at.chi2 - best_chi2));
+    const Eigen::Matrix<double, D, 1> d = (s.position - chosen).template head<D>();
+    sum += w * (s.covariance + d * d.transpose());
+    total_weight += w;
+  }
+  Eigen::Matrix<double, D, D> covariance() const noexcept { return sum / total_weight; }
+};
+
 template <int D>
 struct OutlierDecision {
   enum class Kind { kNone, kSingle, kSeveral, kUnnameable };
   Kind kind = Kind::kNone;
   int count = 0;                            // ranges to leave out
   std::array<int, kMaxRejected> indices{};  // into the RangeSet; [0] the most likely outlier
-  Solution<D> single;                       // the solution without indices[0] (kSingle)
+  Solution<D> single;  // the solution without indices[0] (kSingle, kUnnameable)
+  // About `single`, covering every rival (kSeveral, kUnnameable)
+  Eigen::Matrix<double, D, D> mixture_covariance;
 };
 
 // `full` is the solution over all ranges with chi2 above threshold[dof]; dof = count - D.
@@ -64,20 +88,24 @@ OutlierDecision<D> search_outlier(const RangeSet& set, const Options& o, const S
 
   decision.indices[0] = best;
   decision.count = 1;
+  decision.single = candidate[best];
+  MixtureCovariance<D> mixture(candidate[best]);
+  int rivals = 0;
   for (int j = 0; j < set.count; ++j) {
     if (j == best || !solved[j] || candidate[j].at.chi2 - best_chi2 > threshold[1]) continue;
     if (mahalanobis2<D>(candidate[best], candidate[j].position) <= kRivalDistinct2) continue;
-    if (decision.count == kMaxRejected) {
-      decision.kind = Kind::kUnnameable;
-      return decision;
-    }
-    decision.indices[decision.count++] = j;
+    ++rivals;
+    mixture.add(candidate[j]);
+    if (decision.count < kMaxRejected) decision.indices[decision.count++] = j;
   }
-  if (decision.count == 1) {
+  decision.mixture_covariance = mixture.covariance();
+  if (rivals == 0) {
     decision.kind = Kind::kSingle;
-    decision.single = candidate[best];
+  } else if (rivals + 1 <= kMaxRejected && set.count - decision.count >= D + 1) {
+    decision.kind = Kind::kSeveral;
   } else {
-    decision.kind = set.count - decision.count >= D + 1 ? Kind::kSeveral : Kind::kUnnameable;
+    decision.kind = Kind::kUnnameable;
+    decision.count = 1;  // if the caller keeps a fix, it is the best single one
   }
   return decision;
 }

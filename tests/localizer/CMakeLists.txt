@@ -2,6 +2,7 @@
 # degenerate-input tests.
 add_executable(test_localizer
   test_accuracy.cpp
+  test_ambiguity.cpp
   test_chi_square.cpp
   test_covariance.cpp
   test_degenerate.cpp

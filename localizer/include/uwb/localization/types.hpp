@@ -43,6 +43,10 @@ struct Options {
   // Ambiguity test: when the anchors lie close to a plane (3-D) or a line (2-D), the mirror image
   // of the fix is tried too; if it also fits the ranges the fix is refused (kAmbiguous).
   bool check_mirror = true;
+  // What to do when the data admit distinct solutions (mirror image, or an outlier that cannot be
+  // named): true = no fix (FixStatus::kAmbiguous); false = the better solution with a covariance
+  // widened to cover the others (a likelihood-weighted mixture), and Fix::ambiguous set.
+  bool refuse_ambiguous = true;
 };
 
 enum class FixStatus : std::uint8_t {
@@ -72,6 +76,9 @@ struct Fix {
   // False when the chi-square test failed and no single anchor could be left out to pass it;
   // the covariance is then scaled by chi2 / dof so that it stays honest.
   bool consistent = true;
+  // Only with Options::refuse_ambiguous == false: other solutions fit too, and the covariance is
+  // widened to cover them (so it may be far from Gaussian).
+  bool ambiguous = false;
   // The range left out as an outlier (the most likely one), as index into the input array.
   std::optional<std::size_t> rejected_index;
   std::optional<std::uint16_t> rejected_anchor_id;  // AnchorRange::anchor_id of it
