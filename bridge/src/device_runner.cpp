@@ -99,6 +99,23 @@ bool DeviceRunner::abort_round(TimePoint now) {
   return r;
 }
 
+void DeviceRunner::replace_session(std::unique_ptr<Session> session, TimePoint now) {
+  if (!session) throw std::invalid_argument("device runner: no session");
+  const bool open = port_.is_open();
+  if (open) {
+    flush(now);
+    session_->on_close(now);
+  }
+  for (DeviceEvent& e : session_->take_events()) push(std::move(e));
+  session_ = std::move(session);
+  out_.clear();
+  if (open) {
+    session_->on_open(now);
+    flush(now);
+  }
+  collect();
+}
+
 void DeviceRunner::try_open(TimePoint now) {
   const OpenResult r = port_.open(settings_.path, settings_.baud);
   if (!r) {

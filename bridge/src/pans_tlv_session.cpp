@@ -30,6 +30,7 @@ void PansTlvSession::on_open(TimePoint now) {
   quit_sent_ = false;
   tail_.clear();
   set_detail("");
+  next_poll_ = now;
   send_request(now);
 }
 
@@ -49,7 +50,9 @@ void PansTlvSession::send_request(TimePoint now) {
   ++requests_;
   outstanding_ = true;
   sent_at_ = now;
-  next_poll_ = now + config_.poll_period;
+  // A fixed schedule: wake-up latency does not add up (unless we fell more than a period behind).
+  next_poll_ += config_.poll_period;
+  if (next_poll_ <= now) next_poll_ = now + config_.poll_period;
 }
 
 void PansTlvSession::on_bytes(const uint8_t* data, std::size_t size, TimePoint now) {

@@ -10,6 +10,7 @@
 #include "contract_bytes.hpp"
 #include "pty_fixture.hpp"
 #include "uwb/bridge/device_settings.hpp"
+#include "uwb/bridge/pans_shell_session.hpp"
 #include "uwb/bridge/pans_tlv_session.hpp"
 #include "uwb/bridge/poll_loop.hpp"
 #include "uwb/bridge/tiers_session.hpp"
@@ -204,6 +205,38 @@ TEST(DeviceRunner, StatusEventsOnlyOnChange) {
   h.run_until([] { return false; }, 1500ms);  // several reopen attempts, all "missing"
   ASSERT_EQ(h.statuses.size(), 1u);
   EXPECT_EQ(h.statuses[0].state, DeviceState::Missing);
+}
+
+TEST(DeviceRunner, AShellDeviceStuckInTlvModeCanBeSwitchedToTheTlvSession) {
+  Pty pty;
+  DeviceSettings s;
+  s.port = pty.slave_path();
+  s.protocol = Protocol::PansShell;
+  s.role = DeviceRole::Tag;
+  s.id = 0x00AB;
+  Harness h(make_runner(s));
+  // The device answers every shell entry with 40 01 01 and never shows a prompt.
+  std::atomic<bool> stop{false};
+  std::thread device([&] {
+    while (!stop) {
+      const std::string in = pty.read(20ms);
+      if (in.find('\r') != std::string::npos) pty.write(std::string("\x40\x01\x01"));
+    }
+  });
+  ASSERT_TRUE(h.run_until([&] { return h.state_is(DeviceState::TlvMode); }, 2000ms));
+  stop = true;
+  device.join();
+  auto& shell = dynamic_cast<PansShellSession&>(h.runner->session());
+  EXPECT_TRUE(shell.tlv_mode_detected());
+
+  s.protocol = Protocol::PansTlv;
+  h.runner->replace_session(make_session(s), Clock::now());
+  EXPECT_TRUE(h.state_is(DeviceState::Polling));
+  EXPECT_EQ(h.runner->status().opens, 1u);  // same port, no reopen
+  EXPECT_EQ(pty.read(500ms, 2), kRequest);
+  pty.write(kReply);
+  ASSERT_TRUE(h.run_until([&] { return !h.batches.empty(); }, 1000ms));
+  EXPECT_EQ(h.batches[0].ranges[0].initiator, 0x00AB);
 }
 
 TEST(DeviceRunner, RejectsBadSettings) {

@@ -49,6 +49,12 @@ TEST(Names, StringsOfTheEnums) {
   EXPECT_STREQ(to_string(StartResult::Busy), "busy: a round is already running");
 }
 
+TEST(Clock, WallClockOfAMonotonicTime) {
+  const auto t = Clock::now() - std::chrono::seconds(2);
+  const auto age = std::chrono::system_clock::now() - wall_clock(t);
+  EXPECT_NEAR(std::chrono::duration<double>(age).count(), 2.0, 0.05);
+}
+
 TEST(RangeCorrection, ScaleOffsetAndRejection) {
   const RangeCorrection c{1.01, -0.3574};
   EXPECT_NEAR(*c.distance(10.0), 10.1 - 0.3574, 1e-12);

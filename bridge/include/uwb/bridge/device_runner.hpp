@@ -51,6 +51,11 @@ class DeviceRunner {
   StartResult start_round(TimePoint now);
   bool abort_round(TimePoint now);
 
+  // Puts another session on the same port (e.g. a PansTlvSession for a pans-shell device whose
+  // session reports tlv_mode_detected()): the old one is closed, the new one opened at once when
+  // the port is open. std::invalid_argument when null.
+  void replace_session(std::unique_ptr<Session> session, TimePoint now);
+
   std::vector<DeviceEvent> take_events();
   DeviceStatus status() const;
   Session& session() { return *session_; }

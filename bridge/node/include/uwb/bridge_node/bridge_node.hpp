@@ -1,0 +1,79 @@
+// The bridge participant: owns the serial devices of the deployment's `devices:` (or the subset
+// given), speaks their DWM1001 protocols, publishes every calibration round and every tag update
+// on /uwb/ranges, and executes START/ABORT from /uwb/calibration/command on the device of the
+// origin anchor (the first of `anchors:`), writing `S`. Devices come and go: a missing or
+// unplugged port is reopened with backoff; the bridge never stops because of a device.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <uwb_msgs/msg/CalibrationCommandPubSubTypes.h>
+#include <uwb_msgs/msg/RangeArrayPubSubTypes.h>
+
+#include "uwb/bridge/device_runner.hpp"
+#include "uwb/bridge/device_settings.hpp"
+#include "uwb/bridge/poll_loop.hpp"
+#include "uwb/config/deployment.hpp"
+#include "uwb/dds/reader.hpp"
+#include "uwb/dds/writer.hpp"
+
+namespace uwb::bridge_node {
+
+struct Stats {
+  uint64_t rounds_published = 0;       // RangeArray with round != 0
+  uint64_t tag_updates_published = 0;  // RangeArray with round 0
+  uint64_t publish_failures = 0;
+  uint64_t starts = 0;                 // START commands executed (S written)
+  uint64_t starts_refused = 0;         // START that could not reach the device (busy, not connected)
+  uint64_t round_failures = 0;         // a requested round that did not come
+  uint64_t tlv_switches = 0;           // pans-shell devices found in TLV mode and switched to TLV
+};
+
+class BridgeNode {
+ public:
+  // `ports`: only these devices of `devices:` (their port paths); empty = all of them.
+  // std::invalid_argument with a one-line reason when a port is not in the file or a device's
+  // settings cannot work.
+  BridgeNode(dds::Participant& participant, const config::Deployment& deployment,
+             const std::vector<std::string>& ports = {});
+  ~BridgeNode();
+  BridgeNode(const BridgeNode&) = delete;
+  BridgeNode& operator=(const BridgeNode&) = delete;
+
+  Stats stats() const;
+  // One line per device: "port: state (detail)".
+  std::vector<std::string> device_summaries() const;
+
+ private:
+  struct Device {
+    bridge::DeviceSettings settings;
+    std::unique_ptr<bridge::DeviceRunner> runner;
+    std::string summary;  // last status line
+  };
+
+  void run();
+  void on_command(const uwb_msgs::msg::CalibrationCommand& cmd);
+  void handle_events(Device& device);
+  void publish(const bridge::RangeBatch& batch);
+
+  const std::string network_;
+  std::vector<Device> devices_;
+  Device* origin_ = nullptr;  // the tiers-autocal device of the first anchor, if this bridge has it
+  bridge::PollLoop loop_;
+
+  mutable std::mutex mutex_;  // guards stats_ and Device::summary
+  Stats stats_;
+  std::atomic<bool> stopping_{false};
+
+  dds::Writer<uwb_msgs::msg::RangeArrayPubSubType> range_writer_;
+  std::thread thread_;
+  dds::Reader<uwb_msgs::msg::CalibrationCommandPubSubType> command_reader_;
+};
+
+}  // namespace uwb::bridge_node

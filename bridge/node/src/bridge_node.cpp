@@ -1,0 +1,162 @@
+#include "uwb/bridge_node/bridge_node.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include "uwb/bridge/from_deployment.hpp"
+#include "uwb/bridge/pans_shell_session.hpp"
+#include "uwb/dds/stamp.hpp"
+#include "uwb/dds/topics.hpp"
+
+namespace uwb::bridge_node {
+
+namespace msg = uwb_msgs::msg;
+using bridge::Clock;
+
+BridgeNode::BridgeNode(dds::Participant& participant, const config::Deployment& deployment,
+                       const std::vector<std::string>& ports)
+    : network_(deployment.network), range_writer_(participant, dds::kRanges),
+      command_reader_(participant, dds::kCalibrationCommand,
+                      [this](const msg::CalibrationCommand& c) { on_command(c); }) {
+  // The reader may call back before the loop runs: on_command only posts to the loop.
+  std::vector<bridge::DeviceSettings> all = bridge::device_settings(deployment);
+  for (const std::string& p : ports) {
+    const bool known = std::any_of(all.begin(), all.end(), [&](const auto& s) { return s.port == p; });
+    if (!known) throw std::invalid_argument("--device " + p + ": not a port of devices: in " + deployment.file.string());
+  }
+  for (const auto& s : all) {
+    if (!ports.empty() && std::find(ports.begin(), ports.end(), s.port) == ports.end()) continue;
+    devices_.push_back(Device{s, bridge::make_runner(s), ""});
+  }
+  if (devices_.empty()) throw std::invalid_argument("no devices to bridge (devices: is empty)");
+  const uint16_t origin_id = deployment.anchors.front().id;
+  for (auto& d : devices_) {
+    loop_.add(*d.runner);
+    if (d.settings.protocol == bridge::Protocol::TiersAutocal && d.settings.role == bridge::DeviceRole::Anchor &&
+        d.settings.id == origin_id)
+      origin_ = &d;
+    spdlog::info("device {}: {} {} id {}", d.settings.port, bridge::to_string(d.settings.protocol),
+                 bridge::to_string(d.settings.role), d.settings.id);
+  }
+  if (origin_ != nullptr)
+    spdlog::info("START commands go to {} (anchor {}, the origin)", origin_->settings.port, origin_id);
+  thread_ = std::thread([this] { run(); });
+}
+
+BridgeNode::~BridgeNode() {
+  stopping_ = true;
+  loop_.wake();
+  thread_.join();
+}
+
+Stats BridgeNode::stats() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return stats_;
+}
+
+std::vector<std::string> BridgeNode::device_summaries() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<std::string> out;
+  for (const auto& d : devices_) out.push_back(d.settings.port + ": " + (d.summary.empty() ? "opening" : d.summary));
+  return out;
+}
+
+void BridgeNode::run() {
+  while (!stopping_) {
+    loop_.run_once(std::chrono::milliseconds(100));
+    for (auto& d : devices_) handle_events(d);
+  }
+}
+
+void BridgeNode::on_command(const msg::CalibrationCommand& c) {
+  const uint8_t code = c.command();
+  const uint32_t request = c.request_id();
+  if (code != msg::CalibrationCommand_Constants::START && code != msg::CalibrationCommand_Constants::ABORT) {
+    spdlog::warn("command code {} (request {}) ignored: only START and ABORT exist", code, request);
+    return;
+  }
+  if (origin_ == nullptr) return;  // another bridge owns the origin anchor's device
+  loop_.post([this, code, request] {
+    const auto now = Clock::now();
+    if (code == msg::CalibrationCommand_Constants::ABORT) {
+      const bool was = origin_->runner->abort_round(now);
+      spdlog::info("request {}: ABORT{}", request, was ? "" : " (no round was running)");
+      return;
+    }
+    const bridge::StartResult r = origin_->runner->start_round(now);
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (r == bridge::StartResult::Started) {
+      ++stats_.starts;
+      spdlog::info("request {}: START written to {}", request, origin_->settings.port);
+    } else {
+      ++stats_.starts_refused;
+      spdlog::warn("request {}: START not sent to {}: {}", request, origin_->settings.port, bridge::to_string(r));
+    }
+  });
+}
+
+void BridgeNode::handle_events(Device& d) {
+  for (bridge::DeviceEvent& e : d.runner->take_events()) {
+    if (auto* batch = std::get_if<bridge::RangeBatch>(&e)) {
+      publish(*batch);
+    } else if (auto* failure = std::get_if<bridge::RoundFailure>(&e)) {
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        ++stats_.round_failures;
+      }
+      spdlog::warn("{}: round failed: {}", d.settings.port, failure->reason);
+    } else if (auto* status = std::get_if<bridge::DeviceStatus>(&e)) {
+      const std::string line = status->summary();
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        d.summary = line;
+      }
+      if (status->state == bridge::DeviceState::Missing || status->state == bridge::DeviceState::Error)
+        spdlog::warn("{}: {}", d.settings.port, line);
+      else
+        spdlog::info("{}: {}", d.settings.port, line);
+      if (status->state == bridge::DeviceState::TlvMode && d.settings.protocol == bridge::Protocol::PansShell) {
+        // PANS answers shell text in TLV mode: speak TLV to it instead of retrying the shell forever.
+        bridge::DeviceSettings tlv = d.settings;
+        tlv.protocol = bridge::Protocol::PansTlv;
+        d.runner->replace_session(bridge::make_session(tlv), Clock::now());
+        std::lock_guard<std::mutex> lock(mutex_);
+        ++stats_.tlv_switches;
+        spdlog::warn("{}: device is in TLV mode; switched to the TLV API", d.settings.port);
+      }
+    }
+  }
+}
+
+void BridgeNode::publish(const bridge::RangeBatch& batch) {
+  msg::RangeArray out;
+  const auto stamp = dds::to_stamp(bridge::wall_clock(batch.stamp));
+  out.header(dds::make_header(network_, stamp));
+  out.round(batch.round);
+  out.ranges().reserve(batch.ranges.size());
+  for (const bridge::Range& r : batch.ranges) {
+    msg::Range m;
+    m.stamp(stamp);
+    m.initiator(r.initiator);
+    m.responder(r.responder);
+    m.kind(static_cast<uint8_t>(r.kind));
+    m.distance(r.distance);
+    m.stddev(r.stddev);
+    m.samples(r.samples);
+    m.quality(r.quality);
+    out.ranges().push_back(m);
+  }
+  const bool ok = range_writer_.publish(out);
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!ok) ++stats_.publish_failures;
+  else if (batch.round != 0) ++stats_.rounds_published;
+  else ++stats_.tag_updates_published;
+  if (batch.round != 0)
+    spdlog::info("round {} published: {} ranges{}", batch.round, batch.ranges.size(),
+                 batch.requested ? "" : " (not requested by this bridge)");
+}
+
+}  // namespace uwb::bridge_node
