@@ -255,5 +255,49 @@ TEST(Degenerate, FarOutsideTheHullTheCovarianceGrows) {
   EXPECT_LT((far.position - Eigen::Vector3d(60, 45, 1)).norm(), 1e-4);
 }
 
+// Random garbage (NaN, inf, 1e300, zeros, duplicates, wild stddevs) must never crash, and a fix
+// that is given must be finite.
+TEST(Degenerate, RandomGarbageNeverCrashesOrGivesNonFiniteFixes) {
+  std::mt19937_64 rng(1234);
+  std::uniform_int_distribution<int> count(0, 40);
+  std::uniform_int_distribution<int> kind(0, 9);
+  std::uniform_real_distribution<double> coordinate(-20.0, 20.0);
+  const auto wild = [&](double ordinary) {
+    switch (kind(rng)) {
+      case 0: return kNan;
+      case 1: return kInf;
+      case 2: return 1e300;
+      case 3: return 0.0;
+      case 4: return -ordinary;
+      default: return ordinary;
+    }
+  };
+  for (int dims : {2, 3}) {
+    Options o;
+    o.dimensions = dims;
+    o.refuse_ambiguous = dims == 2;
+    const Localizer localizer(o);
+    int given = 0;
+    for (int trial = 0; trial < 5000; ++trial) {
+      std::vector<AnchorRange> ranges(static_cast<std::size_t>(count(rng)));
+      for (auto& r : ranges) {
+        r.anchor_position = {wild(coordinate(rng)), wild(coordinate(rng)), wild(coordinate(rng))};
+        if (kind(rng) == 0 && &r != &ranges.front()) r.anchor_position = ranges.front().anchor_position;
+        r.distance_m = wild(std::fabs(coordinate(rng)));
+        r.stddev_m = wild(0.05);
+        if (kind(rng) == 1) r.anchor_covariance = Eigen::Matrix3d::Identity() * wild(0.01);
+      }
+      const Fix fix = localizer.solve(ranges);
+      ASSERT_NE(fix.reason, nullptr);
+      if (!fix.ok) continue;
+      ++given;
+      EXPECT_TRUE(fix.position.allFinite());
+      EXPECT_TRUE(fix.covariance.allFinite());
+      EXPECT_GE(fix.anchors_used, dims + 1);
+    }
+    EXPECT_GT(given, 0);
+  }
+}
+
 }  // namespace
 }  // namespace uwb::localization
