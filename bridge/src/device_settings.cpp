@@ -9,6 +9,11 @@
 
 namespace uwb::bridge {
 
+bool is_round_initiator(const DeviceSettings& s) {
+  return s.protocol == Protocol::TiersAutocal && s.role == DeviceRole::Anchor && !s.anchor_ids.empty() &&
+         s.id == s.anchor_ids.front();
+}
+
 std::unique_ptr<Session> make_session(const DeviceSettings& s) {
   if (!std::isfinite(s.correction.scale) || !std::isfinite(s.correction.offset) || s.correction.scale <= 0.0) {
     throw std::invalid_argument(s.port + ": range correction must be finite with a positive scale");

@@ -46,6 +46,11 @@ devices:
   EXPECT_DOUBLE_EQ(all[1].correction.scale, 1.01);
   EXPECT_EQ(all[2].protocol, Protocol::PansTlv);
   for (const auto& s : all) EXPECT_NO_THROW(make_runner(s));
+  EXPECT_TRUE(is_round_initiator(all[0]));  // the device of the first anchor
+  EXPECT_FALSE(is_round_initiator(all[1]));
+  auto other = all[0];
+  other.id = 20;
+  EXPECT_FALSE(is_round_initiator(other));
 }
 
 }  // namespace

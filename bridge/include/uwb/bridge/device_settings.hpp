@@ -28,6 +28,10 @@ struct DeviceSettings {
   Duration round_timeout = std::chrono::seconds(10);  // tiers-autocal
 };
 
+// True for the tiers-autocal device of the first anchor in `anchors`: the initiator, the one
+// device that start_round() should go to (the others only print their banner).
+bool is_round_initiator(const DeviceSettings& settings);
+
 // The session for the device's protocol, with default timings. std::invalid_argument with a
 // one-line reason when the settings cannot work (no anchors for tiers-autocal, duplicate ids, ...).
 std::unique_ptr<Session> make_session(const DeviceSettings& settings);
