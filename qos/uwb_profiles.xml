@@ -12,6 +12,8 @@
                         (is_default_profile) of FASTRTPS_DEFAULT_PROFILES_FILE applies instead.
     udp_only            UDPv4 only: containers that share a network but not /dev/shm
                         (with SHM they match over discovery and then exchange nothing)
+    localhost_only      shared memory + UDPv4 on 127.0.0.1 only: what ROS_LOCALHOST_ONLY=1 selects, so
+                        loopback-only ROS 2 nodes (which drop non-loopback locators) reach us
     discovery_client    client of a Fast DDS Discovery Server at 127.0.0.1:11811, UDPv4 only
                         (ROS_DISCOVERY_SERVER in the environment also turns any profile into a client)
   Choose one with the deployment file's `participant_profile:` key or UWB_PARTICIPANT_PROFILE.
@@ -24,6 +26,17 @@
       <transport_descriptor>
         <transport_id>uwb_udpv4</transport_id>
         <type>UDPv4</type>
+      </transport_descriptor>
+      <transport_descriptor>
+        <transport_id>uwb_udpv4_loopback</transport_id>
+        <type>UDPv4</type>
+        <interfaceWhiteList>
+          <address>127.0.0.1</address>
+        </interfaceWhiteList>
+      </transport_descriptor>
+      <transport_descriptor>
+        <transport_id>uwb_shm</transport_id>
+        <type>SHM</type>
       </transport_descriptor>
     </transport_descriptors>
 
@@ -38,6 +51,17 @@
         <name>uwb</name>
         <userTransports>
           <transport_id>uwb_udpv4</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+      </rtps>
+    </participant>
+
+    <participant profile_name="localhost_only">
+      <rtps>
+        <name>uwb</name>
+        <userTransports>
+          <transport_id>uwb_shm</transport_id>
+          <transport_id>uwb_udpv4_loopback</transport_id>
         </userTransports>
         <useBuiltinTransports>false</useBuiltinTransports>
       </rtps>
@@ -157,6 +181,14 @@
         </durability>
       </qos>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+      <!-- Late joiners (ros2 topic echo with transient local) get the map at the next
+           heartbeat: 200 ms instead of Fast DDS's default 3 s. -->
+      <times>
+        <heartbeatPeriod>
+          <sec>0</sec>
+          <nanosec>200000000</nanosec>
+        </heartbeatPeriod>
+      </times>
     </data_writer>
     <!-- /uwb/calibration/status: transient local, keep last 1 -->
     <data_reader profile_name="calibration_status_reader">
@@ -211,6 +243,14 @@
         </durability>
       </qos>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+      <!-- Late joiners (ros2 topic echo with transient local) get the map at the next
+           heartbeat: 200 ms instead of Fast DDS's default 3 s. -->
+      <times>
+        <heartbeatPeriod>
+          <sec>0</sec>
+          <nanosec>200000000</nanosec>
+        </heartbeatPeriod>
+      </times>
     </data_writer>
     <!-- /uwb/anchors: transient local, keep last 1 -->
     <data_reader profile_name="anchors_reader">

@@ -39,6 +39,11 @@ Participant::Participant(const ParticipantOptions& options) : owned_(true) {
   if (profile.empty()) {
     if (const char* env = std::getenv("UWB_PARTICIPANT_PROFILE")) profile = env;
   }
+  if (profile.empty()) {
+    // ROS 2's switch for nodes that talk over loopback only.
+    if (const char* local = std::getenv("ROS_LOCALHOST_ONLY"); local != nullptr && std::string(local) == "1")
+      profile = "localhost_only";
+  }
   fdds::DomainParticipantQos qos;
   if (profile.empty()) {
     // The default profile: FASTRTPS_DEFAULT_PROFILES_FILE's is_default_profile, else ours.

@@ -68,6 +68,23 @@ TEST(DdsLayer, WritersHaveTheContractsQos) {
   expect_writer_qos<msg::TagFixPubSubType>(p, uwb::dds::kTags, {fdds::VOLATILE_DURABILITY_QOS, 100});
 }
 
+TEST(DdsLayer, TransientLocalWritersHeartbeatFastForLateJoiners) {
+  uwb::dds::Participant p(options());
+  uwb::dds::Writer<msg::AnchorMapPubSubType> w(p, uwb::dds::kAnchors);
+  const auto hb = w.raw()->get_qos().reliable_writer_qos().times.heartbeatPeriod;
+  EXPECT_EQ(hb.seconds, 0);
+  EXPECT_NEAR(hb.nanosec, 200000000u, 1000u);
+}
+
+TEST(DdsLayer, LocalhostOnlyProfileKeepsToLoopback) {
+  uwb::dds::ParticipantOptions o = options();
+  o.participant_profile = "localhost_only";
+  uwb::dds::Participant p(o);
+  const auto qos = p.get()->get_qos();
+  EXPECT_FALSE(qos.transport().use_builtin_transports);
+  EXPECT_EQ(qos.transport().user_transports.size(), 2u);
+}
+
 TEST(DdsLayer, TransientLocalReachesALateReaderAndTopicsAreShared) {
   uwb::dds::Participant p(options());
   uwb::dds::Writer<msg::AnchorMapPubSubType> w(p, uwb::dds::kAnchors);

@@ -49,6 +49,11 @@ CalibratorNode::CalibratorNode(dds::Participant& participant, const config::Depl
                       [this](const msg::CalibrationCommand& c) { on_command(c); }),
       range_reader_(participant, dds::kRanges, [this](const msg::RangeArray& r) { on_round(r); }) {
   restore_state();
+  if (!last_map_ && deployment_.calibrator.period_s > 0) {
+    // No map yet: the first periodic round comes after a second (discovery), not a whole period.
+    last_round_ = Clock::now() - std::chrono::duration_cast<Clock::duration>(
+                                     std::chrono::duration<double>(deployment_.calibrator.period_s - 1.0));
+  }
   timer_ = std::thread([this] { run_timer(); });
 }
 
