@@ -15,3 +15,8 @@ if(TARGET uwb_calibrator)
   uwb_integration_test(test_calibrator_e2e calibrator_e2e_test.cpp)
   add_dependencies(test_calibrator_e2e uwb_calibrator)
 endif()
+
+if(TARGET uwb_bridge AND TARGET uwb_sim)
+  uwb_integration_test(test_bridge_e2e bridge_e2e_test.cpp)
+  add_dependencies(test_bridge_e2e uwb_bridge uwb_sim)
+endif()
