@@ -42,8 +42,10 @@ struct BenchSet {
   std::vector<AnchorRange> ranges;
 };
 
-// outlier_m > 0: one range per set (a random one) gets +outlier_m.
-inline std::vector<BenchSet> bench_sets(int count, int dimensions, double outlier_m = 0.0) {
+// outlier_m > 0: one range per set (a random one) gets +outlier_m. anchor_stddev_m > 0: every
+// anchor carries an isotropic covariance of that size (as a calibrated map does).
+inline std::vector<BenchSet> bench_sets(int count, int dimensions, double outlier_m = 0.0,
+                                        double anchor_stddev_m = 0.0) {
   const auto anchors = bench_anchors(count, dimensions);
   std::mt19937_64 rng(42u + 7u * count + dimensions);
   std::uniform_real_distribution<double> coordinate(1.0, 9.0);
@@ -60,6 +62,7 @@ inline std::vector<BenchSet> bench_sets(int count, int dimensions, double outlie
       r.anchor_position = anchors[i];
       r.distance_m = (s.tag - anchors[i]).norm() + noise(rng) + (i == bad ? outlier_m : 0.0);
       r.stddev_m = kSigma;
+      r.anchor_covariance = Eigen::Matrix3d::Identity() * anchor_stddev_m * anchor_stddev_m;
       s.ranges.push_back(r);
     }
   }

@@ -33,6 +33,23 @@ void BM_Fix(benchmark::State& state) {
   state.counters["failed"] = failed;
 }
 
+// The DDS participant's case: the calibrated map gives every anchor a covariance (3 cm here).
+template <int D, int N>
+void BM_FixWithAnchorCovariance(benchmark::State& state) {
+  const auto sets = bench_sets(N, D, 0.0, 0.03);
+  const Localizer localizer(options_for(D));
+  std::size_t k = 0;
+  int failed = 0;
+  for (auto _ : state) {
+    const Fix fix = localizer.solve(sets[k].ranges);
+    failed += fix.ok ? 0 : 1;
+    benchmark::DoNotOptimize(fix);
+    k = (k + 1) % sets.size();
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.counters["failed"] = failed;
+}
+
 // One range per fix carries a +1.5 m NLOS error: chi-square fails, N leave-one-out solves.
 template <int D, int N>
 void BM_FixWithOutlier(benchmark::State& state) {
@@ -93,6 +110,8 @@ BENCHMARK_TEMPLATE(BM_Fix, 2, 16);
 BENCHMARK_TEMPLATE(BM_Fix, 3, 4);
 BENCHMARK_TEMPLATE(BM_Fix, 3, 8);
 BENCHMARK_TEMPLATE(BM_Fix, 3, 16);
+BENCHMARK_TEMPLATE(BM_FixWithAnchorCovariance, 2, 4);
+BENCHMARK_TEMPLATE(BM_FixWithAnchorCovariance, 3, 8);
 BENCHMARK_TEMPLATE(BM_FixWithOutlier, 2, 8);
 BENCHMARK_TEMPLATE(BM_FixWithOutlier, 3, 8);
 BENCHMARK_TEMPLATE(BM_Crlb, 3, 8);

@@ -33,7 +33,12 @@ LoadResult load_ranges(const AnchorRange* ranges, std::size_t count, const Optio
 inline double range_variance_along(const RangeSet& set, int i, const Eigen::Vector3d& u) noexcept {
   double variance = set.range_variance[i];
   if (const Eigen::Matrix3d* cov = set.anchor_covariance[i]) {
-    const double projected = u.dot(*cov * u);
+    // u^T C u written out (it sees only the symmetric part of C, so this is exact for any C).
+    const Eigen::Matrix3d& c = *cov;
+    const double x = u.x(), y = u.y(), z = u.z();
+    const double projected = c(0, 0) * x * x + c(1, 1) * y * y + c(2, 2) * z * z +
+                             (c(0, 1) + c(1, 0)) * x * y + (c(0, 2) + c(2, 0)) * x * z +
+                             (c(1, 2) + c(2, 1)) * y * z;
     if (projected > 0.0) variance += projected;
   }
   return variance;

@@ -40,8 +40,9 @@ struct Options {
   double outlier_false_alarm = 1e-3;
   int max_iterations = 20;   // Gauss-Newton iterations per solve
   double max_range_m = 1000.0;  // ranges above this (or negative, NaN, inf) are dropped
-  // Ambiguity test: when the anchors lie close to a plane (3-D) or a line (2-D), the mirror image
-  // of the fix is tried too; if it also fits the ranges the fix is refused (kAmbiguous).
+  // Ambiguity test: the mirror image of the fix across the anchors' best-fit plane (3-D) / line
+  // (2-D) is tried too (one cost evaluation gates it; it can only fit when the anchors are close
+  // to that plane / line); a distinct consistent minimum there makes the fix ambiguous.
   bool check_mirror = true;
   // What to do when the data admit distinct solutions (mirror image, or an outlier that cannot be
   // named): true = no fix (FixStatus::kAmbiguous); false = the better solution with a covariance
@@ -52,7 +53,7 @@ struct Options {
 enum class FixStatus : std::uint8_t {
   kOk = 0,
   kInvalidOptions,   // Options out of range (see validate_options)
-  kTooFewAnchors,    // fewer than 3 usable ranges (4 in 3-D)
+  kTooFewAnchors,    // fewer than 3 usable ranges (3 in 3-D give kUnobservable: a mirror pair)
   kTooManyAnchors,   // more than kMaxAnchors usable ranges
   kUnobservable,     // geometry leaves a coordinate undetermined (coplanar / collinear anchors)
   kAmbiguous,        // the mirror image fits as well, or an outlier that cannot be named
