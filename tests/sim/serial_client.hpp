@@ -39,12 +39,19 @@ class SerialClient {
 
   bool write(std::string_view bytes) { return ::write(fd_, bytes.data(), bytes.size()) == static_cast<ssize_t>(bytes.size()); }
 
-  // Reads until `needle` has been seen after the bytes already held (or the timeout, or hang-up).
+  // Reads until `needle` has been seen (or the timeout, or hang-up); returns everything up to and
+  // including it. Bytes after it stay for the next read.
   std::string read_until(std::string_view needle, double timeout_s) {
     const auto end = deadline(timeout_s);
     std::string got;
+    got.swap(pending_);
     while (got.find(needle) == std::string::npos && std::chrono::steady_clock::now() < end && !hung_up_) {
       read_some(got, end);
+    }
+    const std::size_t at = got.find(needle);
+    if (at != std::string::npos) {
+      pending_ = got.substr(at + needle.size());
+      got.resize(at + needle.size());
     }
     return got;
   }
@@ -52,6 +59,7 @@ class SerialClient {
   std::string read_for(double seconds) {
     const auto end = deadline(seconds);
     std::string got;
+    got.swap(pending_);
     while (std::chrono::steady_clock::now() < end && !hung_up_) read_some(got, end);
     return got;
   }
@@ -62,6 +70,7 @@ class SerialClient {
     const auto end = deadline(seconds);
     std::vector<std::pair<double, std::string>> lines;
     std::string buf;
+    buf.swap(pending_);
     while (std::chrono::steady_clock::now() < end && !hung_up_) {
       read_some(buf, end);
       for (std::size_t nl; (nl = buf.find("\r\n")) != std::string::npos;) {
@@ -70,6 +79,7 @@ class SerialClient {
         buf.erase(0, nl + 2);
       }
     }
+    pending_ = std::move(buf);  // a line still coming
     return lines;
   }
 
@@ -91,6 +101,7 @@ class SerialClient {
 
   int fd_ = -1;
   bool hung_up_ = false;
+  std::string pending_;  // read past the needle of read_until
 };
 
 // Waits until pred() holds or the timeout passes; returns pred().

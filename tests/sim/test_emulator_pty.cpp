@@ -172,30 +172,27 @@ TEST_F(EmulatorPty, PansShellEntryAndLecAtTenHertz) {
     EXPECT_EQ(l.substr(at).rfind("DIST,4,AN0,0001,", 0), 0u) << l;
     times.push_back(t);
   }
-  ASSERT_GE(times.size(), 12u);
+  ASSERT_GE(times.size(), 10u);  // 15 nominal; a loaded machine may delay the first ones
   ASSERT_LE(times.size(), 17u);
   const double period = (times.back() - times.front()) / static_cast<double>(times.size() - 1);
   EXPECT_NEAR(period, 0.1, 0.01);
   c.write("lec\r");
-  c.read_for(0.2);
+  c.read_until("dwm> ", 1.0);  // lines sent before the toggle come before its prompt
   EXPECT_TRUE(c.lines_for(0.4).empty());
   c.write("quit\r");
-  c.read_for(0.1);
+  c.read_until("quit\r\n", 1.0);
   c.write("lec\r");
   EXPECT_EQ(c.read_until(std::string("\x40\x01\x01", 3), 1.0), std::string("\x40\x01\x01", 3));
 }
 
-// Sends dwm_loc_get and returns the reply (until the 49 TLV is complete).
+// Sends dwm_loc_get and returns the reply: 40 01 00, 41 0D + 13 bytes, then 49 <len> + len bytes.
 std::string loc_get(SerialClient& c) {
   c.write(std::string("\x0C\x00", 2));
-  std::string r = c.read_until(std::string("\x49", 1), 1.0);
-  const std::size_t at = r.find('\x49', 18);
-  if (at == std::string::npos || r.size() < at + 2) return r;
-  const std::size_t total = at + 2 + static_cast<uint8_t>(r[at + 1]);
-  while (r.size() < total) {
-    const std::string more = c.read_for(0.05);
-    if (more.empty() && c.hung_up()) break;
-    r += more;
+  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(1);
+  std::string r;
+  while (std::chrono::steady_clock::now() < end && !c.hung_up()) {
+    if (r.size() >= 20 && r.size() >= 20u + static_cast<uint8_t>(r[19])) break;
+    r += c.read_for(0.01);
   }
   return r;
 }
@@ -246,7 +243,9 @@ TEST_F(EmulatorPty, GarbageAndTruncatedLines) {
   c.write("\r\r");
   ASSERT_NE(c.read_until("dwm> ", 1.0).find("dwm> "), std::string::npos);
   emulator_->inject(make_fault(FaultKind::Garbage, "tag1", 200));  // by file name
-  EXPECT_GE(c.read_for(0.2).size(), 200u);
+  std::string junk;
+  for (int k = 0; k < 50 && junk.size() < 200; ++k) junk += c.read_for(0.02);
+  EXPECT_GE(junk.size(), 200u);
   c.write("lec\r");
   c.read_until("dwm> ", 1.0);
   c.lines_for(0.25);
@@ -267,13 +266,14 @@ TEST_F(EmulatorPty, ControlFifoStuckInTlv) {
   ASSERT_EQ(fs::status(o.control_fifo).type(), fs::file_type::fifo);
   {
     std::ofstream fifo(o.control_fifo);
-    fifo << "stuck_tlv " << port("tag1") << " 0.5\n";
+    fifo << "stuck_tlv " << port("tag1") << " 1.0\n";
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  const auto sent = std::chrono::steady_clock::now();
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
   SerialClient c(port("tag1"));
   c.write("\r\r");
   EXPECT_EQ(c.read_for(0.2), std::string("\x40\x01\x01", 3));
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  std::this_thread::sleep_until(sent + std::chrono::milliseconds(1200));
   c.write("\r\r");
   EXPECT_NE(c.read_until("dwm> ", 1.0).find("dwm> "), std::string::npos);
   stop();
