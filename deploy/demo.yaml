@@ -132,3 +132,21 @@ sim:
     - {at_s: 8, port: /tmp/uwb-demo/tag1, kind: garbage, count: 48}
     - {at_s: 14, port: /tmp/uwb-demo/tag2, kind: truncate, count: 2}
     # - {at_s: 20, port: /tmp/uwb-demo/tag3, kind: vanish, duration_s: 3}
+
+# ---- The launch: section (read by uwb_launch only; see also launch/README.md) ------------------
+# Without it (as here) `uwb_launch deploy/demo.yaml` runs: uwb_sim (first; its exit ends the
+# launch), one `uwb_bridge --device PORT` per anchor device, one uwb_bridge with every tag device,
+# uwb_calibrator and uwb_localizer (once the sim's ports exist), each with --config this file and
+# ROS_DOMAIN_ID = domain_id (the environment's ROS_DOMAIN_ID wins). To choose yourself:
+# launch:
+#   grace_s: 5               # SIGTERM -> SIGKILL on stop
+#   port_timeout_s: 15       # how long wait_for_ports waits for every devices[].port
+#   processes:               # started in this order
+#     - name: sim            # unique name (log file logs/<name>.log); default: the file name
+#       executable: uwb_sim  # next to uwb_launch, then PATH; or a path
+#       args: []             # after --config FILE (pass_config: false leaves that out)
+#       restart: never       # never | on-failure (default) | always; backoff 0.5 s .. 8 s
+#       ends_launch: true    # the launch ends when it exits
+#     - {name: bridge1, executable: uwb_bridge, args: [--device, /tmp/uwb-demo/anchor1], wait_for_ports: true}
+#     - {name: calibrator, executable: uwb_calibrator, wait_for_ports: true, max_restarts: 10}
+# -------------------------------------------------------------------------------------------------

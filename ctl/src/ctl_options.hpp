@@ -1,0 +1,20 @@
+// What uwb_ctl's subcommands share: the domain and network to talk to, from --domain, --config
+// and ROS_DOMAIN_ID.
+#pragma once
+
+#include <string>
+
+#include "uwb/dds/participant.hpp"
+
+namespace uwb::ctl {
+
+struct CtlOptions {
+  std::string config;  // --config FILE (optional)
+  int domain = -1;     // --domain N; -1 = from the file / ROS_DOMAIN_ID / 0
+  std::string network = "net0";
+};
+
+// Participant options for uwb_ctl; throws config::ConfigError with a one-line reason.
+dds::ParticipantOptions participant_options_for(CtlOptions& options);
+
+}  // namespace uwb::ctl

@@ -1,0 +1,83 @@
+#include "message_format.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "uwb/dds/stamp.hpp"
+
+namespace uwb::ctl {
+namespace {
+namespace msg = uwb_msgs::msg;
+
+std::string stamp_text(const builtin_interfaces::msg::Time& t) { return fmt::format("{:.3f}", dds::to_seconds(t)); }
+
+// sqrt of the covariance's diagonal, sigma of x, y, z.
+double sigma(const std::array<double, 9>& cov, int axis) { return std::sqrt(std::max(0.0, cov[static_cast<size_t>(4 * axis)])); }
+}  // namespace
+
+const char* state_name(uint8_t state) {
+  switch (state) {
+    case msg::CalibrationStatus_Constants::IDLE: return "IDLE";
+    case msg::CalibrationStatus_Constants::MEASURING: return "MEASURING";
+    case msg::CalibrationStatus_Constants::SOLVING: return "SOLVING";
+    case msg::CalibrationStatus_Constants::DONE: return "DONE";
+    case msg::CalibrationStatus_Constants::FAILED: return "FAILED";
+    default: return "UNKNOWN";
+  }
+}
+
+std::string progress_bar(float progress, int width) {
+  const double p = std::isfinite(progress) ? std::clamp(static_cast<double>(progress), 0.0, 1.0) : 0.0;
+  const int full = static_cast<int>(std::lround(p * width));
+  return fmt::format("[{}{}] {:3.0f}%", std::string(static_cast<size_t>(full), '#'),
+                     std::string(static_cast<size_t>(width - full), '-'), 100.0 * p);
+}
+
+std::string format_status(const msg::CalibrationStatus& s) {
+  std::string line = fmt::format("{} status request {} {} {}", stamp_text(s.header().stamp()), s.request_id(),
+                                 state_name(s.state()), progress_bar(s.progress(), 10));
+  if (!s.message().empty()) line += " \"" + s.message() + "\"";
+  return line;
+}
+
+std::string format_fix(const msg::TagFix& f) {
+  return fmt::format("{} tag {:04x} x {:.3f} y {:.3f} z {:.3f} sigma {:.3f} {:.3f} {:.3f} map {} anchors {} residual {:.3f}",
+                     stamp_text(f.header().stamp()), f.tag(), f.position().x(), f.position().y(), f.position().z(),
+                     sigma(f.covariance(), 0), sigma(f.covariance(), 1), sigma(f.covariance(), 2), f.calibration_id(),
+                     f.anchors_used(), f.residual_rms());
+}
+
+std::string format_ranges(const msg::RangeArray& r) {
+  std::string line = fmt::format("{} ranges round {} n {}:", stamp_text(r.header().stamp()), r.round(), r.ranges().size());
+  for (const auto& x : r.ranges()) {
+    if (x.kind() == msg::Range_Constants::KIND_ANCHOR_TAG)
+      line += fmt::format(" {:04x}->{} {:.3f}", x.initiator(), x.responder(), x.distance());
+    else
+      line += fmt::format(" {}->{} {:.3f}", x.initiator(), x.responder(), x.distance());
+  }
+  return line;
+}
+
+std::string format_map_line(const msg::AnchorMap& m) {
+  std::string line = fmt::format("{} map {} (request {}) {} anchors residual {:.3f} m:", stamp_text(m.header().stamp()),
+                                 m.calibration_id(), m.request_id(), m.anchors().size(), m.residual_rms());
+  for (const auto& a : m.anchors())
+    line += fmt::format(" {}=({:.3f}, {:.3f}, {:.3f}){}", a.id(), a.position().x(), a.position().y(), a.position().z(),
+                        a.is_fixed() ? " fixed" : "");
+  return line;
+}
+
+std::string format_map_table(const msg::AnchorMap& m) {
+  std::string out = fmt::format("map {} (request {}), residual rms {:.3f} m, frame {}\n", m.calibration_id(),
+                                m.request_id(), m.residual_rms(), m.header().frame_id());
+  out += fmt::format("{:>6} {:>9} {:>9} {:>9} {:>8} {:>8} {:>8}\n", "id", "x m", "y m", "z m", "sx m", "sy m", "sz m");
+  for (const auto& a : m.anchors())
+    out += fmt::format("{:>6} {:>9.3f} {:>9.3f} {:>9.3f} {:>8.3f} {:>8.3f} {:>8.3f}{}\n", a.id(), a.position().x(),
+                       a.position().y(), a.position().z(), sigma(a.covariance(), 0), sigma(a.covariance(), 1),
+                       sigma(a.covariance(), 2), a.is_fixed() ? "  fixed" : "");
+  return out;
+}
+
+}  // namespace uwb::ctl

@@ -1,0 +1,22 @@
+// The live progress line of uwb_launch: steps, calibration state with a bar, current errors.
+#pragma once
+
+#include <string>
+
+#include "uwb/launch/demo_analysis.hpp"
+
+namespace uwb::launch {
+
+// "[#######-------------]" for `fraction` in 0..1 (clamped), `width` cells inside the brackets.
+std::string progress_bar(double fraction, int width);
+
+struct ProgressFacts {
+  uint64_t steps_done = 0, steps_planned = 0;  // steps_planned 0 = unknown
+  int restarts = 0;
+};
+
+// One line, no newline.
+std::string progress_line(const AnalysisSetup& setup, const GroundTruthLog& truth, const MonitorLog& log,
+                          const ProgressFacts& facts);
+
+}  // namespace uwb::launch

@@ -1,0 +1,197 @@
+#include "uwb/launch/launch_plan.hpp"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <set>
+#include <sstream>
+
+namespace uwb::launch {
+namespace {
+
+namespace fs = std::filesystem;
+using config::ConfigError;
+
+const char* const kProcessKeys[] = {"name", "executable", "args", "restart", "max_restarts",
+                                    "ends_launch", "wait_for_ports", "pass_config"};
+const char* const kLaunchKeys[] = {"processes", "grace_s", "port_timeout_s"};
+
+struct SectionReader {
+  std::string file;
+
+  [[noreturn]] void fail(const std::string& key, const std::string& problem) const {
+    throw ConfigError(file + ": " + key + ": " + problem);
+  }
+  template <typename T>
+  T scalar(const YAML::Node& n, const std::string& key, const char* what) const {
+    if (!n.IsScalar()) fail(key, std::string("expected ") + what);
+    try {
+      return n.as<T>();
+    } catch (const YAML::Exception&) {
+      fail(key, std::string("expected ") + what + ", got '" + n.Scalar() + "'");
+    }
+  }
+  std::chrono::milliseconds seconds(const YAML::Node& n, const std::string& key) const {
+    const double s = scalar<double>(n, key, "a number of seconds");
+    if (!std::isfinite(s) || s < 0 || s > 3600) fail(key, "must be in 0..3600 seconds");
+    return std::chrono::milliseconds(static_cast<long>(std::lround(s * 1000.0)));
+  }
+  template <size_t N>
+  void only_keys(const YAML::Node& n, const std::string& key, const char* const (&keys)[N]) const {
+    for (const auto& kv : n) {
+      const std::string k = kv.first.as<std::string>();
+      bool known = false;
+      for (const char* allowed : keys) known = known || k == allowed;
+      if (!known) fail(key + "." + k, "unknown key");
+    }
+  }
+};
+
+RestartPolicy parse_policy(const SectionReader& r, const YAML::Node& n, const std::string& key) {
+  const std::string s = r.scalar<std::string>(n, key, "never, on-failure or always");
+  if (s == "never") return RestartPolicy::Never;
+  if (s == "on-failure") return RestartPolicy::OnFailure;
+  if (s == "always") return RestartPolicy::Always;
+  r.fail(key, "expected never, on-failure or always, got '" + s + "'");
+}
+
+ProcessSpec node_process(const std::string& name, const std::string& exe, const config::Deployment& d,
+                         const std::string& bin_dir, std::vector<std::string> extra) {
+  ProcessSpec p;
+  p.name = name;
+  p.executable = resolve_executable(exe, bin_dir);
+  if (p.executable.empty())
+    throw ConfigError(d.file.string() + ": launch: executable " + exe + " not found in " + bin_dir +
+                      " nor on PATH (build it, or list the processes in a launch: section)");
+  p.args = {"--config", d.file.string()};
+  p.args.insert(p.args.end(), extra.begin(), extra.end());
+  return p;
+}
+
+std::vector<ProcessSpec> default_processes(const config::Deployment& d, const std::string& bin_dir) {
+  std::vector<ProcessSpec> out;
+  const bool sim = d.root && d.root["sim"];
+  if (sim) {
+    ProcessSpec p = node_process("uwb_sim", "uwb_sim", d, bin_dir, {});
+    p.restart = RestartPolicy::Never;
+    p.ends_launch = true;
+    out.push_back(p);
+  }
+  // One bridge per emulated robot (anchor device); the tag devices share one more.
+  std::vector<std::string> tag_ports;
+  for (const auto& dev : d.devices) {
+    if (dev.role == config::Role::Tag) {
+      tag_ports.push_back(dev.port);
+      continue;
+    }
+    ProcessSpec p = node_process("uwb_bridge_anchor" + std::to_string(dev.id), "uwb_bridge", d, bin_dir,
+                                 {"--device", dev.port});
+    p.wait_for_ports = sim;
+    out.push_back(p);
+  }
+  if (!tag_ports.empty()) {
+    std::vector<std::string> args;
+    for (const auto& port : tag_ports) {
+      args.push_back("--device");
+      args.push_back(port);
+    }
+    ProcessSpec p = node_process("uwb_bridge_tags", "uwb_bridge", d, bin_dir, args);
+    p.wait_for_ports = sim;
+    out.push_back(p);
+  }
+  for (const char* node : {"uwb_calibrator", "uwb_localizer"}) {
+    ProcessSpec p = node_process(node, node, d, bin_dir, {});
+    p.wait_for_ports = sim;
+    out.push_back(p);
+  }
+  return out;
+}
+
+std::vector<ProcessSpec> listed_processes(const SectionReader& r, const YAML::Node& list,
+                                          const config::Deployment& d, const std::string& bin_dir) {
+  if (!list.IsSequence() || list.size() == 0)
+    r.fail("launch.processes", "expected a non-empty list of {name, executable, args, restart, ...}");
+  std::vector<ProcessSpec> out;
+  std::set<std::string> names;
+  for (size_t i = 0; i < list.size(); ++i) {
+    const YAML::Node n = list[i];
+    const std::string key = "launch.processes[" + std::to_string(i) + "]";
+    if (!n.IsMap()) r.fail(key, "expected a mapping {name, executable, args, restart, ...}");
+    r.only_keys(n, key, kProcessKeys);
+    if (!n["executable"]) r.fail(key + ".executable", "missing");
+    ProcessSpec p;
+    const std::string exe = r.scalar<std::string>(n["executable"], key + ".executable", "a program name or path");
+    p.executable = resolve_executable(exe, bin_dir);
+    if (p.executable.empty()) r.fail(key + ".executable", "'" + exe + "' not found in " + bin_dir + " nor on PATH");
+    p.name = n["name"] ? r.scalar<std::string>(n["name"], key + ".name", "a string") : fs::path(exe).filename().string();
+    if (p.name.empty() || p.name.find('/') != std::string::npos) r.fail(key + ".name", "expected a non-empty name without '/'");
+    if (!names.insert(p.name).second) r.fail(key + ".name", "'" + p.name + "' is used twice (names must be unique)");
+    const bool pass_config = n["pass_config"] ? r.scalar<bool>(n["pass_config"], key + ".pass_config", "true or false") : true;
+    if (pass_config) p.args = {"--config", d.file.string()};
+    if (const YAML::Node args = n["args"]) {
+      if (!args.IsSequence()) r.fail(key + ".args", "expected a list of strings");
+      for (size_t j = 0; j < args.size(); ++j)
+        p.args.push_back(r.scalar<std::string>(args[j], key + ".args[" + std::to_string(j) + "]", "a string"));
+    }
+    if (n["restart"]) p.restart = parse_policy(r, n["restart"], key + ".restart");
+    if (n["max_restarts"]) {
+      p.max_restarts = r.scalar<int>(n["max_restarts"], key + ".max_restarts", "an integer");
+      if (p.max_restarts < 0 || p.max_restarts > 1000000) r.fail(key + ".max_restarts", "must be in 0..1000000");
+    }
+    if (n["ends_launch"]) p.ends_launch = r.scalar<bool>(n["ends_launch"], key + ".ends_launch", "true or false");
+    if (n["wait_for_ports"])
+      p.wait_for_ports = r.scalar<bool>(n["wait_for_ports"], key + ".wait_for_ports", "true or false");
+    out.push_back(std::move(p));
+  }
+  return out;
+}
+
+}  // namespace
+
+const char* to_string(RestartPolicy p) {
+  switch (p) {
+    case RestartPolicy::Never: return "never";
+    case RestartPolicy::OnFailure: return "on-failure";
+    case RestartPolicy::Always: return "always";
+  }
+  return "?";
+}
+
+std::string resolve_executable(const std::string& name, const std::string& bin_dir) {
+  auto usable = [](const fs::path& p) {
+    std::error_code ec;
+    return fs::is_regular_file(p, ec) && ::access(p.c_str(), X_OK) == 0;
+  };
+  if (name.empty()) return {};
+  if (name.find('/') != std::string::npos) return usable(name) ? fs::absolute(name).lexically_normal().string() : "";
+  if (usable(fs::path(bin_dir) / name)) return (fs::path(bin_dir) / name).string();
+  const char* path = std::getenv("PATH");
+  std::stringstream ss(path ? path : "");
+  std::string dir;
+  while (std::getline(ss, dir, ':'))
+    if (!dir.empty() && usable(fs::path(dir) / name)) return (fs::path(dir) / name).string();
+  return {};
+}
+
+LaunchPlan make_launch_plan(const config::Deployment& d, const std::string& bin_dir) {
+  SectionReader r{d.file.string()};
+  LaunchPlan plan;
+  plan.domain_id = config::effective_domain_id(d);
+  for (const auto& dev : d.devices) plan.ports.push_back(dev.port);
+  const YAML::Node section = d.root ? d.root["launch"] : YAML::Node();
+  if (!section) {
+    plan.processes = default_processes(d, bin_dir);
+    return plan;
+  }
+  if (!section.IsMap()) r.fail("launch", "expected a mapping with processes: [...]");
+  r.only_keys(section, "launch", kLaunchKeys);
+  if (section["grace_s"]) plan.grace = r.seconds(section["grace_s"], "launch.grace_s");
+  if (section["port_timeout_s"]) plan.port_timeout = r.seconds(section["port_timeout_s"], "launch.port_timeout_s");
+  if (!section["processes"]) r.fail("launch.processes", "missing (list the processes to run)");
+  plan.processes = listed_processes(r, section["processes"], d, bin_dir);
+  return plan;
+}
+
+}  // namespace uwb::launch
