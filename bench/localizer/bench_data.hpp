@@ -2,13 +2,12 @@
 // cycled through so that the branch predictor cannot learn one input.
 #pragma once
 
-#include "uwb/localization/types.hpp"
-
 #include <Eigen/Core>
-
 #include <cstddef>
 #include <random>
 #include <vector>
+
+#include "uwb/localization/types.hpp"
 
 namespace uwb::localization::bench {
 
@@ -26,10 +25,18 @@ inline std::vector<Eigen::Vector3d> bench_anchors(int count, int dimensions) {
     const double f = t - edge;
     Eigen::Vector2d xy;
     switch (edge) {
-      case 0: xy = {f * side, 0.0}; break;
-      case 1: xy = {side, f * side}; break;
-      case 2: xy = {side - f * side, side}; break;
-      default: xy = {0.0, side - f * side}; break;
+      case 0:
+        xy = {f * side, 0.0};
+        break;
+      case 1:
+        xy = {side, f * side};
+        break;
+      case 2:
+        xy = {side - f * side, side};
+        break;
+      default:
+        xy = {0.0, side - f * side};
+        break;
     }
     const double z = dimensions == 3 ? (i % 2 == 0 ? 0.5 : 3.0) : 2.5;
     anchors.emplace_back(xy.x(), xy.y(), z);

@@ -1,11 +1,11 @@
 // Speed of one tag fix (linear fix + Gauss-Newton + covariance + chi-square test), against Ceres.
 //   bench_localizer --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
+#include <benchmark/benchmark.h>
+
 #include "bench_data.hpp"
 #include "ceres_reference_fix.hpp"
 #include "uwb/localization/crlb.hpp"
 #include "uwb/localization/localizer.hpp"
-
-#include <benchmark/benchmark.h>
 
 namespace uwb::localization::bench {
 namespace {

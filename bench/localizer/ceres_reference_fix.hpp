@@ -3,13 +3,13 @@
 // centroid. Benchmarks only: the library itself does not depend on Ceres.
 #pragma once
 
-#include "uwb/localization/types.hpp"
-
 #include <ceres/ceres.h>
 #include <ceres/tiny_solver.h>
 #include <ceres/tiny_solver_autodiff_function.h>
 
 #include <vector>
+
+#include "uwb/localization/types.hpp"
 
 namespace uwb::localization::bench {
 
@@ -47,10 +47,10 @@ Eigen::Vector3d ceres_naive_fix(const std::vector<AnchorRange>& ranges, double h
   double p[3] = {c.x(), c.y(), D == 3 ? c.z() : height};
   ceres::Problem problem;
   for (const auto& r : ranges) {
-    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<RangeResidual<D>, 1, D>(
-                                 new RangeResidual<D>{r.anchor_position, r.distance_m,
-                                                      1.0 / r.stddev_m, height}),
-                             nullptr, p);
+    problem.AddResidualBlock(
+        new ceres::AutoDiffCostFunction<RangeResidual<D>, 1, D>(
+            new RangeResidual<D>{r.anchor_position, r.distance_m, 1.0 / r.stddev_m, height}),
+        nullptr, p);
   }
   ceres::Solver::Options options;
   ceres::Solver::Summary summary;

@@ -2,12 +2,11 @@
 // xy-plane, of its best-fit line (2-D); degenerate when the anchors lie on that plane / line.
 #pragma once
 
+#include <Eigen/Core>
+#include <cmath>
+
 #include "range_set.hpp"
 #include "spd_inverse.hpp"
-
-#include <Eigen/Core>
-
-#include <cmath>
 
 namespace uwb::localization::detail {
 

@@ -1,11 +1,10 @@
 #include "uwb/localization/crlb.hpp"
 
+#include <limits>
+
 #include "range_set.hpp"
 #include "spd_inverse.hpp"
 #include "uwb/localization/localizer.hpp"
-
-
-#include <limits>
 
 namespace uwb::localization {
 namespace {

@@ -3,12 +3,11 @@
 // step halving when the cost rises. The information matrix at the solution gives the covariance.
 #pragma once
 
-#include "range_set.hpp"
-
-#include "spd_inverse.hpp"
-
 #include <algorithm>
 #include <cmath>
+
+#include "range_set.hpp"
+#include "spd_inverse.hpp"
 
 namespace uwb::localization::detail {
 
@@ -37,7 +36,8 @@ inline double chi2_at(const RangeSet& set, int skip, const Eigen::Vector3d& p) n
 // One pass over the ranges: residuals, chi-square, and the information matrix and gradient over
 // the D free coordinates (scalar accumulators over the lower triangle: this is the hot loop).
 template <int D>
-void evaluate(const RangeSet& set, int skip, const Eigen::Vector3d& p, Evaluation<D>& out) noexcept {
+void evaluate(const RangeSet& set, int skip, const Eigen::Vector3d& p,
+              Evaluation<D>& out) noexcept {
   double chi2 = 0.0, sum_sq = 0.0;
   double h00 = 0.0, h10 = 0.0, h11 = 0.0, h20 = 0.0, h21 = 0.0, h22 = 0.0;
   double g0 = 0.0, g1 = 0.0, g2 = 0.0;
@@ -86,12 +86,12 @@ void evaluate(const RangeSet& set, int skip, const Eigen::Vector3d& p, Evaluatio
 
 template <int D>
 struct Solution {
-  bool observable = false;   // information matrix positive definite
-  bool converged = false;    // last step below kConvergedStep standard deviations
-  double last_step2 = 0.0;   // Mahalanobis length^2 of the last step
+  bool observable = false;  // information matrix positive definite
+  bool converged = false;   // last step below kConvergedStep standard deviations
+  double last_step2 = 0.0;  // Mahalanobis length^2 of the last step
   int iterations = 0;
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
-  Evaluation<D> at;          // at (a negligible step before) position
+  Evaluation<D> at;                        // at (a negligible step before) position
   Eigen::Matrix<double, D, D> covariance;  // at.information^-1 when observable
 };
 

@@ -1,14 +1,13 @@
 // Closed-form initial fix: weighted least squares on differences of squared ranges.
 //   |a_i|^2 - 2 a_i.p + |p|^2 = d_i^2   =>   2 a_i.p - s = |a_i|^2 - d_i^2,  s = |p|^2 free,
-// and eliminating s centres every row on the weighted mean. Weights 1 / var(d_i^2) ~ 1/(d^2 sigma^2).
-// In 2-D the known z = tag_height moves to the right-hand side and only x, y are solved.
+// and eliminating s centres every row on the weighted mean. Weights 1 / var(d_i^2) ~ 1/(d^2
+// sigma^2). In 2-D the known z = tag_height moves to the right-hand side and only x, y are solved.
 #pragma once
 
-#include "range_set.hpp"
-
-#include "spd_inverse.hpp"
-
 #include <algorithm>
+
+#include "range_set.hpp"
+#include "spd_inverse.hpp"
 
 namespace uwb::localization::detail {
 

@@ -2,15 +2,15 @@
 // chi-square test with leave-one-out rejection, mirror-ambiguity test, covariance.
 #include "uwb/localization/localizer.hpp"
 
+#include <cmath>
+#include <limits>
+#include <utility>
+
 #include "anchor_geometry.hpp"
 #include "gauss_newton.hpp"
 #include "outlier_search.hpp"
 #include "range_set.hpp"
 #include "uwb/localization/chi_square.hpp"
-
-#include <cmath>
-#include <limits>
-#include <utility>
 
 namespace uwb::localization {
 namespace {
@@ -137,9 +137,9 @@ Fix solve_in(const RangeSet& set, const AnchorRange* input, const Options& o,
                                 "fits the ranges as well",
                        dropped);
       }
-      ambiguous_covariance = ambiguous ? Eigen::Matrix<double, D, D>(ambiguous_covariance + mixture -
-                                                                   s.covariance)
-                                       : mixture;
+      ambiguous_covariance =
+          ambiguous ? Eigen::Matrix<double, D, D>(ambiguous_covariance + mixture - s.covariance)
+                    : mixture;
       ambiguous = true;
     }
   }
@@ -157,7 +157,7 @@ Fix solve_in(const RangeSet& set, const AnchorRange* input, const Options& o,
   fix.reason = ambiguous ? "other solutions fit as well; the covariance is widened to cover them"
                : !consistent ? "residuals too large for the stated noise; covariance scaled by "
                                "chi2/dof"
-               : outlier.count > 1 ? "an outlier could not be named: all candidate ranges left out"
+               : outlier.count > 1  ? "an outlier could not be named: all candidate ranges left out"
                : outlier.count == 1 ? "one range rejected as an outlier"
                                     : "";
   fix.position = s.position;

@@ -1,18 +1,25 @@
-#include "uwb/localization/localizer.hpp"
-
 #include <cmath>
+
+#include "uwb/localization/localizer.hpp"
 
 namespace uwb::localization {
 
 const char* to_string(FixStatus status) noexcept {
   switch (status) {
-    case FixStatus::kOk: return "ok";
-    case FixStatus::kInvalidOptions: return "invalid options";
-    case FixStatus::kTooFewAnchors: return "too few usable anchors";
-    case FixStatus::kTooManyAnchors: return "too many anchors";
-    case FixStatus::kUnobservable: return "position unobservable from this geometry";
-    case FixStatus::kAmbiguous: return "ambiguous: the mirror image fits as well";
-    case FixStatus::kNotConverged: return "did not converge";
+    case FixStatus::kOk:
+      return "ok";
+    case FixStatus::kInvalidOptions:
+      return "invalid options";
+    case FixStatus::kTooFewAnchors:
+      return "too few usable anchors";
+    case FixStatus::kTooManyAnchors:
+      return "too many anchors";
+    case FixStatus::kUnobservable:
+      return "position unobservable from this geometry";
+    case FixStatus::kAmbiguous:
+      return "ambiguous: the mirror image fits as well";
+    case FixStatus::kNotConverged:
+      return "did not converge";
   }
   return "unknown status";
 }

@@ -7,12 +7,12 @@
 // is refused when too few would remain).
 #pragma once
 
+#include <array>
+#include <cmath>
+
 #include "gauss_newton.hpp"
 #include "linear_fix.hpp"
 #include "range_set.hpp"
-
-#include <array>
-#include <cmath>
 
 namespace uwb::localization::detail {
 
@@ -44,7 +44,8 @@ struct MixtureCovariance {
   double total_weight = 0.0;
   Eigen::Matrix<double, D, D> sum = Eigen::Matrix<double, D, D>::Zero();
 
-  explicit MixtureCovariance(const Solution<D>& best) : chosen(best.position), best_chi2(best.at.chi2) {
+  explicit MixtureCovariance(const Solution<D>& best)
+      : chosen(best.position), best_chi2(best.at.chi2) {
     add(best);
   }
   void add(const Solution<D>& s) noexcept {

@@ -1,10 +1,10 @@
 // The validated ranges of one fix, copied into fixed-size arrays (no heap).
 #pragma once
 
-#include "uwb/localization/types.hpp"
-
 #include <array>
 #include <cstddef>
+
+#include "uwb/localization/types.hpp"
 
 namespace uwb::localization::detail {
 
@@ -12,8 +12,8 @@ struct RangeSet {
   int count = 0;
   std::array<Eigen::Vector3d, kMaxAnchors> anchor;
   std::array<double, kMaxAnchors> distance;
-  std::array<double, kMaxAnchors> range_variance;    // stddev^2 (default applied)
-  std::array<double, kMaxAnchors> inverse_variance;  // 1 / range_variance
+  std::array<double, kMaxAnchors> range_variance;                     // stddev^2 (default applied)
+  std::array<double, kMaxAnchors> inverse_variance;                   // 1 / range_variance
   std::array<const Eigen::Matrix3d*, kMaxAnchors> anchor_covariance;  // nullptr when zero
   std::array<std::size_t, kMaxAnchors> input_index;
 };

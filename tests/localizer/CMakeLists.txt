@@ -4,11 +4,12 @@ add_executable(test_localizer
   test_accuracy.cpp
   test_ambiguity.cpp
   test_chi_square.cpp
+  test_concurrency.cpp
   test_covariance.cpp
   test_degenerate.cpp
   test_outliers.cpp
 )
-target_link_libraries(test_localizer PRIVATE uwb::localization GTest::gtest_main)
+target_link_libraries(test_localizer PRIVATE uwb::localization GTest::gtest_main Threads::Threads)
 uwb_warnings(test_localizer)
 gtest_discover_tests(test_localizer DISCOVERY_TIMEOUT 60)
 

@@ -1,13 +1,12 @@
 // Anchor layouts, tag positions and noisy ranges shared by the localizer tests.
 #pragma once
 
-#include "uwb/localization/types.hpp"
-
 #include <Eigen/Core>
-
 #include <cmath>
 #include <random>
 #include <vector>
+
+#include "uwb/localization/types.hpp"
 
 namespace uwb::localization::test {
 
@@ -63,9 +62,9 @@ inline std::vector<Eigen::Vector3d> tags_inside(int count, int dimensions) {
 inline std::vector<Eigen::Vector3d> tags_outside(int count, int dimensions) {
   const double s = extent_of(count) / 10.0;
   const double z3[] = {1.0, 1.5, 2.0, 1.2, 0.8};
-  std::vector<Eigen::Vector2d> xy = {{-2.0, 5.0}, {12.0, 3.0}, {5.0, -3.0},  {7.0, 13.5},
+  std::vector<Eigen::Vector2d> xy = {{-2.0, 5.0},  {12.0, 3.0},  {5.0, -3.0}, {7.0, 13.5},
                                      {-1.5, -1.5}, {11.5, 12.0}, {-4.0, 8.0}, {14.0, 7.0},
-                                     {2.0, 12.5}, {8.0, -2.0}};
+                                     {2.0, 12.5},  {8.0, -2.0}};
   std::vector<Eigen::Vector3d> tags;
   for (std::size_t i = 0; i < xy.size(); ++i) {
     tags.emplace_back(s * xy[i].x(), s * xy[i].y(), dimensions == 3 ? z3[i % 5] : 1.0);

@@ -1,13 +1,13 @@
 // Monte Carlo accuracy against the Cramér-Rao bound: RMSE <= 1.05 sqrt(CRLB) for 4, 8 and 16
 // anchors, 2-D and 3-D, tags inside and outside the anchors' hull, sigma = 5 cm, fixed seeds.
-#include "scenarios.hpp"
-#include "uwb/localization/crlb.hpp"
-#include "uwb/localization/localizer.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cstdio>
 #include <string>
+
+#include "scenarios.hpp"
+#include "uwb/localization/crlb.hpp"
+#include "uwb/localization/localizer.hpp"
 
 namespace uwb::localization {
 namespace {
@@ -60,26 +60,28 @@ TEST_P(Accuracy, RmseWithinFivePercentOfCramerRaoBound) {
     }
     sum_error2 += tag_error2;
     sum_bound += kFixesPerTag * bound.trace;
-    worst_tag_ratio = std::max(worst_tag_ratio, std::sqrt(tag_error2 / (kFixesPerTag * bound.trace)));
+    worst_tag_ratio =
+        std::max(worst_tag_ratio, std::sqrt(tag_error2 / (kFixesPerTag * bound.trace)));
   }
   const double ratio = std::sqrt(sum_error2 / sum_bound);
-  std::printf("[accuracy] %dD %2d anchors %-7s: RMSE/sqrt(CRLB) = %.4f (worst tag %.4f), "
-              "sqrt(mean CRLB) = %.4f m, failed fixes %d\n",
-              c.dimensions, c.anchors, c.outside ? "outside" : "inside", ratio, worst_tag_ratio,
-              std::sqrt(sum_bound / (kFixesPerTag * tags.size())), failures);
+  std::printf(
+      "[accuracy] %dD %2d anchors %-7s: RMSE/sqrt(CRLB) = %.4f (worst tag %.4f), "
+      "sqrt(mean CRLB) = %.4f m, failed fixes %d\n",
+      c.dimensions, c.anchors, c.outside ? "outside" : "inside", ratio, worst_tag_ratio,
+      std::sqrt(sum_bound / (kFixesPerTag * tags.size())), failures);
   EXPECT_EQ(failures, 0);
   EXPECT_LE(ratio, 1.05);
   EXPECT_GE(ratio, 0.9);  // an estimator far below the bound would mean a wrong bound
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    MonteCarlo, Accuracy,
-    testing::Values(AccuracyCase{2, 4, false}, AccuracyCase{2, 4, true}, AccuracyCase{2, 8, false},
-                    AccuracyCase{2, 8, true}, AccuracyCase{2, 16, false},
-                    AccuracyCase{2, 16, true}, AccuracyCase{3, 4, false},
-                    AccuracyCase{3, 4, true}, AccuracyCase{3, 8, false}, AccuracyCase{3, 8, true},
-                    AccuracyCase{3, 16, false}, AccuracyCase{3, 16, true}),
-    case_name);
+INSTANTIATE_TEST_SUITE_P(MonteCarlo, Accuracy,
+                         testing::Values(AccuracyCase{2, 4, false}, AccuracyCase{2, 4, true},
+                                         AccuracyCase{2, 8, false}, AccuracyCase{2, 8, true},
+                                         AccuracyCase{2, 16, false}, AccuracyCase{2, 16, true},
+                                         AccuracyCase{3, 4, false}, AccuracyCase{3, 4, true},
+                                         AccuracyCase{3, 8, false}, AccuracyCase{3, 8, true},
+                                         AccuracyCase{3, 16, false}, AccuracyCase{3, 16, true}),
+                         case_name);
 
 }  // namespace
 }  // namespace uwb::localization

@@ -1,14 +1,14 @@
 // The hot path must not touch the heap: global operator new is counted around solve() calls on
 // every path (2-D, 3-D, outlier search, mirror test, refusals). Own executable, since it replaces
 // the global allocation functions.
-#include "scenarios.hpp"
-#include "uwb/localization/localizer.hpp"
-
 #include <gtest/gtest.h>
 
 #include <atomic>
 #include <cstdlib>
 #include <new>
+
+#include "scenarios.hpp"
+#include "uwb/localization/localizer.hpp"
 
 namespace {
 std::atomic<long> g_allocations{0};

@@ -1,12 +1,12 @@
 // Options::refuse_ambiguous = false: where the default refuses (mirror image, unnameable outlier)
 // a fix is given anyway, flagged ambiguous, with a covariance widened to cover the alternatives.
-#include "scenarios.hpp"
-#include "uwb/localization/localizer.hpp"
-
-#include <Eigen/LU>
 #include <gtest/gtest.h>
 
+#include <Eigen/LU>
 #include <cstdio>
+
+#include "scenarios.hpp"
+#include "uwb/localization/localizer.hpp"
 
 namespace uwb::localization {
 namespace {
@@ -40,9 +40,10 @@ TEST(Ambiguity, MirrorImageIsCoveredByTheCovariance) {
     const Eigen::Vector3d e = fix.position - tag;
     overconfident += e.dot(fix.covariance.inverse() * e) > 16.27 ? 1 : 0;  // chi2(3) at 1e-3
   }
-  std::printf("[ambiguity] mirror: refused by default %d of %d; lenient: flagged %d, NEES above "
-              "the 1e-3 quantile %d\n",
-              refused_by_default, kTrials, flagged, overconfident);
+  std::printf(
+      "[ambiguity] mirror: refused by default %d of %d; lenient: flagged %d, NEES above "
+      "the 1e-3 quantile %d\n",
+      refused_by_default, kTrials, flagged, overconfident);
   EXPECT_GT(refused_by_default, kTrials / 2);
   // A mixture is not Gaussian, but it must not be overconfident often.
   EXPECT_LE(overconfident, kTrials / 50);
@@ -80,9 +81,10 @@ TEST(Ambiguity, UnnameableOutlierIsCoveredByTheCovariance) {
     const Eigen::Matrix2d c = b.covariance.topLeftCorner<2, 2>();
     overconfident += e.dot(c.inverse() * e) > 13.8 ? 1 : 0;  // chi2(2) at 1e-3
   }
-  std::printf("[ambiguity] outlier: refused by default %d of 2000; lenient NEES above the 1e-3 "
-              "quantile %d\n",
-              refused, overconfident);
+  std::printf(
+      "[ambiguity] outlier: refused by default %d of 2000; lenient NEES above the 1e-3 "
+      "quantile %d\n",
+      refused, overconfident);
   EXPECT_GT(refused, 100);
   EXPECT_LE(overconfident, trials / 20);
 }

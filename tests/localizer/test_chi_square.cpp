@@ -1,8 +1,8 @@
-#include "uwb/localization/chi_square.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
+
+#include "uwb/localization/chi_square.hpp"
 
 namespace uwb::localization {
 namespace {
@@ -19,7 +19,8 @@ TEST(ChiSquare, QuantilesMatchTables) {
 TEST(ChiSquare, UpperTailIsTheInverse) {
   for (int dof = 1; dof <= 32; ++dof) {
     for (double p : {1e-6, 1e-3, 0.1, 0.9}) {
-      EXPECT_NEAR(chi_square_upper_tail(chi_square_quantile_upper(p, dof), dof), p, 1e-9 + 1e-7 * p);
+      EXPECT_NEAR(chi_square_upper_tail(chi_square_quantile_upper(p, dof), dof), p,
+                  1e-9 + 1e-7 * p);
     }
   }
   EXPECT_EQ(chi_square_upper_tail(0.0, 4), 1.0);

@@ -1,15 +1,15 @@
 // The fix covariance: z row/col zero in 2-D, inflated by anchor covariance, consistent with the
 // actual errors (mean NEES = dimension) and equal to the CRLB at the truth.
-#include "scenarios.hpp"
-#include "uwb/localization/crlb.hpp"
-#include "uwb/localization/localizer.hpp"
+#include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
-#include <gtest/gtest.h>
-
 #include <cstdio>
+
+#include "scenarios.hpp"
+#include "uwb/localization/crlb.hpp"
+#include "uwb/localization/localizer.hpp"
 
 namespace uwb::localization {
 namespace {
@@ -62,8 +62,7 @@ TEST(Covariance, UnknownStddevUsesTheConfiguredDefault) {
   ASSERT_TRUE(a.ok && b.ok);
   EXPECT_LT((a.covariance - b.covariance).norm(), 1e-12);
   auto tighter = test::exact_ranges(test::anchor_layout(8, 3), tag, 0.05);
-  EXPECT_NEAR(Localizer(o).solve(tighter).covariance.trace() * 16.0, b.covariance.trace(),
-              1e-9);
+  EXPECT_NEAR(Localizer(o).solve(tighter).covariance.trace() * 16.0, b.covariance.trace(), 1e-9);
 }
 
 TEST(Covariance, AnchorCovarianceInflatesTheFixCovariance) {
@@ -143,8 +142,8 @@ TEST_P(Nees, MeanNeesEqualsTheDimension) {
     }
   }
   const double mean = sum_nees / given;
-  std::printf("[nees] %dD anchor noise %s: mean NEES %.3f (dimension %d), %d fixes\n",
-              c.dimensions, c.anchor_noise ? "yes" : "no ", mean, c.dimensions, given);
+  std::printf("[nees] %dD anchor noise %s: mean NEES %.3f (dimension %d), %d fixes\n", c.dimensions,
+              c.anchor_noise ? "yes" : "no ", mean, c.dimensions, given);
   EXPECT_GE(given, kTrials - kTrials / 1000);
   EXPECT_NEAR(mean, c.dimensions, 0.08 * c.dimensions);
 }

@@ -1,15 +1,15 @@
 // Bad input and bad geometry: no fix with a reason, or an honest covariance; never a crash and
 // never a confident wrong answer.
-#include "scenarios.hpp"
-#include "uwb/localization/localizer.hpp"
-
-#include <Eigen/LU>
 #include <gtest/gtest.h>
 
+#include <Eigen/LU>
 #include <algorithm>
 #include <cstring>
 #include <limits>
 #include <string>
+
+#include "scenarios.hpp"
+#include "uwb/localization/localizer.hpp"
 
 namespace uwb::localization {
 namespace {
@@ -264,12 +264,18 @@ TEST(Degenerate, RandomGarbageNeverCrashesOrGivesNonFiniteFixes) {
   std::uniform_real_distribution<double> coordinate(-20.0, 20.0);
   const auto wild = [&](double ordinary) {
     switch (kind(rng)) {
-      case 0: return kNan;
-      case 1: return kInf;
-      case 2: return 1e300;
-      case 3: return 0.0;
-      case 4: return -ordinary;
-      default: return ordinary;
+      case 0:
+        return kNan;
+      case 1:
+        return kInf;
+      case 2:
+        return 1e300;
+      case 3:
+        return 0.0;
+      case 4:
+        return -ordinary;
+      default:
+        return ordinary;
     }
   };
   for (int dims : {2, 3}) {
@@ -282,7 +288,8 @@ TEST(Degenerate, RandomGarbageNeverCrashesOrGivesNonFiniteFixes) {
       std::vector<AnchorRange> ranges(static_cast<std::size_t>(count(rng)));
       for (auto& r : ranges) {
         r.anchor_position = {wild(coordinate(rng)), wild(coordinate(rng)), wild(coordinate(rng))};
-        if (kind(rng) == 0 && &r != &ranges.front()) r.anchor_position = ranges.front().anchor_position;
+        if (kind(rng) == 0 && &r != &ranges.front())
+          r.anchor_position = ranges.front().anchor_position;
         r.distance_m = wild(std::fabs(coordinate(rng)));
         r.stddev_m = wild(0.05);
         if (kind(rng) == 1) r.anchor_covariance = Eigen::Matrix3d::Identity() * wild(0.01);

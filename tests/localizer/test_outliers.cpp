@@ -3,15 +3,15 @@
 // without that anchor. Also: no outlier => (almost) no rejection.
 // 3-D is tested from 6 anchors: with 5, leaving one out leaves 1 dof, and in this layout the bad
 // range is left out in ~78 % of trials (~17 % are refused as "cannot tell which one").
+#include <gtest/gtest.h>
+
+#include <Eigen/LU>
+#include <cstdio>
+#include <string>
+
 #include "scenarios.hpp"
 #include "uwb/localization/crlb.hpp"
 #include "uwb/localization/localizer.hpp"
-
-#include <Eigen/LU>
-#include <gtest/gtest.h>
-
-#include <cstdio>
-#include <string>
 
 namespace uwb::localization {
 namespace {
@@ -92,18 +92,18 @@ TEST_P(OneOutlier, DetectedAndLeftOut) {
   }
   const double rate = static_cast<double>(detected) / trials;
   const double ratio = std::sqrt(sum_error2 / sum_bound);
-  std::printf("[outlier] %dD %2d anchors: left out %.2f %% (named alone %.2f %%, wrong anchor %d, "
-              "no fix %d of %d), RMSE/sqrt(CRLB without it) = %.4f\n",
-              c.dimensions, c.anchors, 100.0 * rate, 100.0 * named / trials, wrong, failed, trials,
-              ratio);
+  std::printf(
+      "[outlier] %dD %2d anchors: left out %.2f %% (named alone %.2f %%, wrong anchor %d, "
+      "no fix %d of %d), RMSE/sqrt(CRLB without it) = %.4f\n",
+      c.dimensions, c.anchors, 100.0 * rate, 100.0 * named / trials, wrong, failed, trials, ratio);
   EXPECT_GE(rate, 0.95);
   EXPECT_LE(ratio, 1.3);
 }
 
 INSTANTIATE_TEST_SUITE_P(MonteCarlo, OneOutlier,
                          testing::Values(OutlierCase{2, 5}, OutlierCase{2, 6}, OutlierCase{2, 8},
-                                         OutlierCase{2, 16}, OutlierCase{3, 6},
-                                         OutlierCase{3, 8}, OutlierCase{3, 16}),
+                                         OutlierCase{2, 16}, OutlierCase{3, 6}, OutlierCase{3, 8},
+                                         OutlierCase{3, 16}),
                          case_name);
 
 TEST(OutlierRejection, CleanRangesAreRarelyRejected) {

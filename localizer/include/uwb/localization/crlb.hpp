@@ -3,9 +3,9 @@
 // to the tag and sigma_i^2 = stddev_i^2 + u_i^T Sigma_anchor_i u_i (stddev 0 = the default).
 #pragma once
 
-#include "uwb/localization/types.hpp"
-
 #include <cstddef>
+
+#include "uwb/localization/types.hpp"
 
 namespace uwb::localization {
 

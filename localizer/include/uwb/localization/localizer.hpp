@@ -3,10 +3,10 @@
 // Allocation-free; safe to call concurrently from several threads on one Localizer.
 #pragma once
 
-#include "uwb/localization/types.hpp"
-
 #include <array>
 #include <cstddef>
+
+#include "uwb/localization/types.hpp"
 
 namespace uwb::localization {
 

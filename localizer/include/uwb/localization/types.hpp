@@ -3,7 +3,6 @@
 #pragma once
 
 #include <Eigen/Core>
-
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -28,8 +27,8 @@ struct AnchorRange {
 };
 
 struct Options {
-  int dimensions = 3;        // 3: full 3-D fix; 2: planar fix with z = tag_height
-  double tag_height = 0.0;   // metres, map frame; used when dimensions == 2
+  int dimensions = 3;                    // 3: full 3-D fix; 2: planar fix with z = tag_height
+  double tag_height = 0.0;               // metres, map frame; used when dimensions == 2
   double default_range_stddev_m = 0.10;  // for ranges that give stddev_m == 0
   // Outlier test: chi-square test of the normalised residuals at this false-alarm probability;
   // with at least outlier_min_anchors usable ranges, a failing fix is re-solved leaving each
@@ -38,7 +37,7 @@ struct Options {
   bool reject_outliers = true;
   int outlier_min_anchors = 5;
   double outlier_false_alarm = 1e-3;
-  int max_iterations = 20;   // Gauss-Newton iterations per solve
+  int max_iterations = 20;      // Gauss-Newton iterations per solve
   double max_range_m = 1000.0;  // ranges above this (or negative, NaN, inf) are dropped
   // Ambiguity test: the mirror image of the fix across the anchors' best-fit plane (3-D) / line
   // (2-D) is tried too (one cost evaluation gates it; it can only fit when the anchors are close
@@ -52,12 +51,12 @@ struct Options {
 
 enum class FixStatus : std::uint8_t {
   kOk = 0,
-  kInvalidOptions,   // Options out of range (see validate_options)
-  kTooFewAnchors,    // fewer than 3 usable ranges (3 in 3-D give kUnobservable: a mirror pair)
-  kTooManyAnchors,   // more than kMaxAnchors usable ranges
-  kUnobservable,     // geometry leaves a coordinate undetermined (coplanar / collinear anchors)
-  kAmbiguous,        // the mirror image fits as well, or an outlier that cannot be named
-  kNotConverged,     // Gauss-Newton still moving by more than one standard deviation
+  kInvalidOptions,  // Options out of range (see validate_options)
+  kTooFewAnchors,   // fewer than 3 usable ranges (3 in 3-D give kUnobservable: a mirror pair)
+  kTooManyAnchors,  // more than kMaxAnchors usable ranges
+  kUnobservable,    // geometry leaves a coordinate undetermined (coplanar / collinear anchors)
+  kAmbiguous,       // the mirror image fits as well, or an outlier that cannot be named
+  kNotConverged,    // Gauss-Newton still moving by more than one standard deviation
 };
 
 // Short static English text for a status; never null.
@@ -69,8 +68,8 @@ struct Fix {
   const char* reason = "";  // static text, never null: why there is no fix, or a note on it
   Eigen::Vector3d position = Eigen::Vector3d::Zero();    // map frame; z = tag_height in 2-D
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();  // m^2; 2-D: z row and column are 0
-  int anchors_used = 0;     // ranges in the final solve
-  int ranges_dropped = 0;   // inputs dropped as invalid (NaN, negative, absurd, bad stddev)
+  int anchors_used = 0;                                  // ranges in the final solve
+  int ranges_dropped = 0;     // inputs dropped as invalid (NaN, negative, absurd, bad stddev)
   double residual_rms = 0.0;  // metres, RMS of (|p - a_i| - d_i) over the ranges used
   double chi2 = 0.0;          // sum of squared normalised residuals over the ranges used
   int dof = 0;                // anchors_used - dimensions
@@ -88,7 +87,7 @@ struct Fix {
   int rejected_count = 0;
   std::array<std::size_t, kMaxRejected> rejected_indices{};
   std::array<std::uint16_t, kMaxRejected> rejected_anchor_ids{};
-  int iterations = 0;         // Gauss-Newton iterations of the final solve
+  int iterations = 0;  // Gauss-Newton iterations of the final solve
 };
 
 }  // namespace uwb::localization
