@@ -21,11 +21,11 @@ if(TARGET uwb_sim_emulator)
   uwb_warnings(uwb_sim_emulator_test)
   gtest_discover_tests(uwb_sim_emulator_test DISCOVERY_TIMEOUT 60)
 
-  # Over real pseudo-terminals, in process.
+  # Over real pseudo-terminals, in process (an emulator thread: the label matches ctest -L threads).
   add_executable(uwb_sim_pty_test test_emulator_pty.cpp)
   target_link_libraries(uwb_sim_pty_test PRIVATE uwb_sim_emulator GTest::gtest_main Threads::Threads)
   uwb_warnings(uwb_sim_pty_test)
-  gtest_discover_tests(uwb_sim_pty_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "pty")
+  gtest_discover_tests(uwb_sim_pty_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "pty_threads")
 
   # uwb_sim as a process.
   add_executable(uwb_sim_process_test test_uwb_sim_process.cpp)
@@ -43,5 +43,5 @@ if(TARGET uwb_sim_emulator AND TARGET uwb_bridge_io)
   target_link_libraries(uwb_sim_bridge_roundtrip_test PRIVATE uwb_sim_emulator uwb_bridge_io
                         GTest::gtest_main Threads::Threads)
   uwb_warnings(uwb_sim_bridge_roundtrip_test)
-  gtest_discover_tests(uwb_sim_bridge_roundtrip_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "pty")
+  gtest_discover_tests(uwb_sim_bridge_roundtrip_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "pty_threads")
 endif()
