@@ -1,0 +1,113 @@
+// uwb_launch as a process: it starts the default participants (no sim:, no devices: the
+// calibrator and the localizer), restarts a child killed with SIGKILL and counts the restart,
+// stops everything on SIGTERM, sends SIGKILL to a child that ignores SIGTERM after the grace, and
+// refuses a bad launch: section with one line and exit 2.
+#include <signal.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <thread>
+#include <regex>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "process.hpp"
+
+namespace {
+using namespace std::chrono_literals;
+using uwb::test::eventually;
+
+// Not in tests/support/domains.hpp yet (not this brief's file): 141 for these tests.
+constexpr int kDomain = 141;
+
+bool alive(pid_t pid) { return ::kill(pid, 0) == 0 || errno != ESRCH; }
+
+// The pid of the last "started NAME (pid N" / "restarted NAME (pid N" line, or -1.
+pid_t last_pid(const std::string& out, const std::string& name) {
+  const std::regex re("started " + name + " \\(pid ([0-9]+)");
+  pid_t pid = -1;
+  for (auto it = std::sregex_iterator(out.begin(), out.end(), re); it != std::sregex_iterator(); ++it)
+    pid = static_cast<pid_t>(std::stol((*it)[1]));
+  return pid;
+}
+
+std::string deployment(const std::string& extra = "") {
+  return "domain_id: " + std::to_string(kDomain) +
+         "\nnetwork: launchnet\nanchors:\n  - id: 1\n  - id: 2\n  - id: 3\ncalibrator:\n  period_s: 0\n" + extra;
+}
+
+TEST(LaunchSupervisor, RestartsAKilledChildAndStopsAllOnSigterm) {
+  uwb::test::TempDir dir("launch_sup");
+  uwb::test::Process launch("uwb_launch", {dir.write("d.yaml", deployment()), "--quiet"}, dir.file("launch.log"));
+  ASSERT_TRUE(eventually([&] { return last_pid(launch.output(), "uwb_calibrator") > 0 &&
+                                      last_pid(launch.output(), "uwb_localizer") > 0; }, 10s))
+      << launch.output();
+  const pid_t calibrator = last_pid(launch.output(), "uwb_calibrator");
+  const pid_t localizer = last_pid(launch.output(), "uwb_localizer");
+  std::this_thread::sleep_for(1s);  // let it get going: a crash, not a failed start
+  ASSERT_EQ(::kill(calibrator, SIGKILL), 0);
+  ASSERT_TRUE(eventually([&] { return launch.output().find("restarted uwb_calibrator") != std::string::npos; }, 10s))
+      << launch.output();
+  EXPECT_NE(launch.output().find("signal 9"), std::string::npos) << launch.output();
+  EXPECT_NE(launch.output().find("restart 1)"), std::string::npos) << launch.output();
+  const pid_t restarted = last_pid(launch.output(), "uwb_calibrator");
+  ASSERT_GT(restarted, 0);
+  EXPECT_NE(restarted, calibrator);
+  EXPECT_TRUE(alive(restarted));
+  EXPECT_TRUE(alive(localizer)) << "the others keep running";
+
+  launch.signal(SIGTERM);
+  const auto status = launch.wait(15s);
+  ASSERT_TRUE(status.has_value()) << "uwb_launch did not stop on SIGTERM\n" << launch.output();
+  EXPECT_EQ(*status, 0) << launch.output();
+  EXPECT_FALSE(alive(restarted)) << "the calibrator outlived uwb_launch";
+  EXPECT_FALSE(alive(localizer)) << "the localizer outlived uwb_launch";
+}
+
+TEST(LaunchSupervisor, SigkillsAChildThatIgnoresSigtermAfterTheGrace) {
+  uwb::test::TempDir dir("launch_grace");
+  const std::string yaml = deployment(
+      "launch:\n  grace_s: 1\n  processes:\n"
+      "    - {name: stubborn, executable: /bin/sh, pass_config: false, args: [-c, \"trap '' TERM; while :; do sleep 0.1; done\"]}\n");
+  uwb::test::Process launch("uwb_launch", {dir.write("d.yaml", yaml), "--quiet"}, dir.file("launch.log"));
+  ASSERT_TRUE(eventually([&] { return last_pid(launch.output(), "stubborn") > 0; }, 10s)) << launch.output();
+  const pid_t child = last_pid(launch.output(), "stubborn");
+  std::this_thread::sleep_for(300ms);
+  launch.signal(SIGINT);
+  const auto status = launch.wait(10s);
+  ASSERT_TRUE(status.has_value()) << launch.output();
+  EXPECT_EQ(*status, 0) << launch.output();
+  EXPECT_NE(launch.output().find("ignored SIGTERM"), std::string::npos) << launch.output();
+  EXPECT_FALSE(alive(child));
+}
+
+TEST(LaunchSupervisor, EndsWhenTheProcessThatEndsTheLaunchExits) {
+  uwb::test::TempDir dir("launch_end");
+  const std::string yaml = deployment(
+      "launch:\n  processes:\n"
+      "    - {name: short, executable: /bin/sh, pass_config: false, ends_launch: true, args: [-c, \"sleep 0.5\"]}\n"
+      "    - {name: long, executable: /bin/sh, pass_config: false, args: [-c, \"sleep 60\"]}\n");
+  const auto [status, out] = uwb::test::run("uwb_launch", {dir.write("d.yaml", yaml), "--quiet"}, 15s);
+  EXPECT_EQ(status, 0) << out;
+  EXPECT_NE(out.find("the launch is complete"), std::string::npos) << out;
+  const pid_t long_pid = last_pid(out, "long");
+  ASSERT_GT(long_pid, 0) << out;
+  EXPECT_FALSE(alive(long_pid));
+}
+
+TEST(LaunchSupervisor, RefusesABadLaunchSectionWithOneLine) {
+  uwb::test::TempDir dir("launch_bad");
+  const auto [status, out] = uwb::test::run(
+      "uwb_launch", {dir.write("d.yaml", deployment("launch:\n  processes:\n    - {executable: no_such_program_xyz}\n"))});
+  EXPECT_EQ(status, 2) << out;
+  EXPECT_NE(out.find("launch.processes[0].executable: 'no_such_program_xyz' not found"), std::string::npos) << out;
+  EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 1) << out;
+
+  const auto [status2, out2] = uwb::test::run(
+      "uwb_launch", {dir.write("e.yaml", deployment("launch:\n  processes:\n    - {executable: /bin/true, restart: sometimes}\n"))});
+  EXPECT_EQ(status2, 2) << out2;
+  EXPECT_NE(out2.find("restart: expected never, on-failure or always"), std::string::npos) << out2;
+}
+
+}  // namespace
