@@ -44,15 +44,14 @@ RangingModel read_ranging(const YamlReader& r, const YAML::Node& n, const std::s
 MotionSpec read_motion(const YamlReader& r, const YAML::Node& n, const std::string& key) {
   MotionSpec m;
   if (!n) return m;
-  YAML::Node model = n;
   if (n.IsMap()) {
     r.only_keys(n, key, {"model", "velocity", "noise", "max_step", "weights"});
     if (!n["model"]) r.fail(key + ".model", "missing (static, paper, random_walk or in_hull)");
-    model = n["model"];
   } else if (!n.IsScalar()) {
     r.fail(key, "expected a model name or a mapping {model: ..., ...}");
   }
-  const std::string name = r.string(model, n.IsMap() ? key + ".model" : key);
+  // (Never assign to a YAML::Node here: assignment writes through into the document.)
+  const std::string name = n.IsMap() ? r.string(n["model"], key + ".model") : r.string(n, key);
   const auto kind = motion_kind_from_string(name);
   if (!kind) r.fail(key, "unknown motion model '" + name + "' (expected static, paper, random_walk or in_hull)");
   m.kind = *kind;

@@ -73,6 +73,9 @@ TEST(Scenario, BuildsTheWorldFromTheSection) {
   EXPECT_EQ(s.ground_truth, std::filesystem::path("/base/out/truth.csv"));
   ASSERT_EQ(s.world.anchors.size(), 4u);
   EXPECT_EQ(s.world.anchors[0].motion.kind, MotionKind::Paper);
+  EXPECT_EQ(s.world.anchors[0].motion.velocity, Eigen::Vector3d(0.1, 0, 0));
+  EXPECT_DOUBLE_EQ(s.world.anchors[0].motion.noise, 0.02);
+  EXPECT_DOUBLE_EQ(s.world.anchors[0].motion.max_step, 0.1);
   EXPECT_EQ(s.world.anchors[1].motion.kind, MotionKind::RandomWalk);
   EXPECT_EQ(s.world.anchors[2].position, Eigen::Vector3d(8, 6, 0.3));  // from anchors[].position
   EXPECT_EQ(s.world.anchors[2].motion.kind, MotionKind::Static);
@@ -161,6 +164,26 @@ TEST(Scenario, TheDemoDeploymentLoads) {
   EXPECT_LE(s.world.anchor_ranging.sigma, 0.05);
   // A round fits well inside a recalibration period.
   EXPECT_LT(s.tiers.round_seconds(4), 1.5);
+  // Everything moves: anchors drift by at most 0.1 m per step, tags follow inside the hull.
+  World w(s.world);
+  const std::vector<Eigen::Vector3d> a0 = w.anchor_positions();
+  const Eigen::Vector3d t0 = w.tag_position(0);
+  for (uint64_t k = 0; k < s.steps; ++k) {
+    const std::vector<Eigen::Vector3d> before = w.anchor_positions();
+    w.step();
+    for (std::size_t i = 0; i < w.anchor_count(); ++i) {
+      EXPECT_LE((w.anchor_position(i) - before[i]).cwiseAbs().maxCoeff(), 0.1 + 1e-12);
+    }
+  }
+  for (std::size_t i = 0; i < w.anchor_count(); ++i) EXPECT_GT((w.anchor_position(i) - a0[i]).norm(), 1.0);
+  EXPECT_GT((w.tag_position(0) - t0).norm(), 0.5);
+}
+
+TEST(Scenario, ParsingLeavesTheDocumentAlone) {
+  const Scenario s = parse(kBase);
+  const YAML::Node m = s.deployment.root["sim"]["anchors"][0]["motion"];
+  ASSERT_TRUE(m.IsMap());
+  EXPECT_EQ(m["model"].as<std::string>(), "paper");
 }
 
 TEST(FaultCommand, Parses) {
