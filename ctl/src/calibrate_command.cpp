@@ -63,6 +63,21 @@ int run_calibrate(CtlOptions& options, const CalibrateOptions& c) {
       return 1;
     }
   }
+  // START is volatile: the bridge executes it too, and it may be discovered after the calibrator.
+  // Give discovery a moment: until the number of command readers was steady for 500 ms (at most 2 s).
+  {
+    const auto settle_until = Clock::now() + std::chrono::seconds(2);
+    int seen = commands.matched_readers();
+    auto steady_since = Clock::now();
+    while (Clock::now() < settle_until && Clock::now() - steady_since < std::chrono::milliseconds(500)) {
+      if (!app::sleep_unless_stopped(std::chrono::milliseconds(20))) return 1;
+      const int now_seen = commands.matched_readers();
+      if (now_seen != seen) {
+        seen = now_seen;
+        steady_since = Clock::now();
+      }
+    }
+  }
   msg::CalibrationCommand cmd;
   cmd.header(dds::make_header(options.network));
   cmd.command(msg::CalibrationCommand_Constants::START);

@@ -2,12 +2,15 @@
 // publishes a round of noisy inter-anchor ranges of a known layout. `uwb_ctl calibrate` exits 0
 // and prints the map matching the layout; with no round it exits 1 with the calibrator's reason;
 // `echo anchors|status --count 1` print one line and exit 0; a bad topic is refused with exit 2.
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <random>
 #include <sstream>
+#include <thread>
 #include <vector>
 
+#include <Eigen/Core>
 #include <gtest/gtest.h>
 
 #include <uwb_msgs/msg/CalibrationCommandPubSubTypes.h>
