@@ -89,3 +89,5 @@ endif()
 if(UWB_BUILD_FUZZ)
   uwb_add_if_present(fuzz)
 endif()
+
+include(UwbInstall)
