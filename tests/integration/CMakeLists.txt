@@ -40,3 +40,9 @@ if(TARGET uwb_launch AND TARGET uwb_sim AND TARGET uwb_calibrator AND TARGET uwb
     add_dependencies(test_demo_short uwb_bridge)
   endif()
 endif()
+
+if(TARGET uwb_bridge_node AND TARGET uwb_calibrator_node AND TARGET uwb_localizer_node AND TARGET uwb_sim)
+  uwb_integration_test(test_in_process in_process_test.cpp)
+  target_link_libraries(test_in_process PRIVATE uwb_bridge_node uwb_calibrator_node uwb_localizer_node)
+  add_dependencies(test_in_process uwb_sim uwb_bridge uwb_calibrator uwb_localizer)
+endif()

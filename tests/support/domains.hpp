@@ -18,4 +18,7 @@ inline constexpr int kBridgePansTlv = 132;
 inline constexpr int kBridgeReplug = 133;
 inline constexpr int kDemoShort = 140;
 inline constexpr int kExecutables = 150;
+inline constexpr int kInstall = 151;  // tests/install/CMakeLists.txt passes it
+inline constexpr int kInProcess = 152;
+inline constexpr int kThreeProcess = 153;
 }  // namespace uwb::test::domain

@@ -22,6 +22,10 @@ localization::Options solver_options(const config::Deployment& deployment) {
   localization::Options o;
   o.dimensions = deployment.localizer.dimensions;
   o.tag_height = deployment.localizer.tag_height;
+  // The contract wants a fix for every update with 3 usable anchors: where the mirror image fits
+  // as well (a near-planar map used in 3-D), publish the better one with a covariance widened to
+  // cover both rather than nothing. Exactly unobservable geometry still gives no fix.
+  o.refuse_ambiguous = false;
   return o;
 }
 
