@@ -9,7 +9,7 @@ if [[ ! -f fuzz/CMakeLists.txt ]]; then
   exit 0
 fi
 cmake --preset fuzz >/dev/null
-cmake --build --preset fuzz -j "$(nproc)" >/dev/null
+cmake --build --preset fuzz -j "$(nproc)" --target uwb_fuzzers >/dev/null
 shopt -s nullglob
 fuzzers=(build-fuzz/bin/fuzz_*)
 if ((${#fuzzers[@]} == 0)); then
