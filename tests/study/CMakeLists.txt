@@ -1,0 +1,4 @@
+add_executable(uwb_study_test study_ordering_test.cpp)
+target_link_libraries(uwb_study_test PRIVATE uwb_study_core GTest::gtest_main)
+uwb_warnings(uwb_study_test)
+gtest_discover_tests(uwb_study_test DISCOVERY_TIMEOUT 60)
