@@ -12,7 +12,7 @@ constexpr uint8_t kMeasuring = 1;  // CalibrationStatus MEASURING
 constexpr uint8_t kFailed = 4;
 
 MapResult analyse_map(const AnalysisSetup& setup, const GroundTruthLog& truth, const MonitorLog& log,
-                      const SeenMap& m, double previous_map_time) {
+                      const SeenMap& m, double previous_map_time, double fallback_latency_s) {
   MapResult r;
   r.map = m;
   // The START this map answers: the last one with its request id before it, after the previous map.
@@ -23,7 +23,8 @@ MapResult analyse_map(const AnalysisSetup& setup, const GroundTruthLog& truth, c
     for (const auto& s : log.statuses)
       if (s.state == kMeasuring && s.request_id == m.request_id && s.stamp <= m.stamp && s.stamp > previous_map_time)
         r.start_time = s.stamp;
-  r.truth_time = r.start_time.value_or(m.stamp);
+  // A START sent before the monitor had joined is not seen: the map's stamp less the typical latency.
+  r.truth_time = r.start_time.value_or(m.stamp - fallback_latency_s);
   if (r.start_time) r.latency_s = m.stamp - *r.start_time;
   const auto frame = truth_frame(setup, truth, r.truth_time);
   if (!frame) return r;
@@ -96,8 +97,17 @@ Analysis analyse(const AnalysisSetup& setup, const GroundTruthLog& truth, const 
   for (const auto& m : log.maps)
     if (maps.empty() || m.calibration_id > maps.back().calibration_id) maps.push_back(m);
   double previous = 0;
+  std::vector<double> latencies;
   for (const auto& m : maps) {
-    out.maps.push_back(analyse_map(setup, truth, log, m, previous));
+    const MapResult r = analyse_map(setup, truth, log, m, previous, 0.0);
+    if (r.latency_s) latencies.push_back(*r.latency_s);
+    previous = m.stamp;
+  }
+  std::sort(latencies.begin(), latencies.end());
+  const double typical_latency = latencies.empty() ? 0.0 : latencies[latencies.size() / 2];
+  previous = 0;
+  for (const auto& m : maps) {
+    out.maps.push_back(analyse_map(setup, truth, log, m, previous, typical_latency));
     previous = m.stamp;
   }
   for (const auto& s : log.statuses)

@@ -1,7 +1,8 @@
 // Errors of what the monitor saw against the ground truth, in the map frame (the paper's gauge
 // computed from the true anchor positions at the time in question; see gauge_frame.hpp):
 // - a map is compared with the truth at the time its round was measured: the START command's
-//   stamp (else the MEASURING status', else the map's own stamp);
+//   stamp (else the MEASURING status', else the map's own stamp less the median START->map
+//   latency of the other maps: the monitor misses a START sent before it had joined);
 // - a tag fix with the tag's truth at the fix's stamp (the time of its ranges), in the gauge frame
 //   of the anchors' truth at that same time.
 // Anchor errors cover the anchors the gauge leaves free (all but the origin anchor) unless the
