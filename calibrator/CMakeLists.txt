@@ -1,0 +1,23 @@
+# uwb::calibration: anchor self-calibration from inter-anchor ranges (DDS-free).
+add_library(uwb_calibration STATIC
+  src/calibrator.cpp
+  src/consensus_configuration.cpp
+  src/crlb.cpp
+  src/dense_solver.cpp
+  src/frame_model.cpp
+  src/geometry_checks.cpp
+  src/graph_checks.cpp
+  src/map_frame.cpp
+  src/mds_configuration.cpp
+  src/measurements.cpp
+  src/paper_configuration.cpp
+  src/paper_solver.cpp
+  src/relocalization.cpp
+)
+add_library(uwb::calibration ALIAS uwb_calibration)
+target_include_directories(uwb_calibration
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(uwb_calibration PUBLIC Eigen3::Eigen PRIVATE Ceres::ceres)
+target_compile_features(uwb_calibration PUBLIC cxx_std_17)
+uwb_warnings(uwb_calibration)

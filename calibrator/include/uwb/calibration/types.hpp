@@ -1,0 +1,119 @@
+// Input and output types of the anchor self-calibration library.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace uwb::calibration {
+
+// One anchor of the deployment, in calibration order: index 0 is the origin, index 1 defines +x,
+// the rest lie at +y (3-D: index 2 in the xy-plane at +y, index 3 at +z).
+struct AnchorSpec {
+  std::uint16_t id = 0;
+  std::optional<double> height;            // known mounting height (z when dimensions == 2)
+  std::optional<Eigen::Vector3d> position; // known position; required when fixed
+  bool fixed = false;                      // position pins the map frame
+};
+
+// One inter-anchor range of a round. i->j and j->i may both be present; pairs may be missing.
+struct PairRange {
+  std::uint16_t from = 0;
+  std::uint16_t to = 0;
+  double distance_m = 0.0;  // mean of `samples` measurements
+  double stddev_m = 0.0;    // standard deviation of those samples; 0 = unknown
+  std::uint32_t samples = 1;
+};
+
+struct AnchorPosition {
+  std::uint16_t id = 0;
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+};
+
+enum class Method {
+  Robust,  // weighted, robust, MDS start, fixed-anchor frames, covariance (the default)
+  Paper,   // the TIERS 2020 seed: trilateration from anchors 0 and 1, then plain least squares (Ceres)
+};
+
+enum class Loss { Trivial, Huber, Cauchy, GemanMcClure };
+
+struct Options {
+  Method method = Method::Robust;
+  int dimensions = 2;          // 2: planar solve, z = known height (default 0); 3: full 3-D
+  bool estimate_bias = false;  // solve a common additive range offset with the positions
+
+  // Robust method only.
+  Loss loss = Loss::Cauchy;    // final loss (Cauchy: quadratic inside loss_scale, Cauchy tail beyond);
+                               // a Huber stage runs first when loss != Trivial
+  bool nlos_one_sided = true;  // robust loss only on ranges longer than the model (NLOS is always
+                               // too long); ranges shorter than the model stay quadratic
+  double loss_scale = 3.0;     // where the robust loss starts discounting, in units of a range's sigma
+  double warm_start_scale = 1.0;  // scale of the Huber stage before the final loss (sigma units):
+                                  // small, so NLOS ranges barely pull the start
+  double default_sigma_m = 0.05;  // per-sample SD assumed where a range reports stddev 0
+  double min_sigma_m = 0.01;      // floor on the sigma of a reported mean (cm quantisation, pair bias)
+  double sigma_prior_dof = 4.0;   // reported SDs are shrunk toward their median with this weight
+  double max_discounted_fraction = 0.5;  // refuse when the loss discounts more of the ranges
+  bool refuse_ambiguous_outliers = true;  // refuse when a range is clearly NLOS but the ranges
+                                          // around it have no redundancy to tell which one it is
+  double min_outlier_m = 0.1;             // ... "clearly NLOS": beyond 4/3 loss_scale and this
+  double min_redundancy = 0.02;           // redundancy number 1 - leverage below which a pair has
+                                          // no check (an outlier there could be swapped for it)
+
+  // Both methods.
+  int max_iterations = 50;
+  double max_range_m = 1000.0;        // longer ranges are dropped as absurd
+  double min_extent_m = 0.3;          // RMS distance of the anchors from their best line (2-D) /
+                                      // plane (3-D) below which the geometry is refused
+  double max_position_sigma_m = 1.0;  // refuse a map with an anchor less certain than this
+};
+
+struct AnchorEstimate {
+  std::uint16_t id = 0;
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();      // map frame, metres
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();    // map frame, m^2
+  bool is_fixed = false;
+};
+
+// A pair of anchors whose range(s) the robust loss discounted.
+struct DiscountedPair {
+  std::uint16_t from = 0;  // the one earlier in calibration order
+  std::uint16_t to = 0;
+  double residual_m = 0.0; // measured minus fitted (largest of the pair's ranges), after bias
+};
+
+// What happened to the input ranges.
+struct InputCounts {
+  std::size_t received = 0;
+  std::size_t used = 0;
+  std::size_t dropped_invalid = 0;     // NaN, infinite, <= 0, or longer than max_range_m
+  std::size_t dropped_unknown_id = 0;  // from/to not an anchor of the deployment
+  std::size_t dropped_self = 0;        // from == to
+  std::size_t stddev_ignored = 0;      // NaN/negative stddev, treated as unknown
+};
+
+struct Result {
+  bool ok = false;
+  std::string reason;  // why it was refused (empty when ok)
+
+  std::vector<AnchorEstimate> anchors;  // in calibration order
+  double residual_rms_m = 0.0;      // RMS of measured - fitted over the ranges the loss kept
+  double residual_rms_all_m = 0.0;  // ... over every range used
+  bool bias_estimated = false;
+  double bias_m = 0.0;              // measured = true distance + bias
+  double bias_stddev_m = 0.0;
+  std::vector<DiscountedPair> discounted;
+  int iterations = 0;
+  bool chirality_from_previous = false;  // the mirror image was chosen to match the previous map
+  InputCounts input;
+  std::vector<std::string> notes;   // things worth logging that did not stop the solve
+
+  explicit operator bool() const { return ok; }
+  std::vector<AnchorPosition> positions() const;
+};
+
+}  // namespace uwb::calibration

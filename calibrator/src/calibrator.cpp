@@ -1,0 +1,495 @@
+#include "uwb/calibration/calibrator.hpp"
+
+#include "dense_solver.hpp"
+#include "frame_model.hpp"
+#include "geometry_checks.hpp"
+#include "graph_checks.hpp"
+#include "initial_guess.hpp"
+#include "measurements.hpp"
+#include "paper_solver.hpp"
+#include "relocalization.hpp"
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <unordered_map>
+
+namespace uwb::calibration {
+
+using namespace detail;
+
+std::vector<AnchorPosition> Result::positions() const {
+  std::vector<AnchorPosition> out;
+  out.reserve(anchors.size());
+  for (const auto& a : anchors) out.push_back({a.id, a.position});
+  return out;
+}
+
+namespace {
+
+Result refuse(Result r, std::string reason) {
+  r.ok = false;
+  r.reason = std::move(reason);
+  r.anchors.clear();
+  r.discounted.clear();
+  return r;
+}
+
+std::string fmt_m(double v) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.3g m", v);
+  return buf;
+}
+
+std::string drop_summary(const InputCounts& c) {
+  std::string s;
+  auto add = [&](std::size_t n, const char* what) {
+    if (!n) return;
+    s += (s.empty() ? " (dropped " : ", ") + std::to_string(n) + " " + what;
+  };
+  add(c.dropped_invalid, "invalid (NaN, non-positive or absurd) ranges");
+  add(c.dropped_unknown_id, "ranges with unknown anchor ids");
+  add(c.dropped_self, "self-ranges");
+  if (!s.empty()) s += " of " + std::to_string(c.received) + ")";
+  return s;
+}
+
+std::string validate_options(const Options& o) {
+  if (o.dimensions != 2 && o.dimensions != 3)
+    return "invalid options: dimensions must be 2 or 3, got " + std::to_string(o.dimensions);
+  if (!(o.loss_scale > 0.0) || !std::isfinite(o.loss_scale)) return "invalid options: loss_scale must be > 0";
+  if (!(o.warm_start_scale > 0.0) || !std::isfinite(o.warm_start_scale))
+    return "invalid options: warm_start_scale must be > 0";
+  if (!(o.default_sigma_m > 0.0) || !std::isfinite(o.default_sigma_m))
+    return "invalid options: default_sigma_m must be > 0";
+  if (!(o.min_sigma_m > 0.0)) return "invalid options: min_sigma_m must be > 0";
+  if (o.max_iterations < 1) return "invalid options: max_iterations must be >= 1";
+  if (!(o.max_range_m > 0.0)) return "invalid options: max_range_m must be > 0";
+  return {};
+}
+
+}  // namespace
+
+struct Calibrator::Impl {
+  Options options;
+  FrameModel frame;
+  MeasurementSet set;
+  MdsWorkspace mds;
+  SolverWorkspace solver;
+  RelocalizationWorkspace relo;
+  std::vector<int> suspects, suspect_count;
+  std::vector<Eigen::Vector3d> config, positions;
+  std::vector<std::optional<Eigen::Vector3d>> prev;
+  Eigen::VectorXd x, x_alt;
+  std::vector<double> res;
+
+  Result run(const std::vector<AnchorSpec>& anchors, const std::vector<PairRange>& ranges,
+             const std::vector<AnchorPosition>* previous);
+  bool start_from_mds(const std::vector<AnchorSpec>& anchors, bool with_bias, Eigen::VectorXd& out,
+                      std::string& reason);
+  double discounted_fraction(const Problem& p, const LossSpec& loss, const Eigen::VectorXd& xv);
+  std::string ambiguous_outlier(const std::vector<AnchorSpec>& anchors, const Problem& p, const LossSpec& loss,
+                                const Eigen::VectorXd& xv, const Eigen::MatrixXd& hinv);
+  std::vector<double> lev;
+  void escape_local_minima(const std::vector<AnchorSpec>& anchors, const Problem& p, const LossSpec& loss,
+                           Eigen::VectorXd& xv, int& iterations);
+};
+
+void Calibrator::Impl::escape_local_minima(const std::vector<AnchorSpec>& anchors, const Problem& p,
+                                           const LossSpec& loss, Eigen::VectorXd& xv, int& iterations) {
+  if (loss.kind == Loss::Trivial) return;
+  const std::size_t n = anchors.size();
+  double cost = robust_cost(p, loss, xv, solver);
+  for (int round = 0; round < 3; ++round) {
+    residuals_m(p, xv, res, solver);
+    suspect_count.assign(n, 0);
+    for (std::size_t k = 0; k < res.size(); ++k)
+      if (is_discounted(loss, res[k] / set.list[k].sigma)) {
+        ++suspect_count[static_cast<std::size_t>(set.list[k].i)];
+        ++suspect_count[static_cast<std::size_t>(set.list[k].j)];
+      }
+    suspects.clear();
+    for (std::size_t i = 0; i < n; ++i)
+      if (suspect_count[i] > 0) suspects.push_back(static_cast<int>(i));
+    if (suspects.empty()) return;
+    std::stable_sort(suspects.begin(), suspects.end(), [&](int a, int b) {
+      return suspect_count[static_cast<std::size_t>(a)] > suspect_count[static_cast<std::size_t>(b)];
+    });
+    bool improved = false;
+    const std::vector<int> round_suspects = suspects;
+    for (int k : round_suspects) {
+      // One anchor at a time: move it to its best candidate, re-solve everything, keep if better.
+      positions_of(frame, xv.head(frame.nfree), positions);
+      const double bias = p.with_bias ? xv(frame.nfree) : 0.0;
+      const std::vector<int> one{k};
+      if (relocalize_anchors(frame, set.list, loss, bias, one, positions, relo) == 0) continue;
+      align_to_frame(frame, anchors, positions, prev.empty() ? nullptr : &prev);
+      project(frame, positions, x_alt);
+      if (p.with_bias) {
+        x_alt.conservativeResize(frame.nfree + 1);
+        x_alt(frame.nfree) = bias;
+      }
+      const SolveReport r = solve_lm(p, loss, options.max_iterations, x_alt, solver);
+      iterations += r.iterations;
+      if (!r.singular && r.cost < cost - 1e-6 * (1.0 + cost)) {
+        xv = x_alt;
+        cost = r.cost;
+        improved = true;
+      }
+    }
+    if (!improved) return;
+  }
+}
+
+// A clear outlier (beyond 4/3 of the loss scale, 4 sigma by default, and min_outlier_m) is only identified when the kept ranges of its two
+// anchors are checked by others: a kept pair with redundancy ~0 could be the NLOS one instead.
+std::string Calibrator::Impl::ambiguous_outlier(const std::vector<AnchorSpec>& anchors, const Problem& p,
+                                                const LossSpec& loss, const Eigen::VectorXd& xv,
+                                                const Eigen::MatrixXd& hinv) {
+  const std::size_t n = anchors.size();
+  residuals_m(p, xv, res, solver);
+  std::vector<char> near_outlier(n, 0);
+  std::vector<std::pair<int, int>> outliers;
+  for (std::size_t k = 0; k < res.size(); ++k) {
+    const Measurement& m = set.list[k];
+    const double r = res[k] / m.sigma;
+    if (is_discounted(loss, r) && std::abs(r) > (4.0 / 3.0) * loss.scale && std::abs(res[k]) > options.min_outlier_m) {
+      near_outlier[static_cast<std::size_t>(m.i)] = near_outlier[static_cast<std::size_t>(m.j)] = 1;
+      outliers.emplace_back(std::min(m.i, m.j), std::max(m.i, m.j));
+    }
+  }
+  if (outliers.empty()) return {};
+  leverages(p, loss, xv, hinv, lev, solver);
+  std::map<std::pair<int, int>, double> pair_leverage;
+  for (std::size_t k = 0; k < res.size(); ++k) {
+    const Measurement& m = set.list[k];
+    if (!near_outlier[static_cast<std::size_t>(m.i)] && !near_outlier[static_cast<std::size_t>(m.j)]) continue;
+    if (is_discounted(loss, res[k] / m.sigma)) continue;
+    pair_leverage[{std::min(m.i, m.j), std::max(m.i, m.j)}] += lev[k];
+  }
+  for (const auto& [key, h] : pair_leverage) {
+    if (1.0 - h < options.min_redundancy) {
+      const auto& o = outliers.front();
+      return "ambiguous outlier: the range " + std::to_string(anchors[static_cast<std::size_t>(o.first)].id) + "-" +
+             std::to_string(anchors[static_cast<std::size_t>(o.second)].id) +
+             " disagrees with the others (NLOS?) but the network has too few redundant ranges to tell which "
+             "range is wrong (pair " + std::to_string(anchors[static_cast<std::size_t>(key.first)].id) + "-" +
+             std::to_string(anchors[static_cast<std::size_t>(key.second)].id) +
+             " is unchecked); add anchors or ranges";
+    }
+  }
+  return {};
+}
+
+double Calibrator::Impl::discounted_fraction(const Problem& p, const LossSpec& loss, const Eigen::VectorXd& xv) {
+  residuals_m(p, xv, res, solver);
+  std::size_t k = 0;
+  for (std::size_t m = 0; m < res.size(); ++m)
+    if (is_discounted(loss, res[m] / set.list[m].sigma)) ++k;
+  return res.empty() ? 0.0 : static_cast<double>(k) / static_cast<double>(res.size());
+}
+
+bool Calibrator::Impl::start_from_mds(const std::vector<AnchorSpec>& anchors, bool with_bias, Eigen::VectorXd& out,
+                                      std::string& reason) {
+  double extent = 0.0;
+  if (!mds_configuration(anchors, frame.dims, set, mds, config, extent, reason)) return false;
+  const bool frame_from_anchors = frame.kind != FrameKind::Pinned;
+  if (frame_from_anchors && extent < options.min_extent_m) {
+    reason = std::string("degenerate geometry: the anchors are ") + (frame.dims == 2 ? "collinear" : "coplanar") +
+             " (RMS distance from their best " + (frame.dims == 2 ? "line " : "plane ") + fmt_m(extent) +
+             ", below min_extent_m " + fmt_m(options.min_extent_m) + ")";
+    return false;
+  }
+  align_to_frame(frame, anchors, config, prev.empty() ? nullptr : &prev);
+  project(frame, config, out);
+  if (with_bias) {
+    out.conservativeResize(frame.nfree + 1);
+    out(frame.nfree) = 0.0;
+  }
+  return true;
+}
+
+Result Calibrator::Impl::run(const std::vector<AnchorSpec>& anchors, const std::vector<PairRange>& ranges,
+                             const std::vector<AnchorPosition>* previous) {
+  Result out;
+  std::string reason = validate_options(options);
+  if (!reason.empty()) return refuse(out, reason);
+  const int dims = options.dimensions;
+  const bool robust = options.method == Method::Robust;
+  const std::size_t n = anchors.size();
+  const std::size_t min_anchors = dims == 2 ? 3 : 4;
+  if (n < min_anchors)
+    return refuse(out, "too few anchors: a " + std::to_string(dims) + "-D calibration needs at least " +
+                           std::to_string(min_anchors) + ", got " + std::to_string(n));
+  for (const auto& a : anchors) {
+    if ((a.height && !std::isfinite(*a.height)) || (a.position && !a.position->allFinite()))
+      return refuse(out, "anchor " + std::to_string(a.id) + " has a non-finite height or position");
+  }
+  if (!build_frame(anchors, dims, frame, reason)) return refuse(out, reason);
+  if (!clean_ranges(anchors, ranges, options.max_range_m, set, reason)) return refuse(out, reason);
+  out.input = set.counts;
+  if (set.list.empty())
+    return refuse(out, "no usable ranges: received " + std::to_string(set.counts.received) + drop_summary(set.counts));
+  if (robust) assign_robust_sigmas(set, options);
+  else assign_unit_sigmas(set);
+  GraphStats stats;
+  if (!check_graph(anchors, frame, set, stats, reason)) return refuse(out, reason + drop_summary(set.counts));
+  if (!generically_rigid(frame, set))
+    return refuse(out, "the range graph is not rigid: some anchors can move together while keeping every range "
+                       "(" + std::to_string(stats.constraining_pairs) + " pairs for " + std::to_string(frame.nfree) +
+                       " free coordinates); add ranges between the groups" + drop_summary(set.counts));
+  if (set.counts.dropped_invalid + set.counts.dropped_unknown_id + set.counts.dropped_self > 0)
+    out.notes.push_back("input" + drop_summary(set.counts));
+
+  bool with_bias = false;
+  if (options.estimate_bias) {
+    if (!robust) {
+      out.notes.push_back("estimate_bias ignored: the Paper method has no bias term");
+    } else if (stats.unique_pairs <= frame.nfree + 1) {
+      out.notes.push_back("estimate_bias ignored: the network cannot determine a range bias (" +
+                          std::to_string(stats.unique_pairs) + " ranged pairs do not exceed the " +
+                          std::to_string(frame.nfree) + " free coordinates + 1)");
+    } else {
+      with_bias = true;
+    }
+  }
+
+  // Previous map, by index.
+  prev.clear();
+  bool prev_complete = false;
+  if (previous && robust) {
+    std::unordered_map<std::uint16_t, Eigen::Vector3d> by_id;
+    for (const auto& p : *previous)
+      if (p.position.allFinite()) by_id[p.id] = p.position;
+    prev.assign(n, std::nullopt);
+    std::size_t found = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      auto it = by_id.find(anchors[i].id);
+      if (it != by_id.end()) {
+        prev[i] = it->second;
+        ++found;
+      }
+    }
+    if (found == 0) prev.clear();
+    prev_complete = found == n;
+  } else if (previous) {
+    out.notes.push_back("previous map ignored by the Paper method");
+  }
+
+  const Problem problem{&frame, &set.list, with_bias};
+  const LossSpec huber{Loss::Huber, options.loss == Loss::Huber ? options.loss_scale : options.warm_start_scale,
+                       options.nlos_one_sided};
+  const LossSpec final_loss{options.loss, options.loss_scale, options.nlos_one_sided};
+
+  if (robust) {
+    bool from_previous = false;
+    if (prev_complete) {
+      config.resize(n);
+      for (std::size_t i = 0; i < n; ++i) config[i] = *prev[i];
+      align_to_frame(frame, anchors, config, &prev);
+      project(frame, config, x);
+      if (with_bias) {
+        x.conservativeResize(frame.nfree + 1);
+        x(frame.nfree) = 0.0;
+      }
+      from_previous = true;
+    } else if (!start_from_mds(anchors, with_bias, x, reason)) {
+      return refuse(out, reason);
+    }
+    auto solve_stages = [&](Eigen::VectorXd& xv, int& iterations, bool& singular) {
+      singular = false;
+      SolveReport r1;
+      if (final_loss.kind != Loss::Trivial) r1 = solve_lm(problem, huber, options.max_iterations, xv, solver);
+      iterations += r1.iterations;
+      singular |= r1.singular;
+      if (final_loss.kind != Loss::Huber) {
+        const SolveReport r2 = solve_lm(problem, final_loss, options.max_iterations, xv, solver);
+        iterations += r2.iterations;
+        singular |= r2.singular;
+        return r2.cost;
+      }
+      return r1.cost;
+    };
+    bool singular = false;
+    double cost = solve_stages(x, out.iterations, singular);
+    if (from_previous && (singular || discounted_fraction(problem, final_loss, x) > 0.25)) {
+      // The previous map may be too far from the anchors' new places: try the MDS start as well.
+      Eigen::VectorXd x_mds;
+      if (start_from_mds(anchors, with_bias, x_mds, reason)) {
+        bool singular_alt = false;
+        const double cost_alt = solve_stages(x_mds, out.iterations, singular_alt);
+        if (!singular_alt && (singular || cost_alt < cost)) {
+          x.swap(x_mds);
+          cost = cost_alt;
+          singular = false;
+          out.notes.push_back("the previous map was a poor start; solved from MDS instead");
+        }
+      }
+    }
+    if (!singular) escape_local_minima(anchors, problem, final_loss, x, out.iterations);
+    if (!singular && final_loss.kind != Loss::Trivial && discounted_fraction(problem, final_loss, x) > 0.0) {
+      // Some ranges disagree: NLOS may have bent the start. Try the consensus start as well.
+      const double bias = with_bias ? x(frame.nfree) : 0.0;
+      std::vector<double> sig;
+      for (const auto& m : set.list) sig.push_back(m.sigma);
+      std::nth_element(sig.begin(), sig.begin() + static_cast<std::ptrdiff_t>(sig.size() / 2), sig.end());
+      const double tol = std::max(0.15, 6.0 * sig[sig.size() / 2]);
+      const int bases = n <= 16 ? 8 : 3;
+      if (consensus_configuration(anchors, dims, set, bias, tol, bases, config)) {
+        align_to_frame(frame, anchors, config, prev.empty() ? nullptr : &prev);
+        Eigen::VectorXd x_cons;
+        project(frame, config, x_cons);
+        if (with_bias) {
+          x_cons.conservativeResize(frame.nfree + 1);
+          x_cons(frame.nfree) = bias;
+        }
+        // Already near a consensus: straight to the final loss (a Huber stage would let the NLOS
+        // ranges pull it back).
+        const SolveReport rc = solve_lm(problem, final_loss, options.max_iterations, x_cons, solver);
+        out.iterations += rc.iterations;
+        if (!rc.singular) {
+          escape_local_minima(anchors, problem, final_loss, x_cons, out.iterations);
+          if (robust_cost(problem, final_loss, x_cons, solver) < robust_cost(problem, final_loss, x, solver) - 1e-9)
+            x.swap(x_cons);
+        }
+      }
+    }
+    if (singular) return refuse(out, "degenerate geometry: the normal equations are singular at the solution");
+  } else {
+    if (!paper_configuration(anchors, dims, set, config, reason)) return refuse(out, reason);
+    align_to_frame(frame, anchors, config, nullptr);
+    project(frame, config, x);
+    const PaperSolveReport pr = solve_paper_ceres(frame, set.list, options.max_iterations, x);
+    out.iterations = pr.iterations;
+    if (!pr.usable) return refuse(out, "the least-squares solve failed: " + pr.message);
+  }
+
+  // Discrete symmetries (mirror image, half turns) of the frame.
+  positions_of(frame, x.head(frame.nfree), positions);
+  out.chirality_from_previous = normalize(frame, positions, prev.empty() ? nullptr : &prev);
+  {
+    Eigen::VectorXd q;
+    project(frame, positions, q);
+    x.head(frame.nfree) = q;
+  }
+
+  if (frame.kind != FrameKind::Pinned) {
+    const double extent = weakest_extent(positions, dims);
+    if (extent < options.min_extent_m)
+      return refuse(out, std::string("degenerate geometry: the anchors are ") + (dims == 2 ? "collinear" : "coplanar") +
+                             " (RMS distance from their best " + (dims == 2 ? "line " : "plane ") + fmt_m(extent) +
+                             ", below min_extent_m " + fmt_m(options.min_extent_m) + ")");
+  }
+
+  // Residuals and what the loss discounted.
+  const LossSpec used_loss = robust ? final_loss : LossSpec{};
+  residuals_m(problem, x, res, solver);
+  double ss_kept = 0.0, ss_all = 0.0, ss_white = 0.0;
+  std::size_t kept = 0, discounted = 0;
+  std::map<std::pair<int, int>, double> worst;
+  for (std::size_t k = 0; k < res.size(); ++k) {
+    const Measurement& m = set.list[k];
+    const double r = res[k];
+    ss_all += r * r;
+    if (is_discounted(used_loss, r / m.sigma)) {
+      ++discounted;
+      const auto key = std::make_pair(std::min(m.i, m.j), std::max(m.i, m.j));
+      auto it = worst.find(key);
+      if (it == worst.end() || std::abs(r) > std::abs(it->second)) worst[key] = r;
+    } else {
+      ++kept;
+      ss_kept += r * r;
+      ss_white += (r / m.sigma) * (r / m.sigma);
+    }
+  }
+  out.residual_rms_all_m = std::sqrt(ss_all / static_cast<double>(res.size()));
+  out.residual_rms_m = kept ? std::sqrt(ss_kept / static_cast<double>(kept)) : 0.0;
+  const double frac = static_cast<double>(discounted) / static_cast<double>(res.size());
+  if (robust && frac > options.max_discounted_fraction)
+    return refuse(out, "too many inconsistent ranges: the robust loss discounted " + std::to_string(discounted) +
+                           " of " + std::to_string(res.size()) + " (max_discounted_fraction " +
+                           std::to_string(options.max_discounted_fraction) + ")");
+  for (const auto& [key, r] : worst)
+    out.discounted.push_back({anchors[static_cast<std::size_t>(key.first)].id,
+                              anchors[static_cast<std::size_t>(key.second)].id, r});
+
+  // Covariance from the information matrix over the free coordinates (and bias).
+  const int np = problem.size();
+  Eigen::MatrixXd cov;
+  if (np > 0) {
+    normal_equations(problem, used_loss, WeightMode::Information, x, solver);
+    solver.llt.compute(solver.h.selfadjointView<Eigen::Lower>());
+    if (solver.llt.info() != Eigen::Success) {
+      return refuse(out, "degenerate geometry: the anchor positions are not determined by the ranges "
+                         "(collinear/coplanar anchors or the ranges the loss kept are not rigid)");
+    }
+    cov = solver.llt.solve(Eigen::MatrixXd::Identity(np, np));
+    if (robust && options.refuse_ambiguous_outliers) {
+      const std::string why = ambiguous_outlier(anchors, problem, used_loss, x, cov);
+      if (!why.empty()) return refuse(out, why);
+    }
+    const bool posterior = !robust || !set.any_stddev_known;
+    if (posterior) {
+      const double dof = static_cast<double>(kept) - static_cast<double>(np);
+      double factor;
+      if (dof > 0.0) factor = ss_white / dof;
+      else factor = robust ? 1.0 : options.default_sigma_m * options.default_sigma_m;
+      cov *= factor;
+    }
+  }
+  out.anchors.resize(n);
+  double worst_sigma = 0.0;
+  std::size_t worst_anchor = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    AnchorEstimate& e = out.anchors[i];
+    const AnchorParam& a = frame.params[i];
+    e.id = anchors[i].id;
+    e.is_fixed = anchors[i].fixed;
+    e.position = positions[i];
+    e.covariance.setZero();
+    if (a.nfree > 0) {
+      const Eigen::MatrixXd b = a.basis.leftCols(a.nfree);
+      e.covariance = b * cov.block(a.offset, a.offset, a.nfree, a.nfree) * b.transpose();
+    }
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(e.covariance, Eigen::EigenvaluesOnly);
+    const double s = std::sqrt(std::max(es.eigenvalues()(2), 0.0));
+    if (!(s <= worst_sigma)) {
+      worst_sigma = s;
+      worst_anchor = i;
+    }
+  }
+  if (!(worst_sigma <= options.max_position_sigma_m))
+    return refuse(out, "degenerate geometry: anchor " + std::to_string(anchors[worst_anchor].id) +
+                           " is determined only to +-" + fmt_m(worst_sigma) + " (max_position_sigma_m " +
+                           fmt_m(options.max_position_sigma_m) + ")");
+  if (with_bias) {
+    out.bias_estimated = true;
+    out.bias_m = x(frame.nfree);
+    out.bias_stddev_m = std::sqrt(std::max(cov(np - 1, np - 1), 0.0));
+  }
+  out.ok = true;
+  return out;
+}
+
+Calibrator::Calibrator(Options options) : impl_(std::make_unique<Impl>()) { impl_->options = options; }
+Calibrator::~Calibrator() = default;
+Calibrator::Calibrator(Calibrator&&) noexcept = default;
+Calibrator& Calibrator::operator=(Calibrator&&) noexcept = default;
+
+const Options& Calibrator::options() const { return impl_->options; }
+void Calibrator::set_options(const Options& options) { impl_->options = options; }
+
+Result Calibrator::calibrate(const std::vector<AnchorSpec>& anchors, const std::vector<PairRange>& ranges,
+                             const std::vector<AnchorPosition>* previous) {
+  return impl_->run(anchors, ranges, previous);
+}
+
+Result calibrate(const std::vector<AnchorSpec>& anchors, const std::vector<PairRange>& ranges,
+                 const Options& options, const std::vector<AnchorPosition>* previous) {
+  Calibrator c(options);
+  return c.calibrate(anchors, ranges, previous);
+}
+
+}  // namespace uwb::calibration

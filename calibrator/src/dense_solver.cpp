@@ -1,0 +1,198 @@
+#include "dense_solver.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace uwb::calibration::detail {
+namespace {
+
+void compute_positions(const FrameModel& frame, const Eigen::VectorXd& x, std::vector<Eigen::Vector3d>& pos) {
+  pos.resize(frame.params.size());
+  for (std::size_t i = 0; i < frame.params.size(); ++i) {
+    const AnchorParam& a = frame.params[i];
+    Eigen::Vector3d p = a.origin;
+    for (int k = 0; k < a.nfree; ++k) p += a.basis.col(k) * x(a.offset + k);
+    pos[i] = p;
+  }
+}
+
+double bias_of(const Problem& p, const Eigen::VectorXd& x) { return p.with_bias ? x(p.frame->nfree) : 0.0; }
+
+}  // namespace
+
+double robust_cost(const Problem& p, const LossSpec& loss, const Eigen::VectorXd& x, SolverWorkspace& ws) {
+  compute_positions(*p.frame, x, ws.pos);
+  const double b = bias_of(p, x);
+  double cost = 0.0;
+  for (const Measurement& m : *p.meas) {
+    const double dist = (ws.pos[static_cast<std::size_t>(m.i)] - ws.pos[static_cast<std::size_t>(m.j)]).norm();
+    cost += evaluate_loss(loss, (m.d - dist - b) / m.sigma).rho;
+  }
+  return 0.5 * cost;
+}
+
+void residuals_m(const Problem& p, const Eigen::VectorXd& x, std::vector<double>& out, SolverWorkspace& ws) {
+  compute_positions(*p.frame, x, ws.pos);
+  const double b = bias_of(p, x);
+  out.resize(p.meas->size());
+  for (std::size_t k = 0; k < p.meas->size(); ++k) {
+    const Measurement& m = (*p.meas)[k];
+    out[k] = m.d - (ws.pos[static_cast<std::size_t>(m.i)] - ws.pos[static_cast<std::size_t>(m.j)]).norm() - b;
+  }
+}
+
+void normal_equations(const Problem& p, const LossSpec& loss, WeightMode mode, const Eigen::VectorXd& x,
+                      SolverWorkspace& ws) {
+  const FrameModel& frame = *p.frame;
+  const int n = p.size();
+  compute_positions(frame, x, ws.pos);
+  const double b = bias_of(p, x);
+  ws.h.setZero(n, n);
+  ws.g.setZero(n);
+  int idx[7];
+  double val[7];
+  for (const Measurement& m : *p.meas) {
+    const AnchorParam& pa = frame.params[static_cast<std::size_t>(m.i)];
+    const AnchorParam& pb = frame.params[static_cast<std::size_t>(m.j)];
+    const Eigen::Vector3d dv = ws.pos[static_cast<std::size_t>(m.i)] - ws.pos[static_cast<std::size_t>(m.j)];
+    const double dist = dv.norm();
+    const double inv_sigma = 1.0 / m.sigma;
+    const double r = (m.d - dist - b) * inv_sigma;
+    const LossValue lv = evaluate_loss(loss, r);
+    const double w = mode == WeightMode::Irls ? lv.d1 : std::max(lv.d1 + 2.0 * r * r * lv.d2, 0.0);
+    int cnt = 0;
+    if (dist > 1e-12) {
+      const Eigen::Vector3d u = dv / dist;
+      for (int k = 0; k < pa.nfree; ++k) {
+        idx[cnt] = pa.offset + k;
+        val[cnt++] = -u.dot(pa.basis.col(k)) * inv_sigma;
+      }
+      for (int k = 0; k < pb.nfree; ++k) {
+        idx[cnt] = pb.offset + k;
+        val[cnt++] = u.dot(pb.basis.col(k)) * inv_sigma;
+      }
+    }
+    if (p.with_bias) {
+      idx[cnt] = frame.nfree;
+      val[cnt++] = -inv_sigma;
+    }
+    // The IRLS gradient uses rho' whatever the mode (it is only used by the solver).
+    const double wg = lv.d1 * r;
+    for (int s = 0; s < cnt; ++s) {
+      ws.g(idx[s]) += wg * val[s];
+      const double ws_val = w * val[s];
+      for (int t = 0; t < cnt; ++t)
+        if (idx[s] >= idx[t]) ws.h(idx[s], idx[t]) += ws_val * val[t];
+    }
+  }
+}
+
+void leverages(const Problem& p, const LossSpec& loss, const Eigen::VectorXd& x, const Eigen::MatrixXd& hinv,
+               std::vector<double>& out, SolverWorkspace& ws) {
+  const FrameModel& frame = *p.frame;
+  compute_positions(frame, x, ws.pos);
+  const double b = bias_of(p, x);
+  out.assign(p.meas->size(), 0.0);
+  int idx[7];
+  double val[7];
+  for (std::size_t k = 0; k < p.meas->size(); ++k) {
+    const Measurement& m = (*p.meas)[k];
+    const AnchorParam& pa = frame.params[static_cast<std::size_t>(m.i)];
+    const AnchorParam& pb = frame.params[static_cast<std::size_t>(m.j)];
+    const Eigen::Vector3d dv = ws.pos[static_cast<std::size_t>(m.i)] - ws.pos[static_cast<std::size_t>(m.j)];
+    const double dist = dv.norm();
+    const double inv_sigma = 1.0 / m.sigma;
+    const double r = (m.d - dist - b) * inv_sigma;
+    const LossValue lv = evaluate_loss(loss, r);
+    const double w = std::max(lv.d1 + 2.0 * r * r * lv.d2, 0.0);
+    int cnt = 0;
+    if (dist > 1e-12) {
+      const Eigen::Vector3d u = dv / dist;
+      for (int c = 0; c < pa.nfree; ++c) {
+        idx[cnt] = pa.offset + c;
+        val[cnt++] = -u.dot(pa.basis.col(c)) * inv_sigma;
+      }
+      for (int c = 0; c < pb.nfree; ++c) {
+        idx[cnt] = pb.offset + c;
+        val[cnt++] = u.dot(pb.basis.col(c)) * inv_sigma;
+      }
+    }
+    if (p.with_bias) {
+      idx[cnt] = frame.nfree;
+      val[cnt++] = -inv_sigma;
+    }
+    double h = 0.0;
+    for (int s = 0; s < cnt; ++s)
+      for (int t = 0; t < cnt; ++t) h += val[s] * hinv(idx[s], idx[t]) * val[t];
+    out[k] = w * h;
+  }
+}
+
+SolveReport solve_lm(const Problem& p, const LossSpec& loss, int max_iterations, Eigen::VectorXd& x,
+                     SolverWorkspace& ws) {
+  SolveReport rep;
+  const int n = p.size();
+  rep.cost = robust_cost(p, loss, x, ws);
+  if (n == 0) {
+    rep.converged = true;
+    return rep;
+  }
+  double lambda = 1e-4;
+  double nu = 2.0;
+  for (int it = 0; it < max_iterations; ++it) {
+    normal_equations(p, loss, WeightMode::Irls, x, ws);
+    ++rep.iterations;
+    if (ws.g.lpNorm<Eigen::Infinity>() < 1e-12) {
+      rep.converged = true;
+      break;
+    }
+    bool accepted = false;
+    while (!accepted) {
+      ws.a = ws.h;
+      for (int k = 0; k < n; ++k) ws.a(k, k) += lambda * std::max(ws.h(k, k), 1e-9);
+      ws.llt.compute(ws.a.selfadjointView<Eigen::Lower>());
+      if (ws.llt.info() != Eigen::Success) {
+        lambda *= 10.0;
+        if (lambda > 1e12) {
+          rep.singular = true;
+          return rep;
+        }
+        continue;
+      }
+      ws.step = -ws.llt.solve(ws.g);
+      ws.x_new = x + ws.step;
+      const double cost_new = robust_cost(p, loss, ws.x_new, ws);
+      // Predicted decrease of the damped quadratic model.
+      double pred = 0.0;
+      for (int k = 0; k < n; ++k) pred += ws.step(k) * (lambda * std::max(ws.h(k, k), 1e-9) * ws.step(k) - ws.g(k));
+      pred *= 0.5;
+      if (cost_new < rep.cost) {
+        const double decrease = rep.cost - cost_new;
+        const double rho = pred > 0.0 ? decrease / pred : 0.0;
+        x.swap(ws.x_new);
+        rep.cost = cost_new;
+        lambda *= std::max(1.0 / 3.0, 1.0 - std::pow(2.0 * rho - 1.0, 3));
+        nu = 2.0;
+        accepted = true;
+        if (ws.step.norm() <= 1e-9 * (x.norm() + 1e-9) || decrease <= 1e-12 * (rep.cost + 1e-12)) {
+          rep.converged = true;
+          return rep;
+        }
+      } else {
+        if (ws.step.norm() <= 1e-12 * (x.norm() + 1e-12)) {  // cannot improve: a minimum
+          rep.converged = true;
+          return rep;
+        }
+        lambda *= nu;
+        nu *= 2.0;
+        if (lambda > 1e16) {
+          rep.converged = true;
+          return rep;
+        }
+      }
+    }
+  }
+  return rep;
+}
+
+}  // namespace uwb::calibration::detail

@@ -1,0 +1,14 @@
+# Tests of uwb::calibration: CRLB, refusals, frames, and seeded Monte-Carlo accuracy.
+add_executable(calibrator_tests
+  accuracy_test.cpp
+  bias_test.cpp
+  crlb_test.cpp
+  frame_test.cpp
+  mobile_test.cpp
+  nlos_test.cpp
+  refusal_test.cpp
+)
+target_include_directories(calibrator_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(calibrator_tests PRIVATE uwb::calibration GTest::gtest_main)
+uwb_warnings(calibrator_tests)
+gtest_discover_tests(calibrator_tests DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,54 @@
+// A common range offset (DWM1001 sites show -0.3 m to +0.05 m): estimated with the positions.
+#include "monte_carlo.hpp"
+
+#include <gtest/gtest.h>
+
+namespace uwb::calibration {
+namespace {
+
+using sim::Case;
+using sim::Layout;
+
+TEST(Bias, SiteOffsetIsRecoveredAndPositionsReachTheBound) {
+  for (int n : {8, 16}) {
+    Case c;
+    c.anchors = n;
+    c.layout = Layout::Random;
+    c.noise.bias_m = -0.2;
+    c.seed = 3000u + static_cast<std::uint32_t>(n);
+    Options with_bias;
+    with_bias.estimate_bias = true;
+    const sim::Outcome o = sim::run_case(c, with_bias);  // CRLB includes the bias as a nuisance
+    sim::print_outcome("Robust, bias -0.2 m, estimated", c, o);
+    const double mean_bias = o.sum_bias / o.solved;
+    const double bias_rmse = std::sqrt(o.sum_sq_bias_error / o.solved);
+    const double bias_bound = std::sqrt(o.sum_bias_crlb / o.solved);
+    std::printf("[ MC ] bias: mean %.4f m (true -0.2), RMSE %.4f m, sqrt(CRLB) %.4f m, ratio %.3f\n", mean_bias,
+                bias_rmse, bias_bound, bias_rmse / bias_bound);
+    EXPECT_EQ(o.refused, 0) << o.first_refusal;
+    EXPECT_NEAR(mean_bias, -0.2, 3.0 * bias_bound / std::sqrt(o.solved) + 1e-4);
+    EXPECT_LE(bias_rmse / bias_bound, 1.10);
+    EXPECT_LE(o.ratio(), 1.10);
+
+    const sim::Outcome ignored = sim::run_case(c, Options{});
+    sim::print_outcome("Robust, bias -0.2 m, not estimated", c, ignored);
+    EXPECT_GT(ignored.ratio(), 2.0 * o.ratio());  // the offset, not the noise, dominates then
+  }
+}
+
+TEST(Bias, FourAnchorsCannotDetermineItAndSaySo) {
+  const auto anchors = sim::anchor_specs(4);
+  const auto truth = sim::square_layout(4, 20.0);
+  std::mt19937_64 rng(9);
+  const auto round = sim::simulate_round(anchors, truth, sim::NoiseModel{}, rng);
+  Options o;
+  o.estimate_bias = true;
+  const Result r = calibrate(anchors, round.ranges, o);
+  ASSERT_TRUE(r.ok) << r.reason;
+  EXPECT_FALSE(r.bias_estimated);
+  ASSERT_FALSE(r.notes.empty());
+  EXPECT_NE(r.notes.front().find("estimate_bias ignored"), std::string::npos) << r.notes.front();
+}
+
+}  // namespace
+}  // namespace uwb::calibration

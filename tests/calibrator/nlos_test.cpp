@@ -1,0 +1,95 @@
+// NLOS outliers (10 % of pairs, +0.3 m to +3 m): Robust against the outlier-free bound, Paper beside it.
+#include "monte_carlo.hpp"
+
+#include <gtest/gtest.h>
+
+namespace uwb::calibration {
+namespace {
+
+using sim::Case;
+using sim::Layout;
+
+struct NlosParam {
+  int anchors;
+  Layout layout;
+  bool exact;        // exactly 10 % of the pairs each round, or each pair with probability 0.1
+  double max_ratio;  // Robust RMSE / sqrt(outlier-free CRLB)
+};
+
+struct NlosName {
+  std::string operator()(const ::testing::TestParamInfo<NlosParam>& p) const {
+    return std::string(p.param.layout == Layout::Square ? "Square" : "Random") + std::to_string(p.param.anchors) +
+           (p.param.exact ? "Exact" : "Bernoulli");
+  }
+};
+
+class NlosAccuracy : public ::testing::TestWithParam<NlosParam> {};
+
+TEST_P(NlosAccuracy, RobustStaysNearTheOutlierFreeBoundAndBeatsPaper) {
+  Case c;
+  c.anchors = GetParam().anchors;
+  c.layout = GetParam().layout;
+  c.noise.nlos_fraction = 0.10;
+  c.noise.nlos_exact = GetParam().exact;
+  c.seed = 2000u + static_cast<std::uint32_t>(c.anchors) + (c.layout == Layout::Random ? 7u : 0u);
+  const sim::Outcome robust = sim::run_case(c, Options{});
+  sim::print_outcome(GetParam().exact ? "Robust, 10% NLOS exact" : "Robust, 10% NLOS Bernoulli", c, robust);
+  Options paper;
+  paper.method = Method::Paper;
+  Case c_paper = c;
+  c_paper.trials = 300;  // Paper only needs to be shown worse; Ceres at 16 anchors is the slow part
+  const sim::Outcome plain = sim::run_case(c_paper, paper);
+  sim::print_outcome(GetParam().exact ? "Paper, 10% NLOS exact" : "Paper, 10% NLOS Bernoulli", c_paper, plain);
+  // Refusals are allowed only where an outlier cannot be located (rare at these sizes).
+  EXPECT_LE(robust.refused, c.trials / (GetParam().exact ? 50 : 25)) << robust.first_refusal;
+  EXPECT_EQ(robust.refused, robust.refused_ambiguous) << robust.first_refusal;
+  if (GetParam().max_ratio > 0.0) {
+    EXPECT_LE(robust.ratio(), GetParam().max_ratio);
+  }
+  EXPECT_GT(plain.ratio(), 5.0 * robust.ratio());
+  EXPECT_GE(robust.nlos_flagged, robust.nlos_pairs * 95 / 100);  // the discounted list names them
+}
+
+// Exactly 10 %: the brief's case. Bernoulli: the same mean, but about 2 % of 8-anchor rounds then
+// put 4 or more of one anchor's 7 pairs in NLOS, which no estimator can untangle (a robust solve
+// started at the truth itself reaches 1.3-1.6 there, and the figure swings with the seed): at 8
+// anchors it is measured and printed, and only required to beat Paper by far.
+INSTANTIATE_TEST_SUITE_P(Layouts, NlosAccuracy,
+                         ::testing::Values(NlosParam{8, Layout::Square, true, 1.5},
+                                           NlosParam{8, Layout::Random, true, 1.5},
+                                           NlosParam{16, Layout::Square, true, 1.5},
+                                           NlosParam{16, Layout::Random, true, 1.5},
+                                           NlosParam{8, Layout::Square, false, 0.0},
+                                           NlosParam{8, Layout::Random, false, 0.0},
+                                           NlosParam{16, Layout::Square, false, 1.5},
+                                           NlosParam{16, Layout::Random, false, 1.5}),
+                         NlosName{});
+
+TEST(NlosFourAnchors, AnOutlierThatCannotBeLocatedIsRefusedNotSolvedWrong) {
+  // 4 anchors in 2-D: 6 pairs for 5 coordinates, one redundant pair. One NLOS pair makes the
+  // round inconsistent, but any of the six could be the long one: Robust refuses instead of
+  // publishing a map that is wrong by metres; Paper publishes it.
+  for (Layout layout : {Layout::Square, Layout::Random}) {
+    Case c;
+    c.anchors = 4;
+    c.layout = layout;
+    c.noise.nlos_fraction = 0.10;  // exactly one of the 6 pairs
+    c.noise.nlos_exact = true;
+    c.seed = 2004u + (layout == Layout::Random ? 7u : 0u);
+    const sim::Outcome robust = sim::run_case(c, Options{});
+    sim::print_outcome("Robust, one NLOS pair of 6", c, robust);
+    Options paper;
+    paper.method = Method::Paper;
+    const sim::Outcome plain = sim::run_case(c, paper);
+    sim::print_outcome("Paper, one NLOS pair of 6", c, plain);
+    // Random layouts have weak pairs whose NLOS bends the shape without showing in the residuals:
+    // those cannot even be detected, so fewer are refused there.
+    EXPECT_GE(robust.refused_ambiguous, c.trials * (layout == Layout::Square ? 95 : 85) / 100) << robust.first_refusal;
+    EXPECT_NE(robust.first_refusal.find("NLOS"), std::string::npos) << robust.first_refusal;
+    EXPECT_GT(plain.solved, c.trials * 3 / 4);
+    EXPECT_GT(plain.rmse_per_anchor(4), 0.3);  // what publishing would have meant
+  }
+}
+
+}  // namespace
+}  // namespace uwb::calibration

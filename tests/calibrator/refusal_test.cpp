@@ -1,0 +1,160 @@
+// Degenerate or broken input is refused with a reason that names the cause; dropped input is counted.
+#include "range_simulation.hpp"
+#include "uwb/calibration/calibrator.hpp"
+
+#include <gtest/gtest.h>
+
+#include <limits>
+
+namespace uwb::calibration {
+namespace {
+
+std::vector<PairRange> exact_ranges(const std::vector<AnchorSpec>& a, const std::vector<Eigen::Vector3d>& p) {
+  std::vector<PairRange> r;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    for (std::size_t j = i + 1; j < a.size(); ++j) r.push_back({a[i].id, a[j].id, (p[i] - p[j]).norm(), 0.02, 5});
+  return r;
+}
+
+void expect_refused(const Result& r, const std::string& word) {
+  EXPECT_FALSE(r.ok);
+  EXPECT_TRUE(r.anchors.empty());
+  EXPECT_NE(r.reason.find(word), std::string::npos) << "reason: " << r.reason;
+}
+
+const std::vector<Eigen::Vector3d> kFive = {{0, 0, 0}, {10, 0, 0}, {10, 8, 0}, {0, 9, 0}, {5, 4, 0}};
+
+TEST(Refusal, TooFewAnchors) {
+  auto a = sim::anchor_specs(2);
+  expect_refused(calibrate(a, exact_ranges(a, {{0, 0, 0}, {5, 0, 0}})), "too few anchors");
+  auto b = sim::anchor_specs(3);
+  Options three_d;
+  three_d.dimensions = 3;
+  expect_refused(calibrate(b, exact_ranges(b, {{0, 0, 0}, {5, 0, 0}, {0, 5, 1}}), three_d), "too few anchors");
+}
+
+TEST(Refusal, CollinearAnchorsIn2d) {
+  auto a = sim::anchor_specs(5);
+  std::vector<Eigen::Vector3d> p = {{0, 0, 0}, {4, 0, 0}, {9, 0.05, 0}, {13, 0, 0}, {20, -0.05, 0}};
+  expect_refused(calibrate(a, exact_ranges(a, p)), "collinear");
+}
+
+TEST(Refusal, CoplanarAnchorsIn3d) {
+  auto a = sim::anchor_specs(6);
+  std::vector<Eigen::Vector3d> p = {{0, 0, 1}, {10, 0, 1}, {10, 8, 1}, {0, 9, 1}, {5, 4, 1}, {3, 7, 1}};
+  Options o;
+  o.dimensions = 3;
+  expect_refused(calibrate(a, exact_ranges(a, p), o), "coplanar");
+}
+
+TEST(Refusal, DisconnectedRangeGraph) {
+  auto a = sim::anchor_specs(6);
+  std::vector<Eigen::Vector3d> p = {{0, 0, 0}, {10, 0, 0}, {5, 8, 0}, {20, 0, 0}, {30, 0, 0}, {25, 8, 0}};
+  std::vector<PairRange> r;
+  for (auto [i, j] : {std::pair{0, 1}, {0, 2}, {1, 2}, {3, 4}, {3, 5}, {4, 5}})
+    r.push_back({a[static_cast<std::size_t>(i)].id, a[static_cast<std::size_t>(j)].id,
+                 (p[static_cast<std::size_t>(i)] - p[static_cast<std::size_t>(j)]).norm(), 0.02, 5});
+  expect_refused(calibrate(a, r), "disconnected");
+}
+
+TEST(Refusal, TooFewPairs) {
+  auto a = sim::anchor_specs(4);
+  const auto p = sim::square_layout(4, 10.0);
+  auto r = exact_ranges(a, p);
+  r.erase(r.begin() + 1, r.begin() + 3);  // 4 pairs for 5 free coordinates
+  expect_refused(calibrate(a, r), "too few pairs");
+  // An anchor with a single range cannot be placed in 2-D.
+  auto b = sim::anchor_specs(5);
+  auto rb = exact_ranges(b, kFive);
+  rb.erase(std::remove_if(rb.begin(), rb.end(), [](const PairRange& x) { return x.to == 5 && x.from != 1; }), rb.end());
+  const Result res = calibrate(b, rb);
+  expect_refused(res, "too few pairs");
+  EXPECT_NE(res.reason.find("anchor 5"), std::string::npos) << res.reason;
+}
+
+TEST(Refusal, FlexibleGraphWithEnoughPairs) {
+  // A braced quadrilateral and a triangle hinged at anchor 4: 9 pairs for 9 coordinates, not rigid.
+  auto a = sim::anchor_specs(6);
+  std::vector<Eigen::Vector3d> p = {{0, 0, 0}, {10, 0, 0}, {10, 8, 0}, {0, 9, 0}, {-6, 14, 0}, {4, 16, 0}};
+  std::vector<PairRange> r;
+  for (auto [i, j] : {std::pair{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}, {3, 4}, {3, 5}, {4, 5}})
+    r.push_back({a[static_cast<std::size_t>(i)].id, a[static_cast<std::size_t>(j)].id,
+                 (p[static_cast<std::size_t>(i)] - p[static_cast<std::size_t>(j)]).norm(), 0.02, 5});
+  expect_refused(calibrate(a, r), "not rigid");
+}
+
+TEST(Refusal, BadRangesAreDroppedAndCounted) {
+  auto a = sim::anchor_specs(5);
+  auto r = exact_ranges(a, kFive);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  r.push_back({1, 2, nan, 0.02, 5});
+  r.push_back({1, 3, -4.0, 0.02, 5});
+  r.push_back({1, 4, 0.0, 0.02, 5});
+  r.push_back({2, 3, 2000.0, 0.02, 5});
+  r.push_back({2, 4, std::numeric_limits<double>::infinity(), 0.02, 5});
+  r.push_back({1, 99, 5.0, 0.02, 5});
+  r.push_back({3, 3, 5.0, 0.02, 5});
+  r.push_back({3, 4, (kFive[2] - kFive[3]).norm(), nan, 5});  // a bad stddev only: used, as unknown
+  const Result res = calibrate(a, r);
+  ASSERT_TRUE(res.ok) << res.reason;
+  EXPECT_EQ(res.input.received, r.size());
+  EXPECT_EQ(res.input.dropped_invalid, 5u);
+  EXPECT_EQ(res.input.dropped_unknown_id, 1u);
+  EXPECT_EQ(res.input.dropped_self, 1u);
+  EXPECT_EQ(res.input.stddev_ignored, 1u);
+  EXPECT_EQ(res.input.used, r.size() - 7);
+  ASSERT_FALSE(res.notes.empty());
+  EXPECT_NE(res.notes.front().find("dropped"), std::string::npos);
+
+  // When what remains is not enough, the refusal says what was dropped.
+  auto b = sim::anchor_specs(3);
+  std::vector<PairRange> rb = {{1, 2, 5.0, 0.02, 5}, {1, 3, nan, 0.02, 5}, {2, 3, -1.0, 0.02, 5}};
+  const Result rr = calibrate(b, rb);
+  expect_refused(rr, "dropped 2 invalid");
+  expect_refused(calibrate(b, {{1, 2, nan, 0, 1}}), "no usable ranges");
+  expect_refused(calibrate(b, {}), "no usable ranges");
+}
+
+TEST(Refusal, BadAnchorsAndOptions) {
+  auto a = sim::anchor_specs(4);
+  const auto r = exact_ranges(a, sim::square_layout(4, 10.0));
+  auto dup = a;
+  dup[3].id = dup[1].id;
+  expect_refused(calibrate(dup, r), "appears twice");
+  auto fixed = a;
+  fixed[2].fixed = true;
+  expect_refused(calibrate(fixed, r), "fixed but has no position");
+  auto same = a;
+  same[0].fixed = same[1].fixed = true;
+  same[0].position = same[1].position = Eigen::Vector3d(1, 1, 0);
+  expect_refused(calibrate(same, r), "same position");
+  Options o;
+  o.dimensions = 4;
+  expect_refused(calibrate(a, r, o), "dimensions");
+  o = Options{};
+  o.loss_scale = -1;
+  expect_refused(calibrate(a, r, o), "loss_scale");
+}
+
+TEST(Refusal, PaperNeedsRangesFromAnchorsZeroAndOne) {
+  auto a = sim::anchor_specs(5);
+  auto r = exact_ranges(a, kFive);
+  r.erase(std::remove_if(r.begin(), r.end(), [](const PairRange& x) { return x.from == 2 && x.to == 5; }), r.end());
+  Options paper;
+  paper.method = Method::Paper;
+  expect_refused(calibrate(a, r, paper), "Paper method needs");
+  EXPECT_TRUE(calibrate(a, r).ok);  // Robust completes the missing pair from the others
+}
+
+TEST(Refusal, ExactDataIsSolvedExactly) {
+  auto a = sim::anchor_specs(5);
+  const Result r = calibrate(a, exact_ranges(a, kFive));
+  ASSERT_TRUE(r.ok) << r.reason;
+  const auto expect = to_gauge_frame(kFive, 2);
+  for (std::size_t i = 0; i < kFive.size(); ++i) EXPECT_LT((r.anchors[i].position - expect[i]).norm(), 1e-6);
+  EXPECT_LT(r.residual_rms_m, 1e-6);
+  EXPECT_TRUE(r.discounted.empty());
+}
+
+}  // namespace
+}  // namespace uwb::calibration
