@@ -34,7 +34,9 @@ if(TARGET uwb_launch AND TARGET uwb_sim AND TARGET uwb_calibrator AND TARGET uwb
   add_executable(test_demo_short demo_short_test.cpp)
   target_link_libraries(test_demo_short PRIVATE uwb_test_support Eigen3::Eigen GTest::gtest_main)
   uwb_warnings(test_demo_short)
-  gtest_discover_tests(test_demo_short DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "integration;slow" TIMEOUT 120)
+  # One test of ~15 s: add_test, so that it can carry the label "slow" too.
+  add_test(NAME DemoShort.CalibratesLocalizesAndReports COMMAND test_demo_short)
+  set_tests_properties(DemoShort.CalibratesLocalizesAndReports PROPERTIES LABELS "integration;slow" TIMEOUT 120)
   add_dependencies(test_demo_short uwb_launch uwb_sim uwb_calibrator uwb_localizer)
   if(TARGET uwb_bridge)
     add_dependencies(test_demo_short uwb_bridge)

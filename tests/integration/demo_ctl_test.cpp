@@ -134,7 +134,9 @@ TEST(Ctl, CalibrateEchoAndFailure) {
   // echo ranges: the next round, published while it listens.
   uwb::test::Process echo("uwb_ctl", {"--config", file, "echo", "ranges", "--count", "1", "--timeout", "10"},
                           dir.file("echo.log"));
-  std::this_thread::sleep_for(1500ms);  // discovery
+  // Discovery: the calibrator and uwb_ctl both read /uwb/ranges.
+  ASSERT_TRUE(eventually([&] { return bridge.ranges.matched_readers() >= 2; }, 10s)) << echo.output();
+  std::this_thread::sleep_for(200ms);  // the reader's side of the match
   bridge.ranges.publish(bridge.round());
   const auto echo_status = echo.wait(15s);
   ASSERT_TRUE(echo_status.has_value()) << echo.output();
