@@ -82,7 +82,7 @@ struct Calibrator::Impl {
   std::vector<int> suspects, suspect_count;
   std::vector<Eigen::Vector3d> config, positions;
   std::vector<std::optional<Eigen::Vector3d>> prev;
-  Eigen::VectorXd x, x_alt;
+  Eigen::VectorXd x, x_alt, x_start;
   std::vector<double> res;
 
   Result run(const std::vector<AnchorSpec>& anchors, const std::vector<PairRange>& ranges,
@@ -90,6 +90,16 @@ struct Calibrator::Impl {
   bool start_from_mds(const std::vector<AnchorSpec>& anchors, bool with_bias, Eigen::VectorXd& out,
                       std::string& reason);
   double discounted_fraction(const Problem& p, const LossSpec& loss, const Eigen::VectorXd& xv);
+  bool clear_outlier(const LossSpec& loss, std::size_t k) const {
+    const double r = res[k] / set.list[k].sigma;
+    return is_discounted(loss, r) && std::abs(r) > (4.0 / 3.0) * loss.scale && std::abs(res[k]) > options.min_outlier_m;
+  }
+  bool any_clear_outlier(const Problem& p, const LossSpec& loss, const Eigen::VectorXd& xv) {
+    residuals_m(p, xv, res, solver);
+    for (std::size_t k = 0; k < res.size(); ++k)
+      if (clear_outlier(loss, k)) return true;
+    return false;
+  }
   std::string ambiguous_outlier(const std::vector<AnchorSpec>& anchors, const Problem& p, const LossSpec& loss,
                                 const Eigen::VectorXd& xv, const Eigen::MatrixXd& hinv);
   std::vector<double> lev;
@@ -106,7 +116,7 @@ void Calibrator::Impl::escape_local_minima(const std::vector<AnchorSpec>& anchor
     residuals_m(p, xv, res, solver);
     suspect_count.assign(n, 0);
     for (std::size_t k = 0; k < res.size(); ++k)
-      if (is_discounted(loss, res[k] / set.list[k].sigma)) {
+      if (clear_outlier(loss, k)) {
         ++suspect_count[static_cast<std::size_t>(set.list[k].i)];
         ++suspect_count[static_cast<std::size_t>(set.list[k].j)];
       }
@@ -154,8 +164,7 @@ std::string Calibrator::Impl::ambiguous_outlier(const std::vector<AnchorSpec>& a
   std::vector<std::pair<int, int>> outliers;
   for (std::size_t k = 0; k < res.size(); ++k) {
     const Measurement& m = set.list[k];
-    const double r = res[k] / m.sigma;
-    if (is_discounted(loss, r) && std::abs(r) > (4.0 / 3.0) * loss.scale && std::abs(res[k]) > options.min_outlier_m) {
+    if (clear_outlier(loss, k)) {
       near_outlier[static_cast<std::size_t>(m.i)] = near_outlier[static_cast<std::size_t>(m.j)] = 1;
       outliers.emplace_back(std::min(m.i, m.j), std::max(m.i, m.j));
     }
@@ -300,6 +309,20 @@ Result Calibrator::Impl::run(const std::vector<AnchorSpec>& anchors, const std::
     }
     auto solve_stages = [&](Eigen::VectorXd& xv, int& iterations, bool& singular) {
       singular = false;
+      if (final_loss.kind != Loss::Trivial) {
+        // Clean rounds: plain least squares converges in a few Gauss-Newton steps, and when it
+        // leaves no clear outlier the final loss (quadratic inside its scale) only confirms it.
+        x_start = xv;
+        const SolveReport r0 = solve_lm(problem, LossSpec{}, options.max_iterations, xv, solver);
+        iterations += r0.iterations;
+        if (!r0.singular && !any_clear_outlier(problem, final_loss, xv)) {
+          const SolveReport rf = solve_lm(problem, final_loss, options.max_iterations, xv, solver);
+          iterations += rf.iterations;
+          singular = rf.singular;
+          return rf.cost;
+        }
+        xv = x_start;  // outliers: back to the start, through the Huber stage
+      }
       SolveReport r1;
       if (final_loss.kind != Loss::Trivial) r1 = solve_lm(problem, huber, options.max_iterations, xv, solver);
       iterations += r1.iterations;
@@ -328,8 +351,10 @@ Result Calibrator::Impl::run(const std::vector<AnchorSpec>& anchors, const std::
         }
       }
     }
-    if (!singular) escape_local_minima(anchors, problem, final_loss, x, out.iterations);
-    if (!singular && final_loss.kind != Loss::Trivial && discounted_fraction(problem, final_loss, x) > 0.0) {
+    // Clear outliers (NLOS) may have bent the start: escape single stuck anchors, and try the
+    // consensus start as well. Clean rounds skip both.
+    if (!singular && final_loss.kind != Loss::Trivial && any_clear_outlier(problem, final_loss, x)) {
+      escape_local_minima(anchors, problem, final_loss, x, out.iterations);
       // Some ranges disagree: NLOS may have bent the start. Try the consensus start as well.
       const double bias = with_bias ? x(frame.nfree) : 0.0;
       std::vector<double> sig;
@@ -449,10 +474,9 @@ Result Calibrator::Impl::run(const std::vector<AnchorSpec>& anchors, const std::
     e.is_fixed = anchors[i].fixed;
     e.position = positions[i];
     e.covariance.setZero();
-    if (a.nfree > 0) {
-      const Eigen::MatrixXd b = a.basis.leftCols(a.nfree);
-      e.covariance = b * cov.block(a.offset, a.offset, a.nfree, a.nfree) * b.transpose();
-    }
+    for (int r = 0; r < a.nfree; ++r)
+      for (int c = 0; c < a.nfree; ++c)
+        e.covariance += cov(a.offset + r, a.offset + c) * a.basis.col(r) * a.basis.col(c).transpose();
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(e.covariance, Eigen::EigenvaluesOnly);
     const double s = std::sqrt(std::max(es.eigenvalues()(2), 0.0));
     if (!(s <= worst_sigma)) {

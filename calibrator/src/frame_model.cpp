@@ -269,8 +269,10 @@ void align_to_frame(const FrameModel& frame, const std::vector<AnchorSpec>& anch
   // Snap onto the parameterisation before deciding the discrete symmetries.
   for (std::size_t i = 0; i < n; ++i) {
     const AnchorParam& a = frame.params[i];
-    const Eigen::MatrixXd b = a.basis.leftCols(a.nfree);
-    x[i] = a.origin + b * (b.transpose() * (x[i] - a.origin));
+    const Eigen::Vector3d rel = x[i] - a.origin;
+    Eigen::Vector3d snapped = a.origin;
+    for (int k = 0; k < a.nfree; ++k) snapped += a.basis.col(k) * a.basis.col(k).dot(rel);
+    x[i] = snapped;
   }
   normalize(frame, x, previous);
 }
@@ -279,7 +281,7 @@ void project(const FrameModel& frame, const std::vector<Eigen::Vector3d>& p, Eig
   q.resize(frame.nfree);
   for (std::size_t i = 0; i < frame.params.size(); ++i) {
     const AnchorParam& a = frame.params[i];
-    if (a.nfree > 0) q.segment(a.offset, a.nfree) = a.basis.leftCols(a.nfree).transpose() * (p[i] - a.origin);
+    for (int k = 0; k < a.nfree; ++k) q(a.offset + k) = a.basis.col(k).dot(p[i] - a.origin);
   }
 }
 

@@ -94,10 +94,13 @@ bool check_graph(const std::vector<AnchorSpec>& anchors, const FrameModel& frame
 bool generically_rigid(const FrameModel& frame, const MeasurementSet& set) {
   const int nf = frame.nfree;
   if (nf == 0) return true;
-  std::mt19937 rng(12345);
-  std::uniform_real_distribution<double> u(-10.0, 10.0);
+  // A cheap fixed pseudo-random configuration (an LCG: mt19937's seeding costs more than the check).
+  std::uint64_t state = 0x9E3779B97F4A7C15ull;
   Eigen::VectorXd q(nf);
-  for (int k = 0; k < nf; ++k) q(k) = u(rng);
+  for (int k = 0; k < nf; ++k) {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    q(k) = -10.0 + 20.0 * static_cast<double>(state >> 11) * (1.0 / 9007199254740992.0);
+  }
   std::vector<Eigen::Vector3d> p;
   positions_of(frame, q, p);
   Eigen::MatrixXd h = Eigen::MatrixXd::Zero(nf, nf);
