@@ -174,7 +174,7 @@ SolveReport solve_lm(const Problem& p, const LossSpec& loss, int max_iterations,
         lambda *= std::max(1.0 / 3.0, 1.0 - std::pow(2.0 * rho - 1.0, 3));
         nu = 2.0;
         accepted = true;
-        if (ws.step.norm() <= 1e-9 * (x.norm() + 1e-9) || decrease <= 1e-12 * (rep.cost + 1e-12)) {
+        if (ws.step.norm() <= 1e-9 * (x.norm() + 1e-9) || decrease <= 1e-9 * (rep.cost + 1e-9)) {
           rep.converged = true;
           return rep;
         }

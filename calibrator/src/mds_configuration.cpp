@@ -22,6 +22,7 @@ bool mds_configuration(const std::vector<AnchorSpec>& anchors, int dims, const M
     ws.weight(m.j, m.i) += w;
   }
   const double inf = std::numeric_limits<double>::infinity();
+  bool missing = false;
   for (Eigen::Index a = 0; a < n; ++a) {
     for (Eigen::Index b = 0; b < n; ++b) {
       if (a == b) {
@@ -43,12 +44,11 @@ bool mds_configuration(const std::vector<AnchorSpec>& anchors, int dims, const M
         ws.dist(a, b) = v.norm();
       } else {
         ws.dist(a, b) = inf;
+        missing = true;
       }
     }
   }
-  // Floyd-Warshall: completes missing pairs, and caps every distance by the shortest chain of
-  // other ranges (triangle inequality), which shortens the large NLOS excesses before MDS.
-  {
+  if (missing) {  // Floyd-Warshall completion of missing pairs
     for (Eigen::Index k = 0; k < n; ++k)
       for (Eigen::Index a = 0; a < n; ++a) {
         const double dak = ws.dist(a, k);
