@@ -16,6 +16,7 @@
 #include <uwb_msgs/msg/CalibrationCommandPubSubTypes.h>
 #include <uwb_msgs/msg/RangeArrayPubSubTypes.h>
 
+#include "domains.hpp"
 #include "process.hpp"
 #include "uwb/dds/reader.hpp"
 #include "uwb/dds/stamp.hpp"
@@ -26,8 +27,7 @@ using namespace std::chrono_literals;
 namespace msg = uwb_msgs::msg;
 using uwb::test::eventually;
 
-// Not in tests/support/domains.hpp yet (not this brief's file): 142 for these tests.
-constexpr int kDomain = 142;
+constexpr int kDomain = uwb::test::domain::kCtl;
 // In the paper's gauge already: 1 at the origin, 2 on +x, 3 at +y.
 const std::vector<Eigen::Vector3d> kTruth = {{0, 0, 0}, {8, 0, 0}, {7, 6, 0}, {-1, 5, 0}};
 constexpr double kSigma = 0.03;

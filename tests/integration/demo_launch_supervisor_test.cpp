@@ -12,14 +12,14 @@
 
 #include <gtest/gtest.h>
 
+#include "domains.hpp"
 #include "process.hpp"
 
 namespace {
 using namespace std::chrono_literals;
 using uwb::test::eventually;
 
-// Not in tests/support/domains.hpp yet (not this brief's file): 141 for these tests.
-constexpr int kDomain = 141;
+constexpr int kDomain = uwb::test::domain::kLaunchSupervisor;
 
 bool alive(pid_t pid) { return ::kill(pid, 0) == 0 || errno != ESRCH; }
 
