@@ -1,5 +1,7 @@
 #include "uwb/bridge/tiers_session.hpp"
 
+#include <cmath>
+
 #include <algorithm>
 #include <stdexcept>
 #include <string>
@@ -87,6 +89,10 @@ bool TiersSession::abort_round(TimePoint now) {
 
 DeviceState TiersSession::state() const { return waiting_ ? DeviceState::WaitingForRound : DeviceState::Idle; }
 
+double sample_sd_factor(uint16_t samples) {
+  return samples > 1 ? std::sqrt(static_cast<double>(samples) / (samples - 1.0)) : 1.0;
+}
+
 void TiersSession::deliver(const TiersRound& round, TimePoint now) {
   RangeBatch batch;
   batch.stamp = now;
@@ -99,7 +105,8 @@ void TiersSession::deliver(const TiersRound& round, TimePoint now) {
     for (std::size_t j = 0; j < round.n; ++j) {
       const auto& cell = round.at(i, j);
       if (i == j || !cell) continue;
-      const double sd_m = cell->sd_cm ? *cell->sd_cm / 100.0 : 0.0;
+      // The firmware reports the population SD of its samples; Range.stddev carries the sample SD.
+      const double sd_m = cell->sd_cm ? *cell->sd_cm / 100.0 * sample_sd_factor(config_.samples_per_pair) : 0.0;
       if (auto r = make_range(config_.correction, ids[i], ids[j], RangeKind::AnchorAnchor,
                               cell->distance_cm / 100.0, sd_m, config_.samples_per_pair, 0)) {
         batch.ranges.push_back(*r);

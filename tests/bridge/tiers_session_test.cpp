@@ -1,3 +1,4 @@
+#include <cmath>
 #include "uwb/bridge/tiers_session.hpp"
 
 #include <gtest/gtest.h>
@@ -50,7 +51,7 @@ TEST(TiersSession, StartWritesSAndTheMatrixBecomesOneRound) {
       EXPECT_EQ(r.responder, ids[j]);
       EXPECT_EQ(r.kind, RangeKind::AnchorAnchor);
       EXPECT_FLOAT_EQ(r.distance, m[i][j]->mean / 100.0f);
-      EXPECT_FLOAT_EQ(r.stddev, m[i][j]->sd ? *m[i][j]->sd / 100.0f : 0.0f);
+      EXPECT_FLOAT_EQ(r.stddev, m[i][j]->sd ? static_cast<float>(*m[i][j]->sd / 100.0 * std::sqrt(5.0 / 4.0)) : 0.0f);
       EXPECT_EQ(r.samples, 5);
       EXPECT_EQ(r.quality, 0);
     }
@@ -80,7 +81,7 @@ TEST(TiersSession, AppliesTheRangeCorrection) {
   ASSERT_EQ(b.size(), 1u);
   ASSERT_EQ(b[0].ranges.size(), 1u);
   EXPECT_NEAR(b[0].ranges[0].distance, 10.0 * 1.02 - 0.3574, 1e-5);
-  EXPECT_NEAR(b[0].ranges[0].stddev, 0.04 * 1.02, 1e-6);
+  EXPECT_NEAR(b[0].ranges[0].stddev, 0.04 * 1.02 * std::sqrt(50.0 / 49.0), 1e-6);
   EXPECT_EQ(b[0].ranges[0].samples, 50);
   EXPECT_EQ(s.ranges_rejected(), 1u);
 }

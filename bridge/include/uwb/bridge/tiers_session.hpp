@@ -17,6 +17,9 @@
 
 namespace uwb::bridge {
 
+// sqrt(n / (n - 1)): the firmware's population SD of n samples to the sample SD (1 for n <= 1).
+double sample_sd_factor(uint16_t samples);
+
 class TiersSession final : public Session {
  public:
   struct Config {
