@@ -9,6 +9,8 @@
 
 #include <fmt/format.h>
 #include <uwb_msgs/msg/AnchorMapPubSubTypes.h>
+
+#include "uwb/dds/status_text.hpp"
 #include <uwb_msgs/msg/CalibrationCommandPubSubTypes.h>
 #include <uwb_msgs/msg/CalibrationStatusPubSubTypes.h>
 
@@ -101,7 +103,7 @@ int run_calibrate(CtlOptions& options, const CalibrateOptions& c) {
       m = map;
     }
     if (s) {
-      const std::string line = fmt::format("{:<9} {}", state_name(s->state()), progress_bar(s->progress()));
+      const std::string line = fmt::format("{:<9} {}", dds::calibration_state_name(s->state()), dds::progress_bar_percent(s->progress(), 20));
       if (line != shown) {
         if (tty)
           std::printf("\r\033[K%s", line.c_str());

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "uwb/dds/stamp.hpp"
+#include "uwb/dds/status_text.hpp"
 
 namespace uwb::ctl {
 namespace {
@@ -17,27 +18,9 @@ std::string stamp_text(const builtin_interfaces::msg::Time& t) { return fmt::for
 double sigma(const std::array<double, 9>& cov, int axis) { return std::sqrt(std::max(0.0, cov[static_cast<size_t>(4 * axis)])); }
 }  // namespace
 
-const char* state_name(uint8_t state) {
-  switch (state) {
-    case msg::CalibrationStatus_Constants::IDLE: return "IDLE";
-    case msg::CalibrationStatus_Constants::MEASURING: return "MEASURING";
-    case msg::CalibrationStatus_Constants::SOLVING: return "SOLVING";
-    case msg::CalibrationStatus_Constants::DONE: return "DONE";
-    case msg::CalibrationStatus_Constants::FAILED: return "FAILED";
-    default: return "UNKNOWN";
-  }
-}
-
-std::string progress_bar(float progress, int width) {
-  const double p = std::isfinite(progress) ? std::clamp(static_cast<double>(progress), 0.0, 1.0) : 0.0;
-  const int full = static_cast<int>(std::lround(p * width));
-  return fmt::format("[{}{}] {:3.0f}%", std::string(static_cast<size_t>(full), '#'),
-                     std::string(static_cast<size_t>(width - full), '-'), 100.0 * p);
-}
-
 std::string format_status(const msg::CalibrationStatus& s) {
   std::string line = fmt::format("{} status request {} {} {}", stamp_text(s.header().stamp()), s.request_id(),
-                                 state_name(s.state()), progress_bar(s.progress(), 10));
+                                 dds::calibration_state_name(s.state()), dds::progress_bar_percent(s.progress(), 10));
   if (!s.message().empty()) line += " \"" + s.message() + "\"";
   return line;
 }

@@ -17,8 +17,5 @@ std::string format_ranges(const uwb_msgs::msg::RangeArray& r);
 std::string format_map_line(const uwb_msgs::msg::AnchorMap& m);
 // The map as a table: one line per anchor with id, x, y, z and sigma (m).
 std::string format_map_table(const uwb_msgs::msg::AnchorMap& m);
-// "[#####-----]  50%"
-std::string progress_bar(float progress, int width = 20);
-const char* state_name(uint8_t state);
 
 }  // namespace uwb::ctl

@@ -22,17 +22,6 @@ double now_s() {
 }
 }  // namespace
 
-const char* status_name(uint8_t state) {
-  switch (state) {
-    case msg::CalibrationStatus_Constants::IDLE: return "IDLE";
-    case msg::CalibrationStatus_Constants::MEASURING: return "MEASURING";
-    case msg::CalibrationStatus_Constants::SOLVING: return "SOLVING";
-    case msg::CalibrationStatus_Constants::DONE: return "DONE";
-    case msg::CalibrationStatus_Constants::FAILED: return "FAILED";
-    default: return "UNKNOWN";
-  }
-}
-
 struct DemoMonitor::Impl {
   explicit Impl(const config::Deployment& d)
       : participant(dds::participant_options(d, "uwb_launch")),

@@ -1,5 +1,7 @@
 #include "uwb/launch/demo_report.hpp"
 
+#include "uwb/dds/status_text.hpp"
+
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -110,7 +112,7 @@ void write_report_files(const std::string& dir, const AnalysisSetup& setup, cons
       std::string m = s.message;
       for (char& ch : m)
         if (ch == ',' || ch == '\n' || ch == '"') ch = ' ';
-      c.out() << fmt::format("{:.6f},{},{},{:.3f},{}\n", s.stamp, s.request_id, status_name(s.state), s.progress, m);
+      c.out() << fmt::format("{:.6f},{},{},{:.3f},{}\n", s.stamp, s.request_id, dds::calibration_state_name(s.state), s.progress, m);
     }
   }
   {

@@ -1,5 +1,7 @@
 #include "uwb/launch/progress_view.hpp"
 
+#include "uwb/dds/status_text.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -7,21 +9,14 @@
 
 namespace uwb::launch {
 
-std::string progress_bar(double fraction, int width) {
-  if (!std::isfinite(fraction)) fraction = 0;
-  fraction = std::clamp(fraction, 0.0, 1.0);
-  const int full = static_cast<int>(std::lround(fraction * width));
-  return "[" + std::string(static_cast<size_t>(full), '#') + std::string(static_cast<size_t>(width - full), '-') + "]";
-}
-
 std::string progress_line(const AnalysisSetup& setup, const GroundTruthLog& truth, const MonitorLog& log,
                           const ProgressFacts& facts) {
   std::string line = facts.steps_planned ? fmt::format("step {}/{}", facts.steps_done, facts.steps_planned)
                                          : fmt::format("step {}", facts.steps_done);
   if (!log.statuses.empty()) {
     const auto& s = log.statuses.back();
-    line += fmt::format(" | calibration {:<9} {} {:3.0f}%", status_name(s.state), progress_bar(s.progress, 10),
-                        100.0 * s.progress);
+    line += fmt::format(" | calibration {:<9} {}", dds::calibration_state_name(s.state),
+                        dds::progress_bar_percent(s.progress, 10));
   } else {
     line += " | calibration: no status yet";
   }

@@ -55,7 +55,6 @@ struct MonitorLog {
   std::vector<SeenCommand> commands;
 };
 
-const char* status_name(uint8_t state);
 
 class DemoMonitor {
  public:

@@ -7,8 +7,6 @@
 
 namespace uwb::launch {
 
-// "[#######-------------]" for `fraction` in 0..1 (clamped), `width` cells inside the brackets.
-std::string progress_bar(double fraction, int width);
 
 struct ProgressFacts {
   uint64_t steps_done = 0, steps_planned = 0;  // steps_planned 0 = unknown
