@@ -28,10 +28,13 @@ test: build
 	@bash scripts/fuzz_smoke.sh
 	@ctest --preset default
 
+# new_delete_type_mismatch=0: Fast DDS 2.9's own StatisticsReaderImpl is deleted through its base
+# (reported inside libfastrtps at every participant deletion); leaks are not checked (LSan under
+# the DDS threads' static pools gives only library noise).
 test-sanitize: setup
 	@$(CMAKE) --preset sanitize >/dev/null
 	@$(CMAKE) --build --preset sanitize -j $(JOBS)
-	@ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+	@ASAN_OPTIONS=detect_leaks=0:abort_on_error=1:new_delete_type_mismatch=0 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
 	  ctest --preset sanitize
 
 test-tsan: setup
