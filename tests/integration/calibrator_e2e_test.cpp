@@ -17,6 +17,7 @@
 
 #include "domains.hpp"
 #include "process.hpp"
+#include "round_messages.hpp"
 #include "uwb/dds/convert.hpp"
 #include "uwb/dds/reader.hpp"
 #include "uwb/dds/stamp.hpp"
@@ -37,26 +38,9 @@ std::string deployment(int domain, const std::string& extra = "") {
          "calibrator:\n  dimensions: 2\n  period_s: 0\n" + extra;
 }
 
+// A round of the mean of 5 samples of `sigma` each per ordered pair.
 msg::RangeArray round_of(const std::vector<Eigen::Vector3d>& truth, uint32_t round, double sigma, std::mt19937_64& rng) {
-  std::normal_distribution<double> noise(0.0, sigma);
-  msg::RangeArray ra;
-  ra.header(uwb::dds::make_header("calnet"));
-  ra.round(round);
-  for (size_t i = 0; i < truth.size(); ++i)
-    for (size_t j = 0; j < truth.size(); ++j) {
-      if (i == j) continue;
-      msg::Range r;
-      r.stamp(ra.header().stamp());
-      r.initiator(static_cast<uint16_t>(i + 1));
-      r.responder(static_cast<uint16_t>(j + 1));
-      r.kind(msg::Range_Constants::KIND_ANCHOR_ANCHOR);
-      // The mean of 5 samples of sigma each.
-      r.distance(static_cast<float>((truth[i] - truth[j]).norm() + noise(rng) / std::sqrt(5.0)));
-      r.stddev(static_cast<float>(sigma));
-      r.samples(5);
-      ra.ranges().push_back(r);
-    }
-  return ra;
+  return uwb::test::inter_anchor_round(truth, round, "calnet", sigma / std::sqrt(5.0), sigma, 5, rng);
 }
 
 struct Harness {

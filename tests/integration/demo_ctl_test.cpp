@@ -18,6 +18,7 @@
 
 #include "domains.hpp"
 #include "process.hpp"
+#include "round_messages.hpp"
 #include "uwb/dds/reader.hpp"
 #include "uwb/dds/stamp.hpp"
 #include "uwb/dds/writer.hpp"
@@ -54,26 +55,7 @@ struct FakeBridge {
           ranges.publish(round());
         }) {}
 
-  msg::RangeArray round() {
-    std::normal_distribution<double> noise(0.0, kSigma);
-    msg::RangeArray ra;
-    ra.header(uwb::dds::make_header("ctlnet"));
-    ra.round(++round_no);
-    for (size_t i = 0; i < kTruth.size(); ++i)
-      for (size_t j = 0; j < kTruth.size(); ++j) {
-        if (i == j) continue;
-        msg::Range r;
-        r.stamp(ra.header().stamp());
-        r.initiator(static_cast<uint16_t>(i + 1));
-        r.responder(static_cast<uint16_t>(j + 1));
-        r.kind(msg::Range_Constants::KIND_ANCHOR_ANCHOR);
-        r.distance(static_cast<float>((kTruth[i] - kTruth[j]).norm() + noise(rng)));
-        r.stddev(static_cast<float>(kSigma));
-        r.samples(5);
-        ra.ranges().push_back(r);
-      }
-    return ra;
-  }
+  msg::RangeArray round() { return uwb::test::inter_anchor_round(kTruth, ++round_no, "ctlnet", kSigma, kSigma, 5, rng); }
 
   std::mt19937_64 rng{11};
   uint32_t round_no = 0;
