@@ -41,6 +41,29 @@ void residuals_m(const Problem& p, const Eigen::VectorXd& x, std::vector<double>
   }
 }
 
+// The nonzero entries of one measurement's whitened Jacobian row (d residual / d free
+// coordinates, over sigma): the free coordinates of both anchors, then the bias. Returns the count.
+static int jacobian_row(const Problem& p, const AnchorParam& pa, const AnchorParam& pb, const Eigen::Vector3d& dv,
+                        double dist, double inv_sigma, int* idx, double* val) {
+  int cnt = 0;
+  if (dist > 1e-12) {
+    const Eigen::Vector3d u = dv / dist;
+    for (int c = 0; c < pa.nfree; ++c) {
+      idx[cnt] = pa.offset + c;
+      val[cnt++] = -u.dot(pa.basis.col(c)) * inv_sigma;
+    }
+    for (int c = 0; c < pb.nfree; ++c) {
+      idx[cnt] = pb.offset + c;
+      val[cnt++] = u.dot(pb.basis.col(c)) * inv_sigma;
+    }
+  }
+  if (p.with_bias) {
+    idx[cnt] = p.frame->nfree;
+    val[cnt++] = -inv_sigma;
+  }
+  return cnt;
+}
+
 void normal_equations(const Problem& p, const LossSpec& loss, WeightMode mode, const Eigen::VectorXd& x,
                       SolverWorkspace& ws) {
   const FrameModel& frame = *p.frame;
@@ -60,22 +83,7 @@ void normal_equations(const Problem& p, const LossSpec& loss, WeightMode mode, c
     const double r = (m.d - dist - b) * inv_sigma;
     const LossValue lv = evaluate_loss(loss, r);
     const double w = mode == WeightMode::Irls ? lv.d1 : std::max(lv.d1 + 2.0 * r * r * lv.d2, 0.0);
-    int cnt = 0;
-    if (dist > 1e-12) {
-      const Eigen::Vector3d u = dv / dist;
-      for (int k = 0; k < pa.nfree; ++k) {
-        idx[cnt] = pa.offset + k;
-        val[cnt++] = -u.dot(pa.basis.col(k)) * inv_sigma;
-      }
-      for (int k = 0; k < pb.nfree; ++k) {
-        idx[cnt] = pb.offset + k;
-        val[cnt++] = u.dot(pb.basis.col(k)) * inv_sigma;
-      }
-    }
-    if (p.with_bias) {
-      idx[cnt] = frame.nfree;
-      val[cnt++] = -inv_sigma;
-    }
+    const int cnt = jacobian_row(p, pa, pb, dv, dist, inv_sigma, idx, val);
     // The IRLS gradient uses rho' whatever the mode (it is only used by the solver).
     const double wg = lv.d1 * r;
     for (int s = 0; s < cnt; ++s) {
@@ -105,22 +113,7 @@ void leverages(const Problem& p, const LossSpec& loss, const Eigen::VectorXd& x,
     const double r = (m.d - dist - b) * inv_sigma;
     const LossValue lv = evaluate_loss(loss, r);
     const double w = std::max(lv.d1 + 2.0 * r * r * lv.d2, 0.0);
-    int cnt = 0;
-    if (dist > 1e-12) {
-      const Eigen::Vector3d u = dv / dist;
-      for (int c = 0; c < pa.nfree; ++c) {
-        idx[cnt] = pa.offset + c;
-        val[cnt++] = -u.dot(pa.basis.col(c)) * inv_sigma;
-      }
-      for (int c = 0; c < pb.nfree; ++c) {
-        idx[cnt] = pb.offset + c;
-        val[cnt++] = u.dot(pb.basis.col(c)) * inv_sigma;
-      }
-    }
-    if (p.with_bias) {
-      idx[cnt] = frame.nfree;
-      val[cnt++] = -inv_sigma;
-    }
+    const int cnt = jacobian_row(p, pa, pb, dv, dist, inv_sigma, idx, val);
     double h = 0.0;
     for (int s = 0; s < cnt; ++s)
       for (int t = 0; t < cnt; ++t) h += val[s] * hinv(idx[s], idx[t]) * val[t];
