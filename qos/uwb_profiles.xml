@@ -269,6 +269,66 @@
         </durability>
       </qos>
     </data_reader>
+    <!-- /uwb/anchors/propagated (beside the contract): the map propagated with odometry between
+         calibrations; transient local, keep last 1, like /uwb/anchors -->
+    <data_writer profile_name="anchors_propagated_writer">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>1</depth>
+        </historyQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>TRANSIENT_LOCAL</kind>
+        </durability>
+      </qos>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+      <times>
+        <heartbeatPeriod>
+          <sec>0</sec>
+          <nanosec>200000000</nanosec>
+        </heartbeatPeriod>
+      </times>
+    </data_writer>
+    <data_reader profile_name="anchors_propagated_reader">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>1</depth>
+        </historyQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>TRANSIENT_LOCAL</kind>
+        </durability>
+      </qos>
+    </data_reader>
+    <!-- each robot's nav_msgs/msg/Odometry (anchors[].odometry_topic): best effort, volatile, so
+         ROS 2 default-QoS (reliable) and SensorData (best-effort) publishers both match; every
+         sample is summed, so the depth holds a burst -->
+    <data_reader profile_name="odometry_reader">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>100</depth>
+        </historyQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>BEST_EFFORT</kind>
+        </reliability>
+        <durability>
+          <kind>VOLATILE</kind>
+        </durability>
+      </qos>
+    </data_reader>
     <!-- /uwb/tags: volatile, keep last 100 -->
     <data_writer profile_name="tags_writer">
       <topic>

@@ -82,6 +82,12 @@ AnchorConfig read_anchor(const Reader& r, const YAML::Node& n, const std::string
   if (n["position"]) a.position = r.vec3(n["position"], key + ".position");
   if (n["fixed"]) a.fixed = r.boolean(n["fixed"], key + ".fixed");
   if (a.fixed && !a.position) r.fail(key + ".position", "fixed anchor without a position [x, y, z]");
+  if (n["odometry_topic"]) {
+    a.odometry_topic = r.string(n["odometry_topic"], key + ".odometry_topic");
+    if (a.odometry_topic.size() < 2 || a.odometry_topic[0] != '/')
+      r.fail(key + ".odometry_topic", "expected an absolute ROS 2 topic name like /robot1/odom, got '" +
+                                          a.odometry_topic + "'");
+  }
   return a;
 }
 
@@ -117,6 +123,24 @@ DeviceConfig read_device(const Reader& r, const YAML::Node& n, const std::string
   return d;
 }
 
+OdometryConfig read_odometry(const Reader& r, const YAML::Node& n) {
+  OdometryConfig o;
+  r.require_map(n, "calibrator.odometry");
+  const auto positive = [&](const char* name, double& field, bool zero_ok) {
+    if (!n[name]) return;
+    const std::string key = std::string("calibrator.odometry.") + name;
+    field = r.number(n[name], key);
+    if (field < 0.0 || (!zero_ok && field == 0.0)) r.fail(key, zero_ok ? "must be >= 0" : "must be positive");
+  };
+  positive("trigger_sigma_m", o.trigger_sigma_m, false);
+  positive("scale_sigma", o.scale_sigma, true);
+  positive("heading_drift_sigma_rad", o.heading_drift_sigma_rad, true);
+  positive("floor_sigma_m", o.floor_sigma_m, true);
+  positive("publish_period_s", o.publish_period_s, false);
+  positive("min_interval_s", o.min_interval_s, true);
+  return o;
+}
+
 CalibratorConfig read_calibrator(const Reader& r, const YAML::Node& n) {
   CalibratorConfig c;
   if (!n) return c;
@@ -141,6 +165,7 @@ CalibratorConfig read_calibrator(const Reader& r, const YAML::Node& n) {
     c.round_timeout_s = r.number(n["round_timeout_s"], "calibrator.round_timeout_s");
     if (c.round_timeout_s <= 0) r.fail("calibrator.round_timeout_s", "must be positive");
   }
+  if (n["odometry"]) c.odometry = read_odometry(r, n["odometry"]);
   return c;
 }
 
@@ -150,6 +175,8 @@ LocalizerConfig read_localizer(const Reader& r, const YAML::Node& n) {
   r.require_map(n, "localizer");
   if (n["dimensions"]) l.dimensions = static_cast<int>(r.integer(n["dimensions"], "localizer.dimensions", 2, 3));
   if (n["tag_height"]) l.tag_height = r.number(n["tag_height"], "localizer.tag_height");
+  if (n["use_propagated_map"])
+    l.use_propagated_map = r.boolean(n["use_propagated_map"], "localizer.use_propagated_map");
   return l;
 }
 
@@ -165,6 +192,12 @@ const char* to_string(Protocol p) {
 }
 
 const char* to_string(Role r) { return r == Role::Anchor ? "anchor" : "tag"; }
+
+bool Deployment::uses_odometry() const {
+  for (const auto& a : anchors)
+    if (!a.odometry_topic.empty()) return true;
+  return false;
+}
 
 int Deployment::anchor_index(uint16_t id) const {
   for (size_t i = 0; i < anchors.size(); ++i)
@@ -214,6 +247,17 @@ Deployment parse_deployment(const std::string& yaml_text, const std::string& nam
   d.localizer = read_localizer(r, root["localizer"]);
   if (d.calibrator.dimensions == 3 && d.anchors.size() < 4)
     r.fail("anchors", "calibrator.dimensions 3 needs at least 4 anchors, got " + std::to_string(d.anchors.size()));
+  if (d.uses_odometry()) {
+    // The propagation is planar and works in the paper's gauge (anchor 0 origin, anchor 1 on +x).
+    if (d.calibrator.dimensions != 2)
+      r.fail("anchors", "odometry_topic needs calibrator.dimensions 2 (the odometry propagation is planar)");
+    for (size_t i = 0; i < d.anchors.size(); ++i)
+      if (d.anchors[i].fixed)
+        r.fail("anchors[" + std::to_string(i) + "].fixed",
+               "odometry_topic needs the gauge frame: fixed anchors and odometry propagation do not mix");
+  } else if (root["calibrator"] && root["calibrator"]["odometry"]) {
+    r.fail("calibrator.odometry", "no anchor names an odometry_topic, so nothing would be propagated");
+  }
 
   if (const YAML::Node devices = root["devices"]) {
     if (!devices.IsSequence()) r.fail("devices", "expected a list of serial devices");

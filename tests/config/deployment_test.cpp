@@ -204,3 +204,56 @@ TEST(Deployment, LoadsFromDiskAndKeepsOtherSections) {
 }
 
 }  // namespace
+
+namespace {
+
+const char* kOdometryAnchors = R"(
+anchors:
+  - {id: 1, odometry_topic: /robot1/odom}
+  - {id: 2, odometry_topic: /robot2/odom}
+  - id: 3
+)";
+
+TEST(Deployment, OdometryTopicsAndOptions) {
+  const Deployment d = parse(std::string(kOdometryAnchors) + R"(
+calibrator:
+  odometry: {trigger_sigma_m: 0.2, scale_sigma: 0.05, floor_sigma_m: 0.001, publish_period_s: 0.2}
+localizer:
+  use_propagated_map: false
+)");
+  EXPECT_TRUE(d.uses_odometry());
+  EXPECT_EQ(d.anchors[0].odometry_topic, "/robot1/odom");
+  EXPECT_EQ(d.anchors[2].odometry_topic, "");
+  EXPECT_DOUBLE_EQ(d.calibrator.odometry.trigger_sigma_m, 0.2);
+  EXPECT_DOUBLE_EQ(d.calibrator.odometry.scale_sigma, 0.05);
+  EXPECT_DOUBLE_EQ(d.calibrator.odometry.floor_sigma_m, 0.001);
+  EXPECT_DOUBLE_EQ(d.calibrator.odometry.publish_period_s, 0.2);
+  EXPECT_DOUBLE_EQ(d.calibrator.odometry.heading_drift_sigma_rad, 0.01);  // default
+  EXPECT_FALSE(d.localizer.use_propagated_map);
+  EXPECT_FALSE(parse(kAnchors).uses_odometry());
+  EXPECT_TRUE(parse(kAnchors).localizer.use_propagated_map);
+}
+
+TEST(Deployment, OdometryMistakes) {
+  EXPECT_EQ(error_of("anchors:\n  - {id: 1, odometry_topic: robot1/odom}\n  - id: 2\n  - id: 3\n"),
+            "site.yaml: anchors[0].odometry_topic: expected an absolute ROS 2 topic name like /robot1/odom, "
+            "got 'robot1/odom'");
+  EXPECT_EQ(error_of(std::string(kOdometryAnchors) + "calibrator:\n  odometry: {trigger_sigma_m: 0}\n"),
+            "site.yaml: calibrator.odometry.trigger_sigma_m: must be positive");
+  EXPECT_EQ(error_of(std::string(kOdometryAnchors) + "calibrator:\n  odometry: {scale_sigma: -1}\n"),
+            "site.yaml: calibrator.odometry.scale_sigma: must be >= 0");
+  EXPECT_EQ(error_of(std::string(kOdometryAnchors) + "calibrator:\n  odometry: 3\n"),
+            "site.yaml: calibrator.odometry: expected a mapping of keys");
+  EXPECT_EQ(error_of(std::string(kAnchors) + "calibrator:\n  odometry: {trigger_sigma_m: 0.2}\n"),
+            "site.yaml: calibrator.odometry: no anchor names an odometry_topic, so nothing would be propagated");
+  EXPECT_EQ(error_of(std::string(kOdometryAnchors) + "  - id: 4\ncalibrator:\n  dimensions: 3\n"),
+            "site.yaml: anchors: odometry_topic needs calibrator.dimensions 2 (the odometry propagation is planar)");
+  EXPECT_EQ(error_of("anchors:\n  - {id: 1, odometry_topic: /r1/odom}\n  - id: 2\n"
+                     "  - {id: 3, position: [0, 5, 0], fixed: true}\n"),
+            "site.yaml: anchors[2].fixed: odometry_topic needs the gauge frame: fixed anchors and odometry "
+            "propagation do not mix");
+  EXPECT_EQ(error_of(std::string(kOdometryAnchors) + "localizer:\n  use_propagated_map: maybe\n"),
+            "site.yaml: localizer.use_propagated_map: expected true or false, got 'maybe'");
+}
+
+}  // namespace

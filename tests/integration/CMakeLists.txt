@@ -16,6 +16,11 @@ if(TARGET uwb_calibrator)
   add_dependencies(test_calibrator_e2e uwb_calibrator)
 endif()
 
+if(TARGET uwb_calibrator AND TARGET uwb_localizer)
+  uwb_integration_test(test_odometry_e2e odometry_e2e_test.cpp)
+  add_dependencies(test_odometry_e2e uwb_calibrator uwb_localizer)
+endif()
+
 if(TARGET uwb_bridge AND TARGET uwb_sim)
   uwb_integration_test(test_bridge_e2e bridge_e2e_test.cpp)
   add_dependencies(test_bridge_e2e uwb_bridge uwb_sim)

@@ -23,4 +23,36 @@ inline constexpr int kExecutables = 150;
 inline constexpr int kInstall = 151;  // tests/install/CMakeLists.txt passes it
 inline constexpr int kInProcess = 152;
 inline constexpr int kThreeProcess = 153;
+inline constexpr int kOdometry = 154;           // tests/integration/odometry_e2e_test.cpp
+inline constexpr int kOdometryLocalizer = 155;
+// tests/deploy (shell scripts; tests/deploy/CMakeLists.txt passes these numbers)
+inline constexpr int kDeploySeveralHostsMulticast = 180;
+inline constexpr int kDeploySeveralHostsDiscoveryServer = 181;
+inline constexpr int kDeployShmTrapDefault = 182;
+inline constexpr int kDeployShmTrapUdpOnly = 183;
+// tests/faults (170-179): bad input over DDS, kill -9 under the supervisor.
+inline constexpr int kFaultsCalibratorInput = 170;
+inline constexpr int kFaultsLocalizerInput = 171;
+inline constexpr int kFaultsBridgeCommands = 172;
+inline constexpr int kFaultsKill = 173;
+inline constexpr int kFaultsCalibratorCommands = 174;
+inline constexpr int kFaultsStateFile = 175;
+// bench/scale (bench range 91-99): bench_scale's default domain (make bench, make bench-load).
+inline constexpr int kBenchScale = 97;
+// tests/security (160-169): DDS Security.
+inline constexpr int kSecurityPipeline = 160;
+inline constexpr int kSecurityUnauthenticated = 161;
+inline constexpr int kSecurityLocalizerCommand = 162;
+inline constexpr int kSecurityCaptureOn = 163;
+inline constexpr int kSecurityCaptureOff = 164;
+// tests/interop/ros2_client_test (54-56; 30-53 are uwb_interop_test's formula in tests/interop).
+inline constexpr int kRos2ClientCalibration = 54;
+inline constexpr int kRos2ClientLocalization = 55;
+inline constexpr int kRos2ClientQosMatching = 56;
+// bench/pipeline and bench/calibration (bench range 91-99): their default domains; the lever runs
+// of scripts/bench.sh use kBenchPipelineLevers.
+inline constexpr int kBenchPipeline = 91;
+inline constexpr int kBenchCalibration = 92;
+inline constexpr int kBenchCalibrationEmulated = 93;  // uwb_sim + uwb_bridge + uwb_calibrator
+inline constexpr int kBenchPipelineLevers = 94;
 }  // namespace uwb::test::domain

@@ -45,6 +45,7 @@ CalibratorNode::CalibratorNode(dds::Participant& participant, const config::Depl
       status_writer_(participant, dds::kCalibrationStatus),
       map_writer_(participant, dds::kAnchors),
       command_writer_(participant, dds::kCalibrationCommand),
+      odometry_(deployment.uses_odometry() ? std::make_unique<OdometryLink>(participant, deployment) : nullptr),
       command_reader_(participant, dds::kCalibrationCommand,
                       [this](const msg::CalibrationCommand& c) { on_command(c); }),
       range_reader_(participant, dds::kRanges, [this](const msg::RangeArray& r) { on_round(r); }) {
@@ -69,6 +70,11 @@ CalibratorNode::~CalibratorNode() {
 Stats CalibratorNode::stats() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return stats_;
+}
+
+std::optional<OdometryStats> CalibratorNode::odometry_stats() const {
+  if (!odometry_) return std::nullopt;
+  return odometry_->stats();
 }
 
 void CalibratorNode::restore_state() {
@@ -106,6 +112,7 @@ void CalibratorNode::restore_state() {
       stats_.calibration_id = stored->calibration_id;
     }
     publish_map(*stored);
+    if (odometry_) odometry_->on_map(*stored);
     publish_status(stored->request_id, st::DONE, 1.0f, "restored from " + path);
   } else {
     publish_status(0, st::IDLE, 0.0f, "");
@@ -216,6 +223,7 @@ void CalibratorNode::on_round(const msg::RangeArray& round) {
   lock.unlock();
 
   publish_map(map);
+  if (odometry_) odometry_->on_map(map);
   std::string note;
   if (!result.discounted.empty()) {
     note = fmt::format("{} pair(s) discounted as NLOS:", result.discounted.size());
@@ -268,15 +276,33 @@ void CalibratorNode::run_timer() {
                std::chrono::duration<double>(now - last_round_).count() >= period_s) {
       last_round_ = now;
       lock.unlock();
-      msg::CalibrationCommand c;
-      c.header(dds::make_header(deployment_.network));
-      c.command(cmd::START);
-      c.request_id(0);
-      c.measurements_per_pair(0);
-      command_writer_.publish(c);  // our own reader sees it too, like the bridge does
+      request_round();
       lock.lock();
     }
+    if (odometry_) {
+      lock.unlock();
+      const std::string due = odometry_->tick(now);  // publishes the propagated map
+      lock.lock();
+      if (!due.empty() && phase_ == Phase::Idle && !stopping_ &&
+          std::chrono::duration<double>(now - last_round_).count() >= deployment_.calibrator.odometry.min_interval_s) {
+        last_round_ = now;
+        ++stats_.odometry_triggers;
+        lock.unlock();
+        spdlog::info("{}: requesting a round", due);
+        request_round();
+        lock.lock();
+      }
+    }
   }
+}
+
+void CalibratorNode::request_round() {
+  msg::CalibrationCommand c;
+  c.header(dds::make_header(deployment_.network));
+  c.command(cmd::START);
+  c.request_id(0);
+  c.measurements_per_pair(0);
+  command_writer_.publish(c);  // our own reader sees it too, like the bridge does
 }
 
 void CalibratorNode::publish_status(uint32_t request_id, uint8_t state, float progress, const std::string& message) {

@@ -34,10 +34,13 @@ LocalizerNode::LocalizerNode(dds::Participant& participant, const config::Deploy
       network_(deployment.network),
       solver_(solver_options(deployment)),
       fix_writer_(participant, dds::kTags),
-      map_reader_(participant, dds::kAnchors, [this](const msg::AnchorMap& m) { on_map(m); }),
+      map_reader_(participant, dds::kAnchors, [this](const msg::AnchorMap& m) { on_map(m, false); }),
       range_reader_(participant, dds::kRanges, [this](const msg::RangeArray& r) { on_ranges(r); }) {
   if (const char* why = localization::validate_options(solver_.options()))
     throw std::invalid_argument(std::string("localizer options: ") + why);
+  if (deployment.localizer.use_propagated_map)
+    propagated_reader_ = std::make_unique<dds::Reader<msg::AnchorMapPubSubType>>(
+        participant, dds::kAnchorsPropagated, [this](const msg::AnchorMap& m) { on_map(m, true); });
 }
 
 LocalizerNode::~LocalizerNode() = default;
@@ -47,7 +50,7 @@ Stats LocalizerNode::stats() const {
   return stats_;
 }
 
-void LocalizerNode::on_map(const msg::AnchorMap& m) {
+void LocalizerNode::on_map(const msg::AnchorMap& m, bool propagated) {
   auto map = std::make_shared<Map>();
   map->calibration_id = m.calibration_id();
   for (const msg::Anchor& a : m.anchors()) {
@@ -58,6 +61,18 @@ void LocalizerNode::on_map(const msg::AnchorMap& m) {
     map->anchors[a.id()] = ref;
   }
   std::lock_guard<std::mutex> lock(mutex_);
+  if (propagated) {
+    // The calibrator publishes the propagated map of calibration k only after map k; one that
+    // arrives after map k+1 (the two topics are not ordered) is older than what is in use.
+    if (map_ && m.calibration_id() < map_->calibration_id) {
+      ++stats_.stale_propagated_maps;
+      return;
+    }
+    map_ = std::move(map);
+    ++stats_.propagated_maps;
+    spdlog::debug("propagated anchor map of calibration {}", m.calibration_id());
+    return;
+  }
   if (map_ && m.calibration_id() < map_->calibration_id)
     spdlog::warn("anchor map {} is older than map {} in use; using it as the newest received "
                  "(a calibrator restarted without its state file?)",

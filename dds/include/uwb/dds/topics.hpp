@@ -18,6 +18,12 @@ inline constexpr TopicSpec kCalibrationCommand{"/uwb/calibration/command", "cali
 inline constexpr TopicSpec kCalibrationStatus{"/uwb/calibration/status", "calibration_status"};
 inline constexpr TopicSpec kAnchors{"/uwb/anchors", "anchors"};
 inline constexpr TopicSpec kTags{"/uwb/tags", "tags"};
+// Beside the contract: the last map propagated with the robots' odometry between calibrations
+// (same type and calibration_id as the map it came from; published only with calibrator.odometry).
+inline constexpr TopicSpec kAnchorsPropagated{"/uwb/anchors/propagated", "anchors_propagated"};
+// Reader profile for each robot's nav_msgs/msg/Odometry (anchors[].odometry_topic): best effort, so
+// both ROS 2 default (reliable) and SensorData (best-effort) odometry publishers match.
+inline constexpr const char* kOdometryProfile = "odometry";
 inline constexpr const char* kTagPoseProfile = "tag_pose";
 // Every status transition for monitors (uwb_ctl): a reader profile "calibration_status_log_reader".
 inline constexpr TopicSpec kCalibrationStatusLog{"/uwb/calibration/status", "calibration_status_log"};

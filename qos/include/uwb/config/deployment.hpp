@@ -25,6 +25,8 @@ struct AnchorConfig {
   std::optional<double> height;             // known mounting height, metres
   std::optional<Eigen::Vector3d> position;  // known position, metres
   bool fixed = false;                       // the position pins the map frame
+  std::string odometry_topic;               // ROS 2 topic of the carrying robot's nav_msgs/Odometry
+                                            // (e.g. /robot1/odom); empty = none
 };
 
 enum class Protocol { TiersAutocal, PansShell, PansTlv };
@@ -45,6 +47,19 @@ struct DeviceConfig {
 
 enum class CalibrationMethod { Robust, Paper };
 
+// calibrator.odometry: between calibrations, anchors whose anchors[].odometry_topic is set are
+// propagated with their robots' odometry (uwb::propagation), the propagated map is published on
+// /uwb/anchors/propagated, and a round is requested when the propagated uncertainty passes
+// trigger_sigma_m (besides period_s). Used when any anchor names an odometry_topic.
+struct OdometryConfig {
+  double trigger_sigma_m = 0.15;          // recalibrate when an anchor's largest 1-sigma axis passes this
+  double scale_sigma = 0.02;              // 1-sigma relative error of odometry distances
+  double heading_drift_sigma_rad = 0.01;  // drift of the robots' shared heading per calibration interval
+  double floor_sigma_m = 0.002;           // per-increment 1-sigma floor (drivers that publish zero covariance)
+  double publish_period_s = 0.1;          // propagated map at most this often
+  double min_interval_s = 1.0;            // no uncertainty-triggered round sooner than this after the last
+};
+
 struct CalibratorConfig {
   int dimensions = 2;
   uint16_t measurements_per_pair = 5;
@@ -53,11 +68,13 @@ struct CalibratorConfig {
   std::string state_file;        // empty = none; resolved against the deployment file's folder
   CalibrationMethod method = CalibrationMethod::Robust;
   double round_timeout_s = 10.0; // START without a round within this: FAILED "no ranges within N s"
+  OdometryConfig odometry;
 };
 
 struct LocalizerConfig {
   int dimensions = 3;
   double tag_height = 0.0;
+  bool use_propagated_map = true;  // also take /uwb/anchors/propagated (odometry between calibrations)
 };
 
 struct Deployment {
@@ -74,6 +91,8 @@ struct Deployment {
 
   // Index of an anchor id in `anchors`, or -1.
   int anchor_index(uint16_t id) const;
+  // Some anchor names an odometry_topic: the calibrator propagates the map between calibrations.
+  bool uses_odometry() const;
 };
 
 // Loads and validates; throws ConfigError("<file>: <key>: <problem>").

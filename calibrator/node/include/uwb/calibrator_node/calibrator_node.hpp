@@ -12,6 +12,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -24,6 +25,7 @@
 #include <uwb_msgs/msg/RangeArrayPubSubTypes.h>
 
 #include "uwb/calibration/calibrator.hpp"
+#include "uwb/calibrator_node/odometry_link.hpp"
 #include "uwb/calibrator_node/state_file.hpp"
 #include "uwb/config/deployment.hpp"
 #include "uwb/dds/reader.hpp"
@@ -38,6 +40,9 @@ struct Stats {
   uint64_t maps = 0;             // AnchorMaps published
   uint64_t failures = 0;         // FAILED statuses published
   uint64_t timeouts = 0;         // START without a round in time
+  uint64_t ranges_dropped = 0;   // invalid, unknown-id or self ranges left out of rounds
+  uint64_t stale_rounds = 0;     // rounds stamped at or before the last one taken (dropped)
+  uint64_t odometry_triggers = 0; // rounds requested because the propagated uncertainty grew
   uint32_t calibration_id = 0;   // of the last map
 };
 
@@ -54,6 +59,8 @@ class CalibratorNode {
   CalibratorNode& operator=(const CalibratorNode&) = delete;
 
   Stats stats() const;
+  // Odometry propagation counters; nullopt without anchors[].odometry_topic.
+  std::optional<OdometryStats> odometry_stats() const;
 
  private:
   using Clock = std::chrono::steady_clock;
@@ -65,6 +72,7 @@ class CalibratorNode {
   void run_timer();
   void publish_status(uint32_t request_id, uint8_t state, float progress, const std::string& message);
   void publish_map(const StoredMap& map);
+  void request_round();  // START with request_id 0 (periodic, or the odometry trigger)
   void restore_state();
   double expected_round_s(uint16_t measurements_per_pair) const;
 
@@ -87,6 +95,7 @@ class CalibratorNode {
   dds::Writer<uwb_msgs::msg::CalibrationStatusPubSubType> status_writer_;
   dds::Writer<uwb_msgs::msg::AnchorMapPubSubType> map_writer_;
   dds::Writer<uwb_msgs::msg::CalibrationCommandPubSubType> command_writer_;  // periodic START
+  std::unique_ptr<OdometryLink> odometry_;  // with anchors[].odometry_topic only
   std::thread timer_;
   // Readers last: they call back as soon as they exist, and stop first on destruction.
   dds::Reader<uwb_msgs::msg::CalibrationCommandPubSubType> command_reader_;

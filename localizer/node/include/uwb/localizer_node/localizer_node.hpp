@@ -3,7 +3,10 @@
 // Subscribes /uwb/anchors (transient local: the current map arrives on start) and /uwb/ranges;
 // publishes a TagFix on /uwb/tags and a geometry_msgs/PoseWithCovarianceStamped per tag on
 // /uwb/tags/tag_<hex4>/pose. Always uses the newest map, and keeps the last one when the
-// calibrator goes away. Constructed on a uwb::dds::Participant, which may wrap an application's
+// calibrator goes away. With localizer.use_propagated_map (the default) it also takes the maps
+// the calibrator propagates with odometry between calibrations (/uwb/anchors/propagated), each
+// newer than the calibration it came from; a propagated map older than the map in use is ignored.
+// Constructed on a uwb::dds::Participant, which may wrap an application's
 // own DomainParticipant: the node creates and deletes only its own entities.
 #pragma once
 
@@ -27,6 +30,8 @@ namespace uwb::localizer_node {
 
 struct Stats {
   uint64_t maps = 0;                   // anchor maps received
+  uint64_t propagated_maps = 0;        // propagated maps taken (/uwb/anchors/propagated)
+  uint64_t stale_propagated_maps = 0;  // propagated maps of an older calibration (ignored)
   uint64_t tag_updates = 0;            // per-tag groups of ranges received
   uint64_t fixes = 0;                  // TagFix published
   uint64_t no_map = 0;                 // tag updates before any map arrived
@@ -49,7 +54,7 @@ class LocalizerNode {
 
  private:
   struct Map;
-  void on_map(const uwb_msgs::msg::AnchorMap& msg);
+  void on_map(const uwb_msgs::msg::AnchorMap& msg, bool propagated);
   void on_ranges(const uwb_msgs::msg::RangeArray& msg);
   void publish_fix(uint16_t tag, const builtin_interfaces::msg::Time& stamp, const localization::Fix& fix,
                    uint32_t calibration_id);
@@ -68,6 +73,7 @@ class LocalizerNode {
   // Readers last: they start calling back as soon as they exist, and stop first on destruction.
   dds::Reader<uwb_msgs::msg::AnchorMapPubSubType> map_reader_;
   dds::Reader<uwb_msgs::msg::RangeArrayPubSubType> range_reader_;
+  std::unique_ptr<dds::Reader<uwb_msgs::msg::AnchorMapPubSubType>> propagated_reader_;
 };
 
 // Options for the solver from the deployment's localizer: section.
