@@ -81,6 +81,24 @@ calibrator:
 localizer:
   dimensions: 2              # the anchors are coplanar: z is not observable
   tag_height: 1.0
+  # use_propagated_map: true  # (default) also fix against /uwb/anchors/propagated
+
+# ---- Odometry between calibrations (not used by this demo: uwb_sim publishes no odometry) -------
+# Give each anchor its robot's nav_msgs/msg/Odometry topic and the calibrator propagates the map
+# between calibrations (/uwb/anchors/propagated) and requests a round when the propagated
+# uncertainty passes trigger_sigma_m (period_s may then be 0). Planar, gauge frame: dimensions 2,
+# no fixed anchors. Defaults shown.
+# anchors:
+#   - {id: 1, odometry_topic: /robot1/odom}
+# calibrator:
+#   odometry:
+#     trigger_sigma_m: 0.15          # largest 1-sigma axis of any propagated anchor, metres
+#     scale_sigma: 0.02              # relative error of odometry distances
+#     heading_drift_sigma_rad: 0.01  # drift of the robots' shared heading per interval
+#     floor_sigma_m: 0.002           # per-sample floor for drivers publishing zero covariance
+#     publish_period_s: 0.1          # propagated map at most this often
+#     min_interval_s: 1.0            # no triggered round sooner than this after the last
+# -------------------------------------------------------------------------------------------------
 
 devices:
   - {port: /tmp/uwb-demo/anchor1, protocol: tiers-autocal, role: anchor, id: 1, range_offset: -0.3574}
