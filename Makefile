@@ -46,5 +46,12 @@ test-tsan: setup
 bench: build
 	@bash scripts/bench.sh
 
+# The 10-minute load run: 1000 tags at 10 Hz, 64 anchors; writes docs/performance/load.md and its plot.
+.PHONY: bench-load
+bench-load: build
+	@mkdir -p $(BUILD)/bench docs/performance
+	@$(BUILD)/bin/bench_scale --anchors 64 --tags 1000 --rate-hz 10 --duration-s 600 --json $(BUILD)/bench/load.json \
+	  --markdown docs/performance/load.md --plot-dir docs/performance --plot-name scale_load_rss.png --link-base docs/performance
+
 clean:
 	rm -rf build build-sanitize build-tsan build-fuzz

@@ -56,6 +56,9 @@ std::vector<Eigen::Vector3d> known_positions(const Scenario& s) {
   return out;
 }
 
+constexpr Duration kHostCheckPeriod = std::chrono::milliseconds(20);
+constexpr Duration kTimerResolution = std::chrono::milliseconds(1);
+
 double unix_time() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
@@ -245,6 +248,7 @@ int Emulator::run() {
 
   std::vector<pollfd> fds;
   std::vector<Device*> fd_device;
+  TimePoint next_host_check = start;
   bool done = false;
   while (!stop_.load() && !done) {
     TimePoint now = Clock::now();
@@ -290,10 +294,15 @@ int Emulator::run() {
     }
     if (done || (end && now >= *end)) break;
 
+    // A port without a host is checked for one every 20 ms (a poll each: with a thousand devices,
+    // checking every port on every pass would cost more than the firmware). A connected host's
+    // hang-up shows as POLLHUP in the ppoll below.
+    const bool check_hosts = now >= next_host_check;
+    if (check_hosts) next_host_check = now + kHostCheckPeriod;
     bool waiting_for_host = false;
     for (auto& d : devices_) {
       if (!d->port->plugged()) continue;
-      d->port->refresh_connection();
+      if (check_hosts && !d->port->connected()) d->port->refresh_connection();
       waiting_for_host = waiting_for_host || !d->port->connected();
       if (d->hung_until) continue;
       if (const auto t = d->firmware->next_deadline(); t && *t <= now) d->firmware->tick(now);
@@ -312,8 +321,10 @@ int Emulator::run() {
       if (d->port->plugged() && !d->hung_until) earlier(d->firmware->next_deadline());
     }
     // Disconnected ports are polled for a host every 20 ms (a hung-up master is always readable).
-    const Duration cap = waiting_for_host ? std::chrono::milliseconds(20) : std::chrono::milliseconds(250);
-    Duration timeout = std::clamp<Duration>(wake - Clock::now(), Duration::zero(), cap);
+    if (waiting_for_host) earlier(next_host_check);
+    // Deadlines are served with a 1 ms timer resolution, like a firmware tick: many devices' streams
+    // then share one wake-up instead of one pass over every device per deadline.
+    Duration timeout = std::clamp<Duration>(wake - Clock::now(), kTimerResolution, std::chrono::milliseconds(250));
 
     fds.clear();
     fd_device.clear();

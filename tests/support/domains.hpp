@@ -55,4 +55,6 @@ inline constexpr int kBenchPipeline = 91;
 inline constexpr int kBenchCalibration = 92;
 inline constexpr int kBenchCalibrationEmulated = 93;  // uwb_sim + uwb_bridge + uwb_calibrator
 inline constexpr int kBenchPipelineLevers = 94;
+// bench/scale (bench range 91-99): bench_scale's default domain (make bench, make bench-load).
+inline constexpr int kBenchScale = 97;
 }  // namespace uwb::test::domain
