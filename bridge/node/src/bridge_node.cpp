@@ -16,6 +16,10 @@ namespace uwb::bridge_node {
 namespace msg = uwb_msgs::msg;
 using bridge::Clock;
 
+namespace {
+constexpr std::size_t kMaxRangesPerSample = 100;
+}  // namespace
+
 BridgeNode::BridgeNode(dds::Participant& participant, const config::Deployment& deployment,
                        const std::vector<std::string>& ports)
     : network_(deployment.network), range_writer_(participant, dds::kRanges),
@@ -68,6 +72,7 @@ void BridgeNode::run() {
   while (!stopping_) {
     loop_.run_once(std::chrono::milliseconds(100));
     for (auto& d : devices_) handle_events(d);
+    flush_tag_updates();
   }
 }
 
@@ -101,7 +106,8 @@ void BridgeNode::on_command(const msg::CalibrationCommand& c) {
 void BridgeNode::handle_events(Device& d) {
   for (bridge::DeviceEvent& e : d.runner->take_events()) {
     if (auto* batch = std::get_if<bridge::RangeBatch>(&e)) {
-      publish(*batch);
+      if (batch->round == 0) add_tag_update(*batch);
+      else publish(*batch);
     } else if (auto* failure = std::get_if<bridge::RoundFailure>(&e)) {
       {
         std::lock_guard<std::mutex> lock(mutex_);
@@ -131,12 +137,50 @@ void BridgeNode::handle_events(Device& d) {
   }
 }
 
+void BridgeNode::add_tag_update(const bridge::RangeBatch& batch) {
+  if (batch.ranges.empty()) return;
+  const uint16_t initiator = batch.ranges.front().initiator;
+  // A second update of the same device in this pass goes in the next sample, and so do updates that
+  // would pass the 100 sequence elements fastddsgen's type support sizes a sample's buffer for.
+  if (std::find(pending_initiators_.begin(), pending_initiators_.end(), initiator) != pending_initiators_.end() ||
+      pending_.ranges().size() + batch.ranges.size() > kMaxRangesPerSample)
+    flush_tag_updates();
+  if (pending_initiators_.empty()) {
+    pending_.header(dds::make_header(network_, dds::to_stamp(bridge::wall_clock(batch.stamp))));
+    pending_.round(0);
+    pending_.ranges().clear();
+  }
+  pending_initiators_.push_back(initiator);
+  append(pending_, batch);
+}
+
+void BridgeNode::flush_tag_updates() {
+  if (pending_initiators_.empty()) return;
+  const bool ok = range_writer_.publish(pending_);
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!ok) ++stats_.publish_failures;
+  else stats_.tag_updates_published += pending_initiators_.size();
+  pending_initiators_.clear();
+}
+
 void BridgeNode::publish(const bridge::RangeBatch& batch) {
   msg::RangeArray out;
-  const auto stamp = dds::to_stamp(bridge::wall_clock(batch.stamp));
-  out.header(dds::make_header(network_, stamp));
+  out.header(dds::make_header(network_, dds::to_stamp(bridge::wall_clock(batch.stamp))));
   out.round(batch.round);
-  out.ranges().reserve(batch.ranges.size());
+  append(out, batch);
+  const bool ok = range_writer_.publish(out);
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!ok) ++stats_.publish_failures;
+  else if (batch.round != 0) ++stats_.rounds_published;
+  else ++stats_.tag_updates_published;
+  if (batch.round != 0)
+    spdlog::info("round {} published: {} ranges{}", batch.round, batch.ranges.size(),
+                 batch.requested ? "" : " (not requested by this bridge)");
+}
+
+void BridgeNode::append(msg::RangeArray& out, const bridge::RangeBatch& batch) {
+  const auto stamp = dds::to_stamp(bridge::wall_clock(batch.stamp));
+  out.ranges().reserve(out.ranges().size() + batch.ranges.size());
   for (const bridge::Range& r : batch.ranges) {
     msg::Range m;
     m.stamp(stamp);
@@ -149,14 +193,6 @@ void BridgeNode::publish(const bridge::RangeBatch& batch) {
     m.quality(r.quality);
     out.ranges().push_back(m);
   }
-  const bool ok = range_writer_.publish(out);
-  std::lock_guard<std::mutex> lock(mutex_);
-  if (!ok) ++stats_.publish_failures;
-  else if (batch.round != 0) ++stats_.rounds_published;
-  else ++stats_.tag_updates_published;
-  if (batch.round != 0)
-    spdlog::info("round {} published: {} ranges{}", batch.round, batch.ranges.size(),
-                 batch.requested ? "" : " (not requested by this bridge)");
 }
 
 }  // namespace uwb::bridge_node

@@ -61,6 +61,12 @@ class BridgeNode {
   void on_command(const uwb_msgs::msg::CalibrationCommand& cmd);
   void handle_events(Device& device);
   void publish(const bridge::RangeBatch& batch);
+  // Tag updates (round 0) read in one pass of the loop go out as one RangeArray, at most one update
+  // per initiator in it: with many devices on one bridge, one DDS sample per pass instead of one per
+  // device (the localizer takes each initiator's ranges as one update).
+  void add_tag_update(const bridge::RangeBatch& batch);
+  void flush_tag_updates();
+  static void append(uwb_msgs::msg::RangeArray& out, const bridge::RangeBatch& batch);
 
   const std::string network_;
   std::vector<Device> devices_;
@@ -72,6 +78,8 @@ class BridgeNode {
   std::atomic<bool> stopping_{false};
 
   dds::Writer<uwb_msgs::msg::RangeArrayPubSubType> range_writer_;
+  uwb_msgs::msg::RangeArray pending_;      // tag updates of this pass (loop thread only)
+  std::vector<uint16_t> pending_initiators_;
   std::thread thread_;
   dds::Reader<uwb_msgs::msg::CalibrationCommandPubSubType> command_reader_;
 };
