@@ -75,3 +75,23 @@ uwb_warnings(uwb_interop_test)
 gtest_discover_tests(uwb_interop_test
   DISCOVERY_TIMEOUT 60
   PROPERTIES LABELS interop TIMEOUT 30)
+
+# ROS 2 clients on Cyclone DDS against the real uwb_calibrator and uwb_localizer processes
+# (tests/support starts them from build/bin): a calibration driven over the wire, late latched and
+# volatile map readers, fixes and poses at ROS 2 readers, and which ROS 2 QoS presets match.
+if(TARGET uwb_calibrator AND TARGET uwb_localizer)
+  add_executable(uwb_ros2_client_test
+    cyclone_participant.cpp
+    to_cyclone.cpp
+    ros2_cyclone_node.cpp
+    ros2_deployment.cpp
+    ros2_client_test.cpp)
+  target_link_libraries(uwb_ros2_client_test PRIVATE uwb_dds uwb_interop_cyclone_types uwb_test_support
+                                                     GTest::gtest_main)
+  uwb_warnings(uwb_ros2_client_test)
+  add_dependencies(uwb_ros2_client_test uwb_calibrator uwb_localizer)
+  # Domains 54..56 (tests/support/domains.hpp), one per test: ctest -j runs them side by side.
+  gtest_discover_tests(uwb_ros2_client_test
+    DISCOVERY_TIMEOUT 60
+    PROPERTIES LABELS interop TIMEOUT 60)
+endif()

@@ -57,4 +57,8 @@ inline constexpr int kBenchCalibrationEmulated = 93;  // uwb_sim + uwb_bridge + 
 inline constexpr int kBenchPipelineLevers = 94;
 // bench/scale (bench range 91-99): bench_scale's default domain (make bench, make bench-load).
 inline constexpr int kBenchScale = 97;
+// tests/interop/ros2_client_test (54-56; 30-53 are uwb_interop_test's formula in tests/interop).
+inline constexpr int kRos2ClientCalibration = 54;
+inline constexpr int kRos2ClientLocalization = 55;
+inline constexpr int kRos2ClientQosMatching = 56;
 }  // namespace uwb::test::domain
