@@ -327,6 +327,15 @@ TEST(Ros2CycloneClient, LocalizerUsesTheMapAndDefaultAndSensorDataReadersGetFixe
       }
   // 0.27 % per coordinate beyond 3 sigma if the covariance is honest (it includes the map's).
   EXPECT_LE(outside, std::max(2, coordinates / 50)) << "of " << coordinates << " fix coordinates farther than 3 sigma";
+
+  // The pose writer is volatile, like every writer of a volatile topic: a transient-local ROS 2
+  // subscription to the pose is refused on DURABILITY (QosMatchingOfRos2PresetsWithOurEndpoints).
+  CycloneEndpoint latched_pose(cyclone, geometry_msgs_msg_dds__PoseWithCovarianceStamped__desc, pose_topic,
+                               CycloneEndpoint::Kind::kReader, RosQos::kLatched);
+  EXPECT_TRUE(wait_until(kMatchTimeout, [&] { return latched_pose.incompatible_count() == 1; }))
+      << "a latched pose reader: matched " << latched_pose.matched() << ", refused by " << latched_pose.incompatible_count();
+  EXPECT_EQ(qos_policy_name(latched_pose.last_incompatible_policy()), "DURABILITY");
+  EXPECT_EQ(latched_pose.matched(), 0u);
   EXPECT_TRUE(deployment.stop()) << deployment.output();
 }
 
