@@ -1,5 +1,5 @@
 # Deployment-file loader (yaml-cpp) and the Fast DDS XML QoS profiles.
-add_library(uwb_config STATIC src/deployment.cpp)
+add_library(uwb_config STATIC src/deployment.cpp src/security_config.cpp)
 add_library(uwb::config ALIAS uwb_config)
 target_include_directories(uwb_config PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)

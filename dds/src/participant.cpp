@@ -7,6 +7,7 @@
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 
 #include "builtin_profiles.hpp"
+#include "uwb/dds/security.hpp"
 
 namespace uwb::dds {
 namespace fdds = eprosima::fastdds::dds;
@@ -52,11 +53,18 @@ Participant::Participant(const ParticipantOptions& options) : owned_(true) {
     throw std::runtime_error("no participant profile '" + profile + "' in the loaded XML profiles");
   }
   qos.name(options.name);
+  if (options.security) {
+    for (auto& [name, value] : security_properties(*options.security))
+      qos.properties().properties().emplace_back(name, value);
+  }
   participant_ = factory->create_participant(options.domain_id, qos);
   if (participant_ == nullptr)
     throw std::runtime_error("cannot create a DDS participant on domain " +
                              std::to_string(options.domain_id) +
-                             (profile.empty() ? std::string() : " with profile '" + profile + "'"));
+                             (profile.empty() ? std::string() : " with profile '" + profile + "'") +
+                             (options.security ? " with DDS Security (check that certificate, key and "
+                                                 "permissions belong together and are signed by the CAs)"
+                                               : std::string()));
 }
 
 Participant::Participant(fdds::DomainParticipant* external) : participant_(external), owned_(false) {

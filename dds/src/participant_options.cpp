@@ -9,6 +9,7 @@ ParticipantOptions participant_options(const config::Deployment& deployment, con
   o.name = name;
   o.profiles_file = deployment.qos_profiles;
   o.participant_profile = deployment.participant_profile;
+  if (deployment.security) o.security = config::security_files(*deployment.security, name);
   return o;
 }
 

@@ -245,6 +245,7 @@ Deployment parse_deployment(const std::string& yaml_text, const std::string& nam
 
   d.calibrator = read_calibrator(r, root["calibrator"]);
   d.localizer = read_localizer(r, root["localizer"]);
+  d.security = read_security(root["security"], name, base_dir);
   if (d.calibrator.dimensions == 3 && d.anchors.size() < 4)
     r.fail("anchors", "calibrator.dimensions 3 needs at least 4 anchors, got " + std::to_string(d.anchors.size()));
   if (d.uses_odometry()) {

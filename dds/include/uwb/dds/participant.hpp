@@ -9,11 +9,14 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include "uwb/config/security.hpp"
 
 namespace uwb::dds {
 
@@ -22,6 +25,7 @@ struct ParticipantOptions {
   std::string name = "uwb";          // participant name, seen by discovery tools
   std::string profiles_file;         // XML profiles to load; empty = the project's built-in profiles
   std::string participant_profile;   // empty = UWB_PARTICIPANT_PROFILE, else the default profile
+  std::optional<config::SecurityFiles> security;  // DDS Security with these files; nullopt = off
 };
 
 // Loads the XML profiles once per process: FASTRTPS_DEFAULT_PROFILES_FILE (Fast DDS's own variable)

@@ -13,6 +13,8 @@
 #include <Eigen/Core>
 #include <yaml-cpp/yaml.h>
 
+#include "uwb/config/security.hpp"
+
 namespace uwb::config {
 
 class ConfigError : public std::runtime_error {
@@ -87,6 +89,7 @@ struct Deployment {
   CalibratorConfig calibrator;
   LocalizerConfig localizer;
   std::vector<DeviceConfig> devices;
+  std::optional<SecurityConfig> security;  // security: (DDS Security); nullopt = off
   YAML::Node root;               // the whole document, for sections other tools own (e.g. sim:)
 
   // Index of an anchor id in `anchors`, or -1.
