@@ -26,16 +26,15 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 #include <uwb_msgs/msg/AnchorMapPubSubTypes.h>
-#include <uwb_msgs/msg/TagFixPubSubTypes.h>
 
 #include "domains.hpp"
+#include "fix_subscriber.hpp"
 #include "fix_tally.hpp"
 #include "proc_sampler.hpp"
 #include "process.hpp"
 #include "scale_deployment.hpp"
 #include "scale_report.hpp"
 #include "uwb/dds/convert.hpp"
-#include "uwb/dds/reader.hpp"
 #include "uwb/dds/stamp.hpp"
 #include "uwb/dds/writer.hpp"
 
@@ -69,6 +68,7 @@ struct Options {
   bool keep = false;
   std::string deployment_copy;
   std::string log_level = "warn";
+  int reader_depth = 20000;
 };
 
 bool all_exist(const std::vector<std::string>& paths) {
@@ -126,6 +126,7 @@ int run(const Options& o, const std::string& command) {
   r.duration_s = o.duration_s;
   r.devices_per_bridge = o.devices_per_bridge;
   r.max_anchors = layout.max_anchors;
+  r.reader_depth = o.reader_depth;
   r.cores = static_cast<int>(std::thread::hardware_concurrency());
   r.load_average_start = load_average();
 
@@ -167,7 +168,7 @@ int run(const Options& o, const std::string& command) {
   po.name = "bench_scale";
   uwb::dds::Participant participant(po);
   uwb::dds::Writer<msg::AnchorMapPubSubType> maps(participant, uwb::dds::kAnchors);
-  uwb::dds::Reader<msg::TagFixPubSubType> fixes(participant, uwb::dds::kTags, [&](const msg::TagFix& f) {
+  uwb::bench::FixSubscriber fixes(participant, o.reader_depth, [&](const msg::TagFix& f) {
     tally.add(f.tag(), uwb::dds::to_seconds(f.header().stamp()), unix_now());
   });
   maps.publish(anchor_map(dep));  // transient local: the localizer gets it whenever it matches
@@ -315,6 +316,9 @@ int main(int argc, char** argv) {
   cli.add_option("--plot-name", o.plot_name, "file name of the plot")->capture_default_str();
   cli.add_option("--link-base", o.link_base, "the markdown links the plot relative to this folder")->capture_default_str();
   cli.add_option("--write-deployment", o.deployment_copy, "also write the generated deployment file here");
+  cli.add_option("--reader-depth", o.reader_depth, "history depth of the benchmark's /uwb/tags reader")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000000));
   cli.add_option("--log-level", o.log_level, "--log-level of the pipeline's processes")->capture_default_str();
   cli.add_flag("--keep-logs", o.keep, "copy the processes' logs to /tmp/bench_scale_*.log");
   CLI11_PARSE(cli, argc, argv);

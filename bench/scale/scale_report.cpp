@@ -56,7 +56,7 @@ void write_json(const ScaleResult& r, const std::string& file) {
   j["config"] = {{"anchors", r.anchors},     {"tags", r.tags},
                  {"rate_hz", r.rate_hz},     {"duration_s", r.duration_s},
                  {"bridges", r.bridges},     {"devices_per_bridge", r.devices_per_bridge},
-                 {"pans_max_anchors", r.max_anchors}};
+                 {"pans_max_anchors", r.max_anchors}, {"reader_depth", r.reader_depth}};
   j["machine"] = {{"cores", r.cores}, {"load_average_start", r.load_average_start},
                   {"load_average_end", r.load_average_end}};
   j["startup_s"] = r.startup_s;
@@ -91,7 +91,10 @@ void write_markdown(const ScaleResult& r, const std::string& file) {
        "tag ranges to its nearest "
     << r.max_anchors << " anchors), " << r.bridges << " `uwb_bridge` processes of up to " << r.devices_per_bridge
     << " devices each, one `uwb_localizer`; the benchmark publishes the anchor map and subscribes to "
-       "`/uwb/tags`. CPU and resident memory are read from `/proc` once a second.\n\n";
+       "`/uwb/tags` (reliable, keep last "
+    << r.reader_depth
+    << ": the contract profile's 100 samples last 10 ms at 10 000 fixes/s). CPU and resident memory are read "
+       "from `/proc` once a second.\n\n";
   f << "```\n" << r.command << "\n```\n\n";
   f << fmt::format("Run {} UTC on {} cores (load average {:.2f} at the start, {:.2f} at the end; other work "
                    "shares the machine unless the load stays near the pipeline's own).\n\n",

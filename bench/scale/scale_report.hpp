@@ -22,7 +22,7 @@ struct ProcessSummary {
 struct ScaleResult {
   std::string command;
   std::string started_utc;
-  int anchors = 0, tags = 0, bridges = 0, devices_per_bridge = 0, max_anchors = 0;
+  int anchors = 0, tags = 0, bridges = 0, devices_per_bridge = 0, max_anchors = 0, reader_depth = 0;
   double rate_hz = 0, duration_s = 0;
   double startup_s = 0;          // launch -> every tag had a fix (the window starts there)
   std::size_t tags_up = 0;       // tags with a fix when the window started
