@@ -65,6 +65,7 @@ std::string validate_options(const Options& o) {
   if (!(o.default_sigma_m > 0.0) || !std::isfinite(o.default_sigma_m))
     return "invalid options: default_sigma_m must be > 0";
   if (!(o.min_sigma_m > 0.0)) return "invalid options: min_sigma_m must be > 0";
+  if (!(o.min_consensus_gap >= 0.0)) return "invalid options: min_consensus_gap must be >= 0";
   if (o.max_iterations < 1) return "invalid options: max_iterations must be >= 1";
   if (!(o.max_range_m > 0.0)) return "invalid options: max_range_m must be > 0";
   return {};
@@ -82,7 +83,9 @@ struct Calibrator::Impl {
   std::vector<int> suspects, suspect_count;
   std::vector<Eigen::Vector3d> config, positions;
   std::vector<std::optional<Eigen::Vector3d>> prev;
-  Eigen::VectorXd x, x_alt, x_start;
+  std::vector<std::vector<Eigen::Vector3d>> configs;
+  std::vector<Eigen::VectorXd> starts;
+  Eigen::VectorXd x, x_alt, x_start, x_cons;
   std::vector<double> res;
 
   Result run(const std::vector<AnchorSpec>& anchors, const std::vector<PairRange>& ranges,
@@ -102,7 +105,20 @@ struct Calibrator::Impl {
   }
   std::string ambiguous_outlier(const std::vector<AnchorSpec>& anchors, const Problem& p, const LossSpec& loss,
                                 const Eigen::VectorXd& xv, const Eigen::MatrixXd& hinv);
-  std::vector<double> lev;
+  std::vector<double> lev, sig;
+  // How far a range may be from a configuration and still agree with it (consensus starts,
+  // rival maps): 6 median sigmas, at least 0.15 m.
+  double consensus_tolerance() {
+    sig.clear();
+    for (const auto& m : set.list) sig.push_back(m.sigma);
+    if (sig.empty()) return 0.15;
+    std::nth_element(sig.begin(), sig.begin() + static_cast<std::ptrdiff_t>(sig.size() / 2), sig.end());
+    return std::max(0.15, 6.0 * sig[sig.size() / 2]);
+  }
+  std::vector<std::pair<double, Eigen::VectorXd>> candidates;  // (consensus cost, solution)
+  std::vector<Eigen::Vector3d> rival_positions;
+  std::string rival_map(const std::vector<AnchorSpec>& anchors, const Problem& p, const LossSpec& loss,
+                        const Eigen::VectorXd& best_x, double best_cost, double min_shift_m);
   void escape_local_minima(const std::vector<AnchorSpec>& anchors, const Problem& p, const LossSpec& loss,
                            Eigen::VectorXd& xv, int& iterations);
 };
@@ -111,7 +127,7 @@ void Calibrator::Impl::escape_local_minima(const std::vector<AnchorSpec>& anchor
                                            const LossSpec& loss, Eigen::VectorXd& xv, int& iterations) {
   if (loss.kind == Loss::Trivial) return;
   const std::size_t n = anchors.size();
-  double cost = robust_cost(p, loss, xv, solver);
+  double cost = consensus_cost(p, loss, xv, solver);
   for (int round = 0; round < 3; ++round) {
     residuals_m(p, xv, res, solver);
     suspect_count.assign(n, 0);
@@ -143,14 +159,51 @@ void Calibrator::Impl::escape_local_minima(const std::vector<AnchorSpec>& anchor
       }
       const SolveReport r = solve_lm(p, loss, options.max_iterations, x_alt, solver);
       iterations += r.iterations;
-      if (!r.singular && r.cost < cost - 1e-6 * (1.0 + cost)) {
+      const double c_alt = r.singular ? cost : consensus_cost(p, loss, x_alt, solver);
+      if (!r.singular && c_alt < cost - 1e-6 * (1.0 + cost)) {
         xv = x_alt;
-        cost = r.cost;
+        cost = c_alt;
         improved = true;
       }
     }
     if (!improved) return;
   }
+}
+
+// Two candidate solutions (different starts, so different sets of discounted ranges) that explain
+// the ranges about equally well (consensus costs within min_consensus_gap discounted ranges) but
+// put some anchor more than min_shift_m apart: the round cannot tell which ranges are NLOS.
+std::string Calibrator::Impl::rival_map(const std::vector<AnchorSpec>& anchors, const Problem& p,
+                                        const LossSpec& loss, const Eigen::VectorXd& best_x, double best_cost,
+                                        double min_shift_m) {
+  const double gap = options.min_consensus_gap * 0.5 * loss.scale * loss.scale;
+  positions_of(frame, best_x.head(frame.nfree), positions);
+  normalize(frame, positions, prev.empty() ? nullptr : &prev);
+  for (const auto& [c, xc] : candidates) {
+    if (!(c < best_cost + gap)) continue;
+    positions_of(frame, xc.head(frame.nfree), rival_positions);
+    normalize(frame, rival_positions, prev.empty() ? nullptr : &prev);
+    double shift = 0.0;
+    std::size_t who = 0;
+    for (std::size_t i = 0; i < positions.size(); ++i) {
+      const double d = (positions[i] - rival_positions[i]).norm();
+      if (d > shift) {
+        shift = d;
+        who = i;
+      }
+    }
+    if (shift <= min_shift_m) continue;
+    int disagree_best = 0, disagree_rival = 0;
+    residuals_m(p, best_x, res, solver);
+    for (std::size_t k = 0; k < res.size(); ++k) disagree_best += is_discounted(loss, res[k] / set.list[k].sigma);
+    residuals_m(p, xc, res, solver);
+    for (std::size_t k = 0; k < res.size(); ++k) disagree_rival += is_discounted(loss, res[k] / set.list[k].sigma);
+    return "ambiguous outlier: two maps explain the ranges about equally well (" + std::to_string(disagree_best) +
+           " and " + std::to_string(disagree_rival) + " of " + std::to_string(res.size()) +
+           " ranges disagree, NLOS?) but place anchor " + std::to_string(anchors[who].id) + " " + fmt_m(shift) +
+           " apart; add anchors or ranges";
+  }
+  return {};
 }
 
 // A clear outlier (beyond 4/3 of the loss scale, 4 sigma by default, and min_outlier_m) is only identified when the kept ranges of its two
@@ -170,6 +223,28 @@ std::string Calibrator::Impl::ambiguous_outlier(const std::vector<AnchorSpec>& a
     }
   }
   if (outliers.empty()) return {};
+  // An anchor most of whose pairs disagree: the few that agree fix it, but so might another few
+  // (NLOS ranges from the same anchor can meet at a wrong point as well as the clean ones at the
+  // right one), and nothing tells the two apart.
+  std::map<std::pair<int, int>, char> pair_state;  // 1: kept, 2: a clear outlier
+  for (std::size_t k = 0; k < res.size(); ++k) {
+    const Measurement& m = set.list[k];
+    char& st = pair_state[{std::min(m.i, m.j), std::max(m.i, m.j)}];
+    st = std::max<char>(st, is_discounted(loss, res[k] / m.sigma) ? 2 : 1);
+  }
+  std::vector<int> kept_pairs(n, 0), outlier_pairs(n, 0);
+  for (const auto& [key, st] : pair_state) {
+    auto& count = st == 2 ? outlier_pairs : kept_pairs;
+    ++count[static_cast<std::size_t>(key.first)];
+    ++count[static_cast<std::size_t>(key.second)];
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (outlier_pairs[i] < 2 || outlier_pairs[i] < kept_pairs[i]) continue;
+    const int total = outlier_pairs[i] + kept_pairs[i];
+    return "ambiguous outlier: anchor " + std::to_string(anchors[i].id) + ": " + std::to_string(outlier_pairs[i]) +
+           " of its " + std::to_string(total) + " ranged pairs disagree with the others (NLOS?); the remaining " +
+           std::to_string(kept_pairs[i]) + " are too few to tell which ranges are wrong; add anchors or ranges";
+  }
   leverages(p, loss, xv, hinv, lev, solver);
   std::map<std::pair<int, int>, double> pair_leverage;
   for (std::size_t k = 0; k < res.size(); ++k) {
@@ -357,27 +432,52 @@ Result Calibrator::Impl::run(const std::vector<AnchorSpec>& anchors, const std::
       escape_local_minima(anchors, problem, final_loss, x, out.iterations);
       // Some ranges disagree: NLOS may have bent the start. Try the consensus start as well.
       const double bias = with_bias ? x(frame.nfree) : 0.0;
-      std::vector<double> sig;
-      for (const auto& m : set.list) sig.push_back(m.sigma);
-      std::nth_element(sig.begin(), sig.begin() + static_cast<std::ptrdiff_t>(sig.size() / 2), sig.end());
-      const double tol = std::max(0.15, 6.0 * sig[sig.size() / 2]);
+      const double tol = consensus_tolerance();
       const int bases = n <= 16 ? 8 : 3;
-      if (consensus_configuration(anchors, dims, set, bias, tol, bases, config)) {
-        align_to_frame(frame, anchors, config, prev.empty() ? nullptr : &prev);
-        Eigen::VectorXd x_cons;
-        project(frame, config, x_cons);
-        if (with_bias) {
-          x_cons.conservativeResize(frame.nfree + 1);
-          x_cons(frame.nfree) = bias;
-        }
-        // Already near a consensus: straight to the final loss (a Huber stage would let the NLOS
-        // ranges pull it back).
-        const SolveReport rc = solve_lm(problem, final_loss, options.max_iterations, x_cons, solver);
-        out.iterations += rc.iterations;
-        if (!rc.singular) {
-          escape_local_minima(anchors, problem, final_loss, x_cons, out.iterations);
-          if (robust_cost(problem, final_loss, x_cons, solver) < robust_cost(problem, final_loss, x, solver) - 1e-9)
+      if (consensus_configurations(anchors, dims, set, bias, tol, bases, configs)) {
+        // Each base's configuration is a candidate outlier set: refine each, keep the one that
+        // explains the most ranges (consensus cost), the current solution included.
+        const LossSpec bounded{Loss::Bounded, final_loss.scale, final_loss.one_sided};
+        if (final_loss.kind != Loss::Bounded) {
+          // The Cauchy tail still pulls: along a weak direction of the geometry a few NLOS ranges
+          // can drag anchors metres. Refine the candidates with a tail that does not pull.
+          x_cons = x;
+          const SolveReport rb = solve_lm(problem, bounded, options.max_iterations, x_cons, solver);
+          out.iterations += rb.iterations;
+          if (!rb.singular && consensus_cost(problem, final_loss, x_cons, solver) < consensus_cost(problem, final_loss, x, solver))
             x.swap(x_cons);
+        }
+        double best = consensus_cost(problem, final_loss, x, solver);
+        candidates.clear();
+        candidates.emplace_back(best, x);
+        starts.clear();
+        for (auto& cfg : configs) {
+          align_to_frame(frame, anchors, cfg, prev.empty() ? nullptr : &prev);
+          project(frame, cfg, x_cons);
+          if (with_bias) {
+            x_cons.conservativeResize(frame.nfree + 1);
+            x_cons(frame.nfree) = bias;
+          }
+          // Bases often grow the same configuration: refine each distinct one once.
+          bool seen = false;
+          for (const auto& s0 : starts) seen = seen || (s0 - x_cons).lpNorm<Eigen::Infinity>() < tol;
+          if (seen) continue;
+          starts.push_back(x_cons);
+          // Already near a consensus: no Huber stage (it would let the NLOS ranges pull it back).
+          const SolveReport rc = solve_lm(problem, bounded, options.max_iterations, x_cons, solver);
+          out.iterations += rc.iterations;
+          if (rc.singular) continue;
+          escape_local_minima(anchors, problem, bounded, x_cons, out.iterations);
+          const double c = consensus_cost(problem, final_loss, x_cons, solver);
+          candidates.emplace_back(c, x_cons);
+          if (c < best - 1e-9) {
+            best = c;
+            x.swap(x_cons);
+          }
+        }
+        if (options.refuse_ambiguous_outliers) {
+          const std::string why = rival_map(anchors, problem, final_loss, x, best, 2.0 * tol);
+          if (!why.empty()) return refuse(out, why);
         }
       }
     }

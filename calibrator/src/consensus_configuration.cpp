@@ -1,7 +1,7 @@
 // A start that NLOS ranges cannot bend: the network is grown anchor by anchor from a base
 // triangle (3-D: tetrahedron), each anchor placed at the candidate point (where two of its range
 // circles / three spheres to placed anchors meet) that most of its ranges agree with. Several
-// bases are tried; the configuration with the most consistent pairs wins.
+// bases are tried; each gives a configuration, ranked by its count of consistent pairs.
 #include "frame_model.hpp"
 #include "initial_guess.hpp"
 
@@ -145,8 +145,10 @@ int grow(const PairTable& t, int dims, double tol, const std::vector<int>& base,
 
 }  // namespace
 
-bool consensus_configuration(const std::vector<AnchorSpec>& anchors, int dims, const MeasurementSet& set,
-                             double bias, double tolerance_m, int max_bases, std::vector<Eigen::Vector3d>& config) {
+bool consensus_configurations(const std::vector<AnchorSpec>& anchors, int dims, const MeasurementSet& set,
+                              double bias, double tolerance_m, int max_bases,
+                              std::vector<std::vector<Eigen::Vector3d>>& configs) {
+  configs.clear();
   const int n = static_cast<int>(anchors.size());
   PairTable t;
   t.n = n;
@@ -183,8 +185,7 @@ bool consensus_configuration(const std::vector<AnchorSpec>& anchors, int dims, c
   std::stable_sort(order.begin(), order.end(), [&](int x, int y) {
     return degree[static_cast<std::size_t>(x)] > degree[static_cast<std::size_t>(y)];
   });
-  int best_score = -1;
-  double best_ss = 0.0;
+  std::vector<std::pair<std::pair<int, double>, std::size_t>> ranked;  // (score, ss), index into configs
   std::vector<Eigen::Vector3d> pos;
   for (int k = 0; k < std::min(max_bases, n); ++k) {
     const int a = order[static_cast<std::size_t>(k)];
@@ -228,13 +229,17 @@ bool consensus_configuration(const std::vector<AnchorSpec>& anchors, int dims, c
     }
     double ss = 0.0;
     const int score = grow(t, dims, tolerance_m, base, pos, ss);
-    if (score > best_score || (score == best_score && ss < best_ss)) {
-      best_score = score;
-      best_ss = ss;
-      config = pos;
-    }
+    if (score < 0) continue;
+    ranked.push_back({{-score, ss}, configs.size()});
+    configs.push_back(pos);
   }
-  return best_score >= 0;
+  // Most consistent pairs first.
+  std::sort(ranked.begin(), ranked.end());
+  std::vector<std::vector<Eigen::Vector3d>> sorted;
+  sorted.reserve(configs.size());
+  for (const auto& r : ranked) sorted.push_back(std::move(configs[r.second]));
+  configs.swap(sorted);
+  return !configs.empty();
 }
 
 }  // namespace uwb::calibration::detail

@@ -31,6 +31,19 @@ double robust_cost(const Problem& p, const LossSpec& loss, const Eigen::VectorXd
   return 0.5 * cost;
 }
 
+double consensus_cost(const Problem& p, const LossSpec& loss, const Eigen::VectorXd& x, SolverWorkspace& ws) {
+  compute_positions(*p.frame, x, ws.pos);
+  const double b = bias_of(p, x);
+  const double a2 = loss.scale * loss.scale;
+  double cost = 0.0;
+  for (const Measurement& m : *p.meas) {
+    const double dist = (ws.pos[static_cast<std::size_t>(m.i)] - ws.pos[static_cast<std::size_t>(m.j)]).norm();
+    const double r = (m.d - dist - b) / m.sigma;
+    cost += (loss.one_sided && r < 0.0) ? r * r : std::min(r * r, a2);
+  }
+  return 0.5 * cost;
+}
+
 void residuals_m(const Problem& p, const Eigen::VectorXd& x, std::vector<double>& out, SolverWorkspace& ws) {
   compute_positions(*p.frame, x, ws.pos);
   const double b = bias_of(p, x);

@@ -41,6 +41,13 @@ struct Problem {
 
 double robust_cost(const Problem& p, const LossSpec& loss, const Eigen::VectorXd& x, SolverWorkspace& ws);
 
+// The truncated-quadratic cost 1/2 sum min(r^2, a^2) (one-sided: only r > 0 is truncated), a =
+// loss.scale: every discounted range costs the same however long it is, so of two solutions the
+// one that explains more ranges wins. It chooses between candidate solutions (different outlier
+// sets); the Cauchy cost would prefer spreading the error over many ranges just past the scale
+// to a few long NLOS ranges.
+double consensus_cost(const Problem& p, const LossSpec& loss, const Eigen::VectorXd& x, SolverWorkspace& ws);
+
 // Fills ws.h (lower triangle) and ws.g at x.
 void normal_equations(const Problem& p, const LossSpec& loss, WeightMode mode, const Eigen::VectorXd& x,
                       SolverWorkspace& ws);

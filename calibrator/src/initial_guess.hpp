@@ -23,11 +23,13 @@ bool mds_configuration(const std::vector<AnchorSpec>& anchors, int dims, const M
                        MdsWorkspace& ws, std::vector<Eigen::Vector3d>& config,
                        double& weakest_extent, std::string& reason);
 
-// An NLOS-proof start: grown anchor by anchor from several base triangles (3-D: tetrahedra), each
-// anchor placed where most of its ranges to the placed anchors agree (within tolerance_m).
-// `bias` is subtracted from every range first.
-bool consensus_configuration(const std::vector<AnchorSpec>& anchors, int dims, const MeasurementSet& set,
-                             double bias, double tolerance_m, int max_bases, std::vector<Eigen::Vector3d>& config);
+// NLOS-proof starts: grown anchor by anchor from up to max_bases base triangles (3-D: tetrahedra),
+// each anchor placed where most of its ranges to the placed anchors agree (within tolerance_m).
+// `bias` is subtracted from every range first. One configuration per base that could be grown,
+// the one with the most consistent pairs first; false when none could.
+bool consensus_configurations(const std::vector<AnchorSpec>& anchors, int dims, const MeasurementSet& set,
+                              double bias, double tolerance_m, int max_bases,
+                              std::vector<std::vector<Eigen::Vector3d>>& configs);
 
 // The paper's start: anchor 0 at the origin, anchor 1 at (d01, 0), every other anchor from its
 // distances to anchors 0 and 1 in the +y half-plane (clamped to the x-axis when the triangle

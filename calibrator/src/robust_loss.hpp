@@ -33,6 +33,11 @@ inline LossValue evaluate_loss(const LossSpec& loss, double r) {
     const double a4 = a2 * a2;
     return {s * a2 / den, a4 / (den * den), -2.0 * a4 / (den * den * den)};
   }
+  if (loss.kind == Loss::Bounded) {  // quadratic inside, 2 a^2 - a^4 / s beyond (C1 at s = a^2)
+    if (s <= a2) return {s, 1.0, 0.0};
+    const double a4 = a2 * a2;
+    return {2.0 * a2 - a4 / s, a4 / (s * s), -2.0 * a4 / (s * s * s)};
+  }
   // Cauchy tail beyond the scale, quadratic inside it (so inliers keep full weight and the one-sided
   // variant does not bias the fit): rho = a^2 (1 + log(s / a^2)) for s > a^2, C1 at s = a^2.
   if (s <= a2) return {s, 1.0, 0.0};

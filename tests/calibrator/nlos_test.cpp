@@ -40,8 +40,10 @@ TEST_P(NlosAccuracy, RobustStaysNearTheOutlierFreeBoundAndBeatsPaper) {
   c_paper.trials = 300;  // Paper only needs to be shown worse; Ceres at 16 anchors is the slow part
   const sim::Outcome plain = sim::run_case(c_paper, paper);
   sim::print_outcome(GetParam().exact ? "Paper, 10% NLOS exact" : "Paper, 10% NLOS Bernoulli", c_paper, plain);
-  // Refusals are allowed only where an outlier cannot be located (rare at these sizes).
-  EXPECT_LE(robust.refused, c.trials / (GetParam().exact ? 50 : 25)) << robust.first_refusal;
+  // Refusals are allowed only where an outlier cannot be located (rare at these sizes). Bernoulli
+  // at 8 anchors: an anchor has 4 or more of its 7 pairs NLOS in ~2.2 % of rounds (refused: which
+  // 3 agree is then not evidence enough), and ~1 % more have an unchecked pair or two rival maps.
+  EXPECT_LE(robust.refused, c.trials / (GetParam().exact ? 50 : 20)) << robust.first_refusal;
   EXPECT_EQ(robust.refused, robust.refused_ambiguous) << robust.first_refusal;
   if (GetParam().max_ratio > 0.0) {
     EXPECT_LE(robust.ratio(), GetParam().max_ratio);
@@ -50,17 +52,18 @@ TEST_P(NlosAccuracy, RobustStaysNearTheOutlierFreeBoundAndBeatsPaper) {
   EXPECT_GE(robust.nlos_flagged, robust.nlos_pairs * 95 / 100);  // the discounted list names them
 }
 
-// Exactly 10 %: the brief's case. Bernoulli: the same mean, but about 2 % of 8-anchor rounds then
-// put 4 or more of one anchor's 7 pairs in NLOS, which no estimator can untangle (a robust solve
-// started at the truth itself reaches 1.3-1.6 there, and the figure swings with the seed): at 8
-// anchors it is measured and printed, and only required to beat Paper by far.
+// Exactly 10 %: the brief's case. Bernoulli: the same mean, but some rounds concentrate NLOS on
+// one anchor or one weak part of the network. A few such rounds, solved wrong by metres, decide
+// the RMSE of a thousand; Robust keeps the map that explains the most ranges (consensus cost over
+// several starts, refined with a tail that does not pull) and refuses where the round cannot
+// tell which ranges are NLOS (most of one anchor's pairs disagree, or two maps fit equally well).
 INSTANTIATE_TEST_SUITE_P(Layouts, NlosAccuracy,
                          ::testing::Values(NlosParam{8, Layout::Square, true, 1.5},
                                            NlosParam{8, Layout::Random, true, 1.5},
                                            NlosParam{16, Layout::Square, true, 1.5},
                                            NlosParam{16, Layout::Random, true, 1.5},
-                                           NlosParam{8, Layout::Square, false, 0.0},
-                                           NlosParam{8, Layout::Random, false, 0.0},
+                                           NlosParam{8, Layout::Square, false, 1.5},
+                                           NlosParam{8, Layout::Random, false, 1.5},
                                            NlosParam{16, Layout::Square, false, 1.5},
                                            NlosParam{16, Layout::Random, false, 1.5}),
                          NlosName{});

@@ -134,6 +134,9 @@ TEST(Refusal, BadAnchorsAndOptions) {
   o = Options{};
   o.loss_scale = -1;
   expect_refused(calibrate(a, r, o), "loss_scale");
+  o = Options{};
+  o.min_consensus_gap = std::numeric_limits<double>::quiet_NaN();
+  expect_refused(calibrate(a, r, o), "min_consensus_gap");
 }
 
 TEST(Refusal, PaperNeedsRangesFromAnchorsZeroAndOne) {
@@ -154,6 +157,33 @@ TEST(Refusal, ExactDataIsSolvedExactly) {
   for (std::size_t i = 0; i < kFive.size(); ++i) EXPECT_LT((r.anchors[i].position - expect[i]).norm(), 1e-6);
   EXPECT_LT(r.residual_rms_m, 1e-6);
   EXPECT_TRUE(r.discounted.empty());
+}
+
+// 8 anchors on the square (corners and edge midpoints), exact ranges; `long_pairs` of anchor 6's
+// (index 5) seven pairs made NLOS (+0.8 m, +1.3 m, ...).
+std::vector<PairRange> square8_with_nlos_at_anchor6(const std::vector<AnchorSpec>& a, int long_pairs) {
+  const auto p = sim::square_layout(8, 20.0);
+  auto r = exact_ranges(a, p);
+  int made = 0;
+  for (auto& x : r) {
+    if ((x.from == 6 || x.to == 6) && made < long_pairs) x.distance_m += 0.8 + 0.5 * made++;
+  }
+  return r;
+}
+
+TEST(Refusal, MostOfOneAnchorsRangesNlos) {
+  // 4 of 7 disagree: the 3 that agree fix the anchor, but 3 NLOS ranges can agree on a wrong
+  // point as well; the round is refused and the reason names the anchor.
+  auto a = sim::anchor_specs(8);
+  const Result r = calibrate(a, square8_with_nlos_at_anchor6(a, 4));
+  expect_refused(r, "ambiguous outlier");
+  EXPECT_NE(r.reason.find("anchor 6: 4 of its 7 ranged pairs disagree"), std::string::npos) << r.reason;
+  // 3 of 7: the other 4 outvote them; solved, the 3 reported.
+  const Result ok = calibrate(a, square8_with_nlos_at_anchor6(a, 3));
+  ASSERT_TRUE(ok.ok) << ok.reason;
+  EXPECT_EQ(ok.discounted.size(), 3u);
+  const auto expect = to_gauge_frame(sim::square_layout(8, 20.0), 2);
+  for (std::size_t i = 0; i < expect.size(); ++i) EXPECT_LT((ok.anchors[i].position - expect[i]).norm(), 1e-3);
 }
 
 }  // namespace

@@ -39,7 +39,10 @@ enum class Method {
   Paper,   // the TIERS 2020 seed: trilateration from anchors 0 and 1, then plain least squares (Ceres)
 };
 
-enum class Loss { Trivial, Huber, Cauchy, GemanMcClure };
+// Cauchy and Bounded are quadratic inside loss_scale (inliers keep full weight). Beyond it Cauchy
+// grows like log(r^2); Bounded tends to a constant (2 a^2 - a^4 / r^2), so a discounted range
+// barely pulls at all: outlier rounds are refined with it (see Options::loss).
+enum class Loss { Trivial, Huber, Cauchy, GemanMcClure, Bounded };
 
 struct Options {
   Method method = Method::Robust;
@@ -48,7 +51,9 @@ struct Options {
 
   // Robust method only.
   Loss loss = Loss::Cauchy;    // final loss (Cauchy: quadratic inside loss_scale, Cauchy tail beyond);
-                               // a Huber stage runs first when loss != Trivial
+                               // a Huber stage runs first when loss != Trivial. Rounds with clear
+                               // outliers also try consensus starts, refined with Loss::Bounded,
+                               // and keep the solution that explains the most ranges
   bool nlos_one_sided = true;  // robust loss only on ranges longer than the model (NLOS is always
                                // too long); ranges shorter than the model stay quadratic
   double loss_scale = 3.0;     // where the robust loss starts discounting, in units of a range's sigma
@@ -63,6 +68,10 @@ struct Options {
   double min_outlier_m = 0.1;             // ... "clearly NLOS": beyond 4/3 loss_scale and this
   double min_redundancy = 0.02;           // redundancy number 1 - leverage below which a pair has
                                           // no check (an outlier there could be swapped for it)
+  double min_consensus_gap = 1.0;         // ... or when two solutions with different discounted
+                                          // ranges differ in cost by less than this many
+                                          // discounted ranges (each costs loss_scale^2 / 2) while
+                                          // placing an anchor metres apart
 
   // Both methods.
   int max_iterations = 50;
