@@ -51,15 +51,19 @@ def main():
     window = [float(r["t_s"]) for r in rows if r["in_window"] == "1"]
 
     fig, (ax_rss, ax_cpu) = plt.subplots(2, 1, figsize=(11, 8), sharex=True)
-    cmap = plt.get_cmap("tab20")
-    for i, name in enumerate(names):
-        style = "-" if not name.startswith("uwb_bridge") else "--"
-        color = cmap(i % 20)
-        width = 1.0 if name.startswith("uwb_bridge") else 2.0
+    colors = iter(["tab:blue", "tab:red", "tab:green", "tab:purple", "tab:orange", "tab:brown", "tab:pink"])
+    bridges = [n for n in names if n.startswith("uwb_bridge")]
+    for name in names:
+        if name.startswith("uwb_bridge"):
+            # One thin grey line per bridge process; one legend entry for all of them.
+            style, color, width = "--", "0.45", 0.8
+            label = f"uwb_bridge (each of {len(bridges)})" if name == bridges[0] else None
+        else:
+            style, color, width, label = "-", next(colors, "black"), 2.0, name
         t, v = series(rows, "rss_mib:" + name)
-        ax_rss.plot(t, v, style, color=color, linewidth=width, label=name)
+        ax_rss.plot(t, v, style, color=color, linewidth=width, label=label)
         t, v = series(rows, "cpu_percent:" + name)
-        ax_cpu.plot(t, v, style, color=color, linewidth=width, label=name)
+        ax_cpu.plot(t, v, style, color=color, linewidth=width, label=label)
     for ax in (ax_rss, ax_cpu):
         if window:
             ax.axvspan(min(window), max(window), color="0.92", zorder=0, label=None)
@@ -68,7 +72,7 @@ def main():
     ax_cpu.set_ylabel("CPU, % of one core (per second)")
     ax_cpu.set_xlabel("time since launch, s (shaded: measurement window)")
     ax_rss.set_title(title)
-    ax_rss.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7, ncol=1 if len(names) < 14 else 2)
+    ax_rss.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8)
     fig.tight_layout()
     fig.savefig(sys.argv[2], dpi=110)
 
