@@ -141,7 +141,7 @@ void BridgeNode::add_tag_update(const bridge::RangeBatch& batch) {
   if (batch.ranges.empty()) return;
   const uint16_t initiator = batch.ranges.front().initiator;
   // A second update of the same device in this pass goes in the next sample, and so do updates that
-  // would pass the 100 sequence elements fastddsgen's type support sizes a sample's buffer for.
+  // would take it past 100 ranges (about 3 KB: one datagram, no fragmentation).
   if (std::find(pending_initiators_.begin(), pending_initiators_.end(), initiator) != pending_initiators_.end() ||
       pending_.ranges().size() + batch.ranges.size() > kMaxRangesPerSample)
     flush_tag_updates();
