@@ -1,26 +1,36 @@
 // Pipeline latency: ranges written by this process -> the real uwb_localizer process -> TagFix
-// received back here, over loopback DDS; beside it, in the same run, the raw Fast DDS latency of a
-// sample of the same size through a plain echo process (bench_pipeline --echo). Both paths are
-// two hops between processes; the raw one-way latency is half the echo round trip.
+// received back here, over loopback DDS. Beside it, in the same run and at the same rate, with a
+// sample of the same size (a RangeArray of 4 tag ranges):
+//  - the machine's floor: the same bytes through two pipes and a forked echo process;
+//  - raw Fast DDS: a plain echo process whose DataReader listener writes each sample straight
+//    back (bench_pipeline --echo raw), read here by a plain listener;
+//  - the uwb::dds layer: the same echo through uwb::dds::Reader/Writer (--echo uwb), i.e. the
+//    pipeline's two hops and hand-offs without the localizer's work.
+// Every path is two hops between processes; one-way = round trip / 2.
 //
-//   bench_pipeline [--samples 10000] [--rate 1000] [--domain 90] [--json FILE]
-#include <algorithm>
+//   bench_pipeline [--samples 10000] [--rate 1000] [--domain 91] [--json FILE]   (domain: tests/support/domains.hpp)
 #include <atomic>
 #include <chrono>
-#include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <map>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include <CLI/CLI.hpp>
+#include <fastdds/rtps/common/SerializedPayload.h>
 #include <uwb_msgs/msg/AnchorMapPubSubTypes.h>
 #include <uwb_msgs/msg/RangeArrayPubSubTypes.h>
 #include <uwb_msgs/msg/TagFixPubSubTypes.h>
 
+#include "domains.hpp"
+#include "latency_stats.hpp"
+#include "pipe_floor.hpp"
 #include "process.hpp"
+#include "raw_dds.hpp"
 #include "uwb/app/cli.hpp"
 #include "uwb/dds/convert.hpp"
 #include "uwb/dds/reader.hpp"
@@ -31,6 +41,8 @@ namespace {
 namespace msg = uwb_msgs::msg;
 using Clock = std::chrono::steady_clock;
 using namespace std::chrono_literals;
+using uwb::bench::latency_json;
+using uwb::bench::latency_stats;
 
 const std::vector<Eigen::Vector3d> kAnchors = {{0, 0, 0.3}, {8, 0, 0.3}, {8, 6, 0.3}, {0, 6, 0.3}};
 
@@ -60,29 +72,24 @@ msg::RangeArray tag_update(uint16_t tag, uint32_t seq) {
   return ra;
 }
 
-struct Stats {
-  double p50, p99, max, mean;
-  size_t n;
-};
-
-Stats stats_of(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  Stats s{};
-  s.n = v.size();
-  if (v.empty()) return s;
-  auto q = [&](double p) { return v[std::min(v.size() - 1, static_cast<size_t>(p * static_cast<double>(v.size())))]; };
-  s.p50 = q(0.5);
-  s.p99 = q(0.99);
-  s.max = v.back();
-  double sum = 0;
-  for (double x : v) sum += x;
-  s.mean = sum / static_cast<double>(v.size());
-  return s;
+size_t serialized_size(msg::RangeArray sample) {
+  msg::RangeArrayPubSubType type;
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&sample)());
+  type.serialize(&sample, &payload);
+  return payload.length;
 }
 
-int run_echo(int domain) {
+int run_echo(int domain, const std::string& kind) {
   uwb::app::install_signal_handlers();
   uwb::dds::Participant p(participant(domain, "bench_echo"));
+  if (kind == "raw") {
+    uwb::bench::RawRangeWriter pong(p, "/bench/raw_pong");
+    uwb::bench::RawReader<msg::RangeArrayPubSubType> ping(p, "/bench/raw_ping", "ranges",
+                                                          [&](const msg::RangeArray& r) { pong.write(r); });
+    while (uwb::app::sleep_unless_stopped(200ms)) {
+    }
+    return 0;
+  }
   uwb::dds::Writer<msg::RangeArrayPubSubType> pong(p, "/bench/pong", "ranges");
   uwb::dds::Reader<msg::RangeArrayPubSubType> ping(p, "/bench/ping", "ranges",
                                                    [&](const msg::RangeArray& r) { pong.publish(r); });
@@ -91,47 +98,78 @@ int run_echo(int domain) {
   return 0;
 }
 
-// Sends `samples` at `rate` Hz through `send`, collecting latencies (µs) that `rx` records by seq.
+// Receive times by sequence number, written by the receiving threads.
+class Arrivals {
+ public:
+  void reset(int samples) {
+    std::lock_guard<std::mutex> l(mu_);
+    got_.assign(static_cast<size_t>(samples), Clock::time_point{});
+  }
+  void record(uint32_t seq) {
+    const auto now = Clock::now();
+    std::lock_guard<std::mutex> l(mu_);
+    if (seq < got_.size() && got_[seq] == Clock::time_point{}) got_[seq] = now;
+  }
+  std::vector<double> latencies_us(const std::vector<Clock::time_point>& sent) {
+    std::lock_guard<std::mutex> l(mu_);
+    std::vector<double> lat;
+    for (size_t i = 0; i < sent.size() && i < got_.size(); ++i)
+      if (got_[i] != Clock::time_point{}) lat.push_back(std::chrono::duration<double, std::micro>(got_[i] - sent[i]).count());
+    return lat;
+  }
+
+ private:
+  std::mutex mu_;
+  std::vector<Clock::time_point> got_;
+};
+
+// Sends `samples` at `rate` Hz through `send(seq)`; latencies (µs) of those that came back.
 template <typename Send>
-std::vector<double> measure(int samples, double rate, Send send, std::vector<Clock::time_point>& sent,
-                            std::vector<Clock::time_point>& got, std::mutex& mu) {
-  sent.assign(static_cast<size_t>(samples), Clock::time_point{});
-  got.assign(static_cast<size_t>(samples), Clock::time_point{});
+std::vector<double> measure(int samples, double rate, Arrivals& arrivals, Send send) {
+  arrivals.reset(samples);
+  std::vector<Clock::time_point> sent(static_cast<size_t>(samples));
   const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / rate));
   auto next = Clock::now();
   for (int i = 0; i < samples; ++i) {
     std::this_thread::sleep_until(next);
     next += period;
-    {
-      std::lock_guard<std::mutex> l(mu);
-      sent[static_cast<size_t>(i)] = Clock::now();
-    }
+    sent[static_cast<size_t>(i)] = Clock::now();
     send(static_cast<uint32_t>(i));
   }
   std::this_thread::sleep_for(500ms);
-  std::vector<double> lat;
-  std::lock_guard<std::mutex> l(mu);
-  for (int i = 0; i < samples; ++i)
-    if (got[static_cast<size_t>(i)] != Clock::time_point{})
-      lat.push_back(std::chrono::duration<double, std::micro>(got[static_cast<size_t>(i)] - sent[static_cast<size_t>(i)]).count());
-  return lat;
+  return arrivals.latencies_us(sent);
+}
+
+std::vector<double> halved(std::vector<double> v) {
+  for (double& x : v) x /= 2.0;
+  return v;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App cli("Pipeline latency through uwb_localizer, beside raw Fast DDS latency", "bench_pipeline");
-  int samples = 10000, domain = 90;
+  CLI::App cli("Pipeline latency through uwb_localizer, beside the pipe floor and raw Fast DDS latency",
+               "bench_pipeline");
+  int samples = 10000, domain = uwb::test::domain::kBenchPipeline;
   double rate = 1000;
-  bool echo = false;
-  std::string json;
-  cli.add_option("--samples", samples, "samples per path")->capture_default_str();
-  cli.add_option("--rate", rate, "samples per second")->capture_default_str();
+  std::string echo, json;
+  cli.add_option("--samples", samples, "samples per path")->check(CLI::PositiveNumber)->capture_default_str();
+  cli.add_option("--rate", rate, "samples per second")->check(CLI::PositiveNumber)->capture_default_str();
   cli.add_option("--domain", domain, "DDS domain id")->capture_default_str();
-  cli.add_option("--json", json, "write the results as JSON here");
-  cli.add_flag("--echo", echo, "run as the echo process of the raw measurement");
+  cli.add_option("--json", json, "write the results (with every sample) as JSON here");
+  cli.add_option("--echo", echo, "run as an echo process: raw (plain Fast DDS listener) or uwb (uwb::dds)")
+      ->check(CLI::IsMember({"raw", "uwb"}));
   CLI11_PARSE(cli, argc, argv);
-  if (echo) return run_echo(domain);
+  if (!echo.empty()) return run_echo(domain, echo);
+
+  // The floor first: it forks, which must happen before any DDS thread exists.
+  const size_t bytes = serialized_size(tag_update(0x1A01, 0));
+  std::string why;
+  const auto pipe_rtt = uwb::bench::pipe_round_trips(samples, rate, bytes, why);
+  if (!pipe_rtt) {
+    std::fprintf(stderr, "bench_pipeline: pipe floor: %s\n", why.c_str());
+    return 1;
+  }
 
   uwb::test::TempDir dir("bench_pipeline");
   const std::string cfg = dir.write(
@@ -139,32 +177,35 @@ int main(int argc, char** argv) {
                     "\nnetwork: bench\nanchors:\n  - id: 1\n  - id: 2\n  - id: 3\n  - id: 4\nlocalizer:\n  dimensions: 2\n  tag_height: 1.0\n");
   const std::map<std::string, std::string> env{{"ROS_DOMAIN_ID", std::to_string(domain)}};
   uwb::test::Process localizer("uwb_localizer", {"--config", cfg, "--log-level", "warn"}, dir.file("loc.log"), env);
-  uwb::test::Process echo_proc(argv[0], {"--echo", "--domain", std::to_string(domain)}, dir.file("echo.log"), env);
+  uwb::test::Process raw_echo(argv[0], {"--echo", "raw", "--domain", std::to_string(domain)}, dir.file("raw.log"), env);
+  uwb::test::Process uwb_echo(argv[0], {"--echo", "uwb", "--domain", std::to_string(domain)}, dir.file("uwb.log"), env);
 
   uwb::dds::Participant p(participant(domain, "bench_pipeline"));
-  std::mutex mu;
-  std::vector<Clock::time_point> sent, got;
-  auto record = [&](uint32_t seq) {
-    std::lock_guard<std::mutex> l(mu);
-    if (seq < got.size() && got[seq] == Clock::time_point{}) got[seq] = Clock::now();
-  };
+  Arrivals arrivals;
   uwb::dds::Writer<msg::AnchorMapPubSubType> maps(p, uwb::dds::kAnchors);
   uwb::dds::Writer<msg::RangeArrayPubSubType> ranges(p, uwb::dds::kRanges);
   // The localizer keeps the ranges' stamp in the fix; the bench finds the sequence number by stamp.
+  std::mutex stamp_mu;
   std::map<std::pair<int32_t, uint32_t>, uint32_t> seq_of_stamp;
-  uwb::dds::Reader<msg::TagFixPubSubType> fixes(p, uwb::dds::kTags, [&](const msg::TagFix& f) {
+  auto on_fix = [&](const msg::TagFix& f) {
     uint32_t seq;
     {
-      std::lock_guard<std::mutex> l(mu);
+      std::lock_guard<std::mutex> l(stamp_mu);
       auto it = seq_of_stamp.find({f.header().stamp().sec(), f.header().stamp().nanosec()});
       if (it == seq_of_stamp.end()) return;
       seq = it->second;
     }
-    record(seq);
-  });
+    arrivals.record(seq);
+  };
+  // The application's side as the project's nodes read: uwb::dds::Reader (a worker thread takes
+  // the samples); later a plain listener instead (the hand-off lever, on the subscriber's hop).
+  auto fixes = std::make_unique<uwb::dds::Reader<msg::TagFixPubSubType>>(p, uwb::dds::kTags, on_fix);
   uwb::dds::Writer<msg::RangeArrayPubSubType> ping(p, "/bench/ping", "ranges");
   uwb::dds::Reader<msg::RangeArrayPubSubType> pong(p, "/bench/pong", "ranges",
-                                                   [&](const msg::RangeArray& r) { record(r.round()); });
+                                                   [&](const msg::RangeArray& r) { arrivals.record(r.round()); });
+  uwb::bench::RawRangeWriter raw_ping(p, "/bench/raw_ping");
+  uwb::bench::RawReader<msg::RangeArrayPubSubType> raw_pong(p, "/bench/raw_pong", "ranges",
+                                                            [&](const msg::RangeArray& r) { arrivals.record(r.round()); });
 
   msg::AnchorMap m;
   m.calibration_id(1);
@@ -175,62 +216,80 @@ int main(int argc, char** argv) {
     m.anchors().push_back(a);
   }
   maps.publish(m);
+  auto matched = [&] {
+    return ranges.matched_readers() > 0 && fixes->matched_writers() > 0 && ping.matched_readers() > 0 &&
+           pong.matched_writers() > 0 && raw_ping.matched_readers() > 0 && raw_pong.matched_writers() > 0;
+  };
   const auto until = Clock::now() + 15s;
-  while (Clock::now() < until && !(ranges.matched_readers() > 0 && fixes.matched_writers() > 0 &&
-                                   ping.matched_readers() > 0 && pong.matched_writers() > 0))
-    std::this_thread::sleep_for(20ms);
-  if (ranges.matched_readers() == 0 || ping.matched_readers() == 0) {
-    std::fprintf(stderr, "bench_pipeline: the localizer or echo process did not match\n%s\n%s\n",
-                 localizer.output().c_str(), echo_proc.output().c_str());
+  while (Clock::now() < until && !matched()) std::this_thread::sleep_for(20ms);
+  if (!matched()) {
+    std::fprintf(stderr, "bench_pipeline: the localizer or an echo process did not match\n%s\n%s\n%s\n",
+                 localizer.output().c_str(), raw_echo.output().c_str(), uwb_echo.output().c_str());
     return 1;
   }
   std::this_thread::sleep_for(1s);  // the map reaches the localizer
 
-  const auto raw_rtt = measure(
-      samples, rate,
-      [&](uint32_t seq) {
-        msg::RangeArray r = tag_update(0x1A01, seq);
-        r.round(seq);  // the echo keeps it
-        ping.publish(r);
-      },
-      sent, got, mu);
-  const auto pipeline = measure(
-      samples, rate,
-      [&](uint32_t seq) {
-        msg::RangeArray r = tag_update(0x1A01, seq);
-        {
-          std::lock_guard<std::mutex> l(mu);
-          seq_of_stamp[{r.header().stamp().sec(), r.header().stamp().nanosec()}] = seq;
-        }
-        ranges.publish(r);
-      },
-      sent, got, mu);
-  localizer.stop();
-  echo_proc.stop();
-
-  std::vector<double> raw_one_way;
-  for (double x : raw_rtt) raw_one_way.push_back(x / 2.0);
-  const Stats r = stats_of(raw_one_way), rt = stats_of(raw_rtt), pl = stats_of(pipeline);
-  std::printf("sample: RangeArray of 4 ranges, %d samples per path at %.0f Hz, loopback, same host\n", samples, rate);
-  std::printf("%-36s %8s %8s %8s %8s %8s\n", "path", "n", "p50 us", "p99 us", "max us", "mean us");
-  auto row = [](const char* name, const Stats& s) {
-    std::printf("%-36s %8zu %8.1f %8.1f %8.1f %8.1f\n", name, s.n, s.p50, s.p99, s.max, s.mean);
+  auto echo_sample = [](uint32_t seq) {
+    msg::RangeArray r = tag_update(0x1A01, seq);
+    r.round(seq);  // the echo keeps it
+    return r;
   };
-  row("raw Fast DDS one-way (RTT/2)", r);
+  const auto raw_rtt = measure(samples, rate, arrivals, [&](uint32_t seq) { raw_ping.write(echo_sample(seq)); });
+  const auto uwb_rtt = measure(samples, rate, arrivals, [&](uint32_t seq) { ping.publish(echo_sample(seq)); });
+  auto send_ranges = [&](uint32_t seq) {
+    msg::RangeArray r = tag_update(0x1A01, seq);
+    {
+      std::lock_guard<std::mutex> l(stamp_mu);
+      seq_of_stamp[{r.header().stamp().sec(), r.header().stamp().nanosec()}] = seq;
+    }
+    ranges.publish(r);
+  };
+  const auto pipeline = measure(samples, rate, arrivals, send_ranges);
+  fixes.reset();
+  uwb::bench::RawReader<msg::TagFixPubSubType> plain_fixes(p, uwb::dds::kTags.ros_name, uwb::dds::kTags.profile, on_fix);
+  const auto match_until = Clock::now() + 10s;
+  while (Clock::now() < match_until && plain_fixes.matched_writers() == 0) std::this_thread::sleep_for(20ms);
+  {
+    std::lock_guard<std::mutex> l(stamp_mu);
+    seq_of_stamp.clear();
+  }
+  const auto pipeline_plain = measure(samples, rate, arrivals, send_ranges);
+  localizer.stop();
+  raw_echo.stop();
+  uwb_echo.stop();
+
+  const auto pipe_one_way = halved(*pipe_rtt), raw_one_way = halved(raw_rtt);
+  const auto fl = latency_stats(pipe_one_way), r = latency_stats(raw_one_way), rt = latency_stats(raw_rtt),
+             ut = latency_stats(uwb_rtt), pl = latency_stats(pipeline), pp = latency_stats(pipeline_plain);
+  std::printf("sample: RangeArray of 4 ranges (%zu bytes serialized), %d samples per path at %.0f Hz, loopback, same host\n",
+              bytes, samples, rate);
+  std::printf("%-44s %7s %8s %8s %8s %8s %8s\n", "path", "n", "p50 us", "p90 us", "p99 us", "max us", "mean us");
+  auto row = [](const char* name, const uwb::bench::LatencyStats& s) {
+    std::printf("%-44s %7zu %8.1f %8.1f %8.1f %8.1f %8.1f\n", name, s.n, s.p50, s.p90, s.p99, s.max, s.mean);
+  };
+  row("floor: pipe one-way (RTT/2, forked echo)", fl);
+  row("raw Fast DDS one-way (RTT/2, listener echo)", r);
   row("raw Fast DDS round trip (2 hops)", rt);
-  row("ranges -> uwb_localizer -> TagFix", pl);
-  std::printf("ratio pipeline p50 / raw one-way p50: %.2f (goal <= 2); pipeline p99 %.1f us (goal <= 1000)\n",
-              pl.p50 / r.p50, pl.p99);
+  row("uwb::dds echo round trip (2 hops)", ut);
+  row("ranges -> uwb_localizer -> TagFix (2 hops)", pl);
+  row("  the same, TagFix read by a plain listener", pp);
+  std::printf("pipeline p50 / raw one-way p50: %.2f (goal <= 2); / raw round trip p50: %.2f; pipeline p99 %.1f us "
+              "(goal <= 1000)\n",
+              pl.p50 / r.p50, pl.p50 / rt.p50, pl.p99);
   if (!json.empty()) {
     std::ofstream f(json);
-    auto obj = [](const Stats& s) {
-      char b[200];
-      std::snprintf(b, sizeof b, "{\"n\": %zu, \"p50_us\": %.2f, \"p99_us\": %.2f, \"max_us\": %.2f, \"mean_us\": %.2f}", s.n,
-                    s.p50, s.p99, s.max, s.mean);
-      return std::string(b);
-    };
-    f << "{\"samples\": " << samples << ", \"rate_hz\": " << rate << ", \"raw_one_way\": " << obj(r)
-      << ", \"raw_round_trip\": " << obj(rt) << ", \"pipeline\": " << obj(pl) << "}\n";
+    f << "{\"samples\": " << samples << ", \"rate_hz\": " << rate << ", \"bytes\": " << bytes
+      << ",\n \"pipe_one_way\": " << latency_json(pipe_one_way, true)
+      << ",\n \"raw_one_way\": " << latency_json(raw_one_way, false)
+      << ",\n \"raw_round_trip\": " << latency_json(raw_rtt, true)
+      << ",\n \"uwb_round_trip\": " << latency_json(uwb_rtt, true)
+      << ",\n \"pipeline\": " << latency_json(pipeline, true)
+      << ",\n \"pipeline_plain_subscriber\": " << latency_json(pipeline_plain, true) << "}\n";
+    if (!f) {
+      std::fprintf(stderr, "bench_pipeline: cannot write %s\n", json.c_str());
+      return 1;
+    }
   }
-  return pl.n >= static_cast<size_t>(samples) * 99 / 100 ? 0 : 1;
+  const size_t enough = static_cast<size_t>(samples) * 99 / 100;
+  return pl.n >= enough && pp.n >= enough && rt.n >= enough && ut.n >= enough ? 0 : 1;
 }

@@ -30,6 +30,7 @@ inline constexpr int kDeploySeveralHostsMulticast = 180;
 inline constexpr int kDeploySeveralHostsDiscoveryServer = 181;
 inline constexpr int kDeployShmTrapDefault = 182;
 inline constexpr int kDeployShmTrapUdpOnly = 183;
+inline constexpr int kDeployShmCheck = 185;  // 185-187: tests/deploy/shared_memory_check_test.cpp
 // tests/faults (170-179): bad input over DDS, kill -9 under the supervisor.
 inline constexpr int kFaultsCalibratorInput = 170;
 inline constexpr int kFaultsLocalizerInput = 171;
@@ -55,10 +56,4 @@ inline constexpr int kBenchPipeline = 91;
 inline constexpr int kBenchCalibration = 92;
 inline constexpr int kBenchCalibrationEmulated = 93;  // uwb_sim + uwb_bridge + uwb_calibrator
 inline constexpr int kBenchPipelineLevers = 94;
-// bench/scale (bench range 91-99): bench_scale's default domain (make bench, make bench-load).
-inline constexpr int kBenchScale = 97;
-// tests/interop/ros2_client_test (54-56; 30-53 are uwb_interop_test's formula in tests/interop).
-inline constexpr int kRos2ClientCalibration = 54;
-inline constexpr int kRos2ClientLocalization = 55;
-inline constexpr int kRos2ClientQosMatching = 56;
 }  // namespace uwb::test::domain
