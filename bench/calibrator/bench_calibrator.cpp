@@ -57,6 +57,35 @@ void BM_RobustWithPreviousMap(benchmark::State& state) {
   }
 }
 
+// Rounds with NLOS (exactly 10 % of the pairs +0.3..3 m): the outlier path (consensus starts,
+// escapes, ambiguity checks). A refusal is a valid outcome here, not an error.
+const std::vector<std::vector<PairRange>>& nlos_rounds(int n) {
+  static std::map<int, std::vector<std::vector<PairRange>>> cache;
+  auto it = cache.find(n);
+  if (it != cache.end()) return it->second;
+  const auto anchors = sim::anchor_specs(static_cast<std::size_t>(n));
+  const auto truth = sim::square_layout(n, 20.0);
+  sim::NoiseModel noise;
+  noise.nlos_fraction = 0.10;
+  noise.nlos_exact = true;
+  std::mt19937_64 rng(300 + static_cast<unsigned>(n));
+  std::vector<std::vector<PairRange>> rounds;
+  for (int r = 0; r < 16; ++r) rounds.push_back(sim::simulate_round(anchors, truth, noise, rng).ranges);
+  return cache.emplace(n, std::move(rounds)).first->second;
+}
+
+void BM_RobustNlos(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const auto anchors = sim::anchor_specs(static_cast<std::size_t>(n));
+  const auto& rounds = nlos_rounds(n);
+  Calibrator calibrator;
+  std::size_t k = 0;
+  for (auto _ : state) {
+    Result r = calibrator.calibrate(anchors, rounds[k++ % rounds.size()]);
+    benchmark::DoNotOptimize(r);
+  }
+}
+
 void BM_Paper(benchmark::State& state) {
   const Fixture& f = fixture(static_cast<int>(state.range(0)));
   Options o;
@@ -86,6 +115,7 @@ void sizes(benchmark::internal::Benchmark* b) {
 
 BENCHMARK(BM_Robust)->Apply(sizes);
 BENCHMARK(BM_RobustWithPreviousMap)->Apply(sizes);
+BENCHMARK(BM_RobustNlos)->Arg(8)->Arg(16)->Arg(36)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_Paper)->Apply(sizes);
 BENCHMARK(BM_NaiveCeres)->Apply(sizes);
 
