@@ -9,6 +9,7 @@ add_library(uwb_dds STATIC
   src/topics.cpp
   src/stamp.cpp
   src/participant_options.cpp
+  src/shared_memory_check.cpp
   src/security_properties.cpp
   src/status_text.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/builtin_profiles.cpp)

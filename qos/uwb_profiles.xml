@@ -11,11 +11,16 @@
                         used when no profile is named. The default participant profile
                         (is_default_profile) of FASTRTPS_DEFAULT_PROFILES_FILE applies instead.
     udp_only            UDPv4 only: containers that share a network but not /dev/shm
-                        (with SHM they match over discovery and then exchange nothing)
+                        (with SHM their participants discover each other over UDP, but Fast DDS 2.9
+                        sends endpoint discovery and data through shared memory the peer cannot see,
+                        so nothing matches; our participants log a warning naming udp_only)
     localhost_only      shared memory + UDPv4 on 127.0.0.1 only: what ROS_LOCALHOST_ONLY=1 selects, so
                         loopback-only ROS 2 nodes (which drop non-loopback locators) reach us
-    discovery_client    client of a Fast DDS Discovery Server at 127.0.0.1:11811, UDPv4 only
-                        (ROS_DISCOVERY_SERVER in the environment also turns any profile into a client)
+    discovery_client    client of a Fast DDS Discovery Server on this host (127.0.0.1:11811), UDPv4 only.
+                        For a server elsewhere, set ROS_DISCOVERY_SERVER=<ip>:<port> instead: Fast DDS 2.9
+                        then makes clients of participants of the other profiles (SIMPLE discovery; seen
+                        with uwb_participant and udp_only, tests/deploy), but it does not change the
+                        127.0.0.1 of this one
   Choose one with the deployment file's `participant_profile:` key or UWB_PARTICIPANT_PROFILE.
   Topic profiles: <topic>_writer and <topic>_reader. Writers are all RELIABLE so both reliable
   and best-effort readers match; durability and history are the contract's.

@@ -7,6 +7,7 @@
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 
 #include "builtin_profiles.hpp"
+#include "shared_memory_check.hpp"
 #include "uwb/dds/security.hpp"
 
 namespace uwb::dds {
@@ -57,7 +58,9 @@ Participant::Participant(const ParticipantOptions& options) : owned_(true) {
     for (auto& [name, value] : security_properties(*options.security))
       qos.properties().properties().emplace_back(name, value);
   }
-  participant_ = factory->create_participant(options.domain_id, qos);
+  // Warns about participants whose shared memory we cannot reach (the container /dev/shm trap).
+  listener_ = std::make_unique<SharedMemoryCheck>();
+  participant_ = factory->create_participant(options.domain_id, qos, listener_.get(), fdds::StatusMask::none());
   if (participant_ == nullptr)
     throw std::runtime_error("cannot create a DDS participant on domain " +
                              std::to_string(options.domain_id) +

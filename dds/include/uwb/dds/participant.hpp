@@ -13,6 +13,7 @@
 #include <string>
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
@@ -51,6 +52,7 @@ class Participant {
 
  private:
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
+  std::unique_ptr<eprosima::fastdds::dds::DomainParticipantListener> listener_;  // owned participants only
   bool owned_ = false;
   std::mutex mutex_;
   std::map<std::string, std::weak_ptr<eprosima::fastdds::dds::Topic>> topics_;
