@@ -12,7 +12,7 @@ PACKAGES=(
   libcli11-dev libspdlog-dev libfmt-dev nlohmann-json3-dev
   clang libclang-rt-14-dev
   iproute2 util-linux openssl tcpdump
-  python3 python3-matplotlib python3-numpy
+  python3 python3-matplotlib python3-numpy python3-yaml
 )
 
 missing=()
