@@ -69,6 +69,7 @@ struct Options {
   std::string deployment_copy;
   std::string log_level = "warn";
   int reader_depth = 20000;
+  std::string qos_profiles;
 };
 
 bool all_exist(const std::vector<std::string>& paths) {
@@ -115,7 +116,8 @@ int run(const Options& o, const std::string& command) {
   const uwb::bench::ScaleDeployment dep = uwb::bench::make_scale_deployment(layout);
   const std::string cfg = dir.write("scale.yaml", dep.yaml);
   if (!o.deployment_copy.empty()) std::ofstream(o.deployment_copy) << dep.yaml;
-  const std::map<std::string, std::string> env{{"ROS_DOMAIN_ID", std::to_string(layout.domain_id)}};
+  std::map<std::string, std::string> env{{"ROS_DOMAIN_ID", std::to_string(layout.domain_id)}};
+  if (!o.qos_profiles.empty()) env["FASTRTPS_DEFAULT_PROFILES_FILE"] = fs::absolute(o.qos_profiles).string();
 
   uwb::bench::ScaleResult r;
   r.command = command;
@@ -319,6 +321,9 @@ int main(int argc, char** argv) {
   cli.add_option("--reader-depth", o.reader_depth, "history depth of the benchmark's /uwb/tags reader")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000000));
+  cli.add_option("--qos-profiles", o.qos_profiles,
+                 "Fast DDS XML profiles for the pipeline's processes (FASTRTPS_DEFAULT_PROFILES_FILE): a QoS variant")
+      ->check(CLI::ExistingFile);
   cli.add_option("--log-level", o.log_level, "--log-level of the pipeline's processes")->capture_default_str();
   cli.add_flag("--keep-logs", o.keep, "copy the processes' logs to /tmp/bench_scale_*.log");
   CLI11_PARSE(cli, argc, argv);
