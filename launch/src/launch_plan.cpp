@@ -15,7 +15,7 @@ namespace fs = std::filesystem;
 using config::ConfigError;
 
 const char* const kProcessKeys[] = {"name", "executable", "args", "restart", "max_restarts",
-                                    "ends_launch", "wait_for_ports", "pass_config"};
+                                    "ends_launch", "wait_for_ports", "pass_config", "max_backoff_s"};
 const char* const kLaunchKeys[] = {"processes", "grace_s", "port_timeout_s"};
 
 struct SectionReader {
@@ -143,6 +143,10 @@ std::vector<ProcessSpec> listed_processes(const SectionReader& r, const YAML::No
     if (n["ends_launch"]) p.ends_launch = r.scalar<bool>(n["ends_launch"], key + ".ends_launch", "true or false");
     if (n["wait_for_ports"])
       p.wait_for_ports = r.scalar<bool>(n["wait_for_ports"], key + ".wait_for_ports", "true or false");
+    if (n["max_backoff_s"]) {
+      p.max_backoff = r.seconds(n["max_backoff_s"], key + ".max_backoff_s");
+      if (p.max_backoff < std::chrono::milliseconds(100)) r.fail(key + ".max_backoff_s", "must be at least 0.1 s");
+    }
     out.push_back(std::move(p));
   }
   return out;

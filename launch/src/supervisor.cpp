@@ -35,10 +35,11 @@ std::string last_lines(const std::string& file, size_t n) {
 
 }  // namespace
 
-std::chrono::milliseconds restart_backoff(int crashes) {
+std::chrono::milliseconds restart_backoff(int crashes, std::chrono::milliseconds max) {
+  const long cap = static_cast<long>(max.count());
   long ms = 500;
-  for (int i = 1; i < crashes && ms < 8000; ++i) ms *= 2;
-  return std::chrono::milliseconds(std::min(ms, 8000L));
+  for (int i = 1; i < crashes && ms < cap; ++i) ms *= 2;
+  return std::chrono::milliseconds(std::min(ms, cap));
 }
 
 std::string describe_status(int status) {
@@ -100,7 +101,7 @@ void Supervisor::start(ChildState& c) {
   if (pid < 0) {
     ::close(fd);
     report_(c.spec.name + ": fork failed: " + std::strerror(errno));
-    c.next_start = Clock::now() + restart_backoff(++c.consecutive_crashes);
+    c.next_start = Clock::now() + restart_backoff(++c.consecutive_crashes, c.spec.max_backoff);
     return;
   }
   if (pid == 0) {
@@ -169,7 +170,7 @@ void Supervisor::on_exit(ChildState& c, int status) {
             last_lines(log_file(c), 5));
     return;
   }
-  const auto delay = restart_backoff(++c.consecutive_crashes);
+  const auto delay = restart_backoff(++c.consecutive_crashes, c.spec.max_backoff);
   c.next_start = Clock::now() + delay;
   report_(what + "; restarting in " + std::to_string(delay.count()) + " ms (see " + log_file(c) + ")" +
           (crashed ? "\n" + last_lines(log_file(c), 3) : std::string()));

@@ -80,6 +80,10 @@ void BridgeNode::on_command(const msg::CalibrationCommand& c) {
   const uint8_t code = c.command();
   const uint32_t request = c.request_id();
   if (code != msg::CalibrationCommand_Constants::START && code != msg::CalibrationCommand_Constants::ABORT) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      ++stats_.unknown_commands;
+    }
     spdlog::warn("command code {} (request {}) ignored: only START and ABORT exist", code, request);
     return;
   }

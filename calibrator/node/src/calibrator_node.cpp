@@ -187,6 +187,22 @@ void CalibratorNode::on_round(const msg::RangeArray& round) {
 
   std::unique_lock<std::mutex> lock(mutex_);
   ++stats_.rounds;
+  {
+    // Out of order or repeated: a round not after the last one taken would publish an older map as
+    // the newest. A last stamp far ahead of the clock means the clock was stepped back: take it.
+    const double stamp_s = dds::to_seconds(round.header().stamp());
+    const double now_s =
+        std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+    if (stamp_s > 0.0 && stamp_s <= last_round_stamp_s_ && last_round_stamp_s_ < now_s + 5.0) {
+      ++stats_.stale_rounds;
+      const double last = last_round_stamp_s_;
+      lock.unlock();
+      spdlog::warn("round {} dropped: stamped {:.3f}, not after the last round taken ({:.3f}): out of order or "
+                   "repeated", round.round(), stamp_s, last);
+      return;
+    }
+    if (stamp_s > 0.0) last_round_stamp_s_ = stamp_s;
+  }
   const uint32_t request_id = phase_ == Phase::Measuring ? request_id_ : 0;
   phase_ = Phase::Solving;
   std::vector<calibration::AnchorPosition> previous;
@@ -204,6 +220,7 @@ void CalibratorNode::on_round(const msg::RangeArray& round) {
   lock.lock();
   last_round_ = Clock::now();
   phase_ = Phase::Idle;
+  stats_.ranges_dropped += result.input.dropped_invalid + result.input.dropped_unknown_id + result.input.dropped_self;
   if (!result.ok) {
     ++stats_.failures;
     lock.unlock();
@@ -222,6 +239,15 @@ void CalibratorNode::on_round(const msg::RangeArray& round) {
   last_map_ = map;
   lock.unlock();
 
+  // Kept before it is published: a calibrator killed in between must not come back with the map
+  // before it and then give this calibration_id to another map.
+  if (!deployment_.calibrator.state_file.empty()) {
+    try {
+      save_state(deployment_.calibrator.state_file, map);
+    } catch (const std::exception& e) {
+      spdlog::error("{}", e.what());
+    }
+  }
   publish_map(map);
   if (odometry_) odometry_->on_map(map);
   std::string note;
@@ -230,17 +256,11 @@ void CalibratorNode::on_round(const msg::RangeArray& round) {
     for (const auto& d : result.discounted) note += fmt::format(" {}-{} ({:+.2f} m)", d.from, d.to, d.residual_m);
   }
   if (result.bias_estimated) note += fmt::format("{}range bias {:+.3f} m", note.empty() ? "" : "; ", result.bias_m);
+  for (const std::string& n : result.notes) note += (note.empty() ? "" : "; ") + n;  // e.g. the ranges dropped
   publish_status(request_id, st::DONE, 1.0f, note);
   spdlog::info("map {} from round {} (request {}): residual {:.3f} m, {} iterations{}{}", map.calibration_id,
                round.round(), request_id, result.residual_rms_m, result.iterations, note.empty() ? "" : "; ",
                note);
-  if (!deployment_.calibrator.state_file.empty()) {
-    try {
-      save_state(deployment_.calibrator.state_file, map);
-    } catch (const std::exception& e) {
-      spdlog::error("{}", e.what());
-    }
-  }
 }
 
 void CalibratorNode::run_timer() {

@@ -1,5 +1,9 @@
 #include "uwb/localizer_node/localizer_node.hpp"
 
+#include <chrono>
+#include <cmath>
+#include <set>
+#include <string>
 #include <unordered_map>
 #include <vector>
 
@@ -17,6 +21,30 @@ struct LocalizerNode::Map {
   uint32_t calibration_id = 0;
   std::unordered_map<uint16_t, localization::AnchorRange> anchors;  // id -> position, covariance
 };
+
+namespace {
+
+// Why a map cannot be used (empty when it can): a map from a faulty publisher must not replace
+// the good one in use.
+std::string map_problem(const msg::AnchorMap& m) {
+  if (m.anchors().empty()) return "it has no anchors";
+  std::set<uint16_t> ids;
+  for (const msg::Anchor& a : m.anchors()) {
+    if (!ids.insert(a.id()).second) return "anchor " + std::to_string(a.id()) + " appears twice";
+    const auto& p = a.position();
+    if (!std::isfinite(p.x()) || !std::isfinite(p.y()) || !std::isfinite(p.z()))
+      return "anchor " + std::to_string(a.id()) + " has a non-finite position";
+    for (double v : a.covariance())
+      if (!std::isfinite(v)) return "anchor " + std::to_string(a.id()) + " has a non-finite covariance";
+  }
+  return {};
+}
+
+double wall_now_s() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+}  // namespace
 
 localization::Options solver_options(const config::Deployment& deployment) {
   localization::Options o;
@@ -51,6 +79,14 @@ Stats LocalizerNode::stats() const {
 }
 
 void LocalizerNode::on_map(const msg::AnchorMap& m, bool propagated) {
+  if (const std::string why = map_problem(m); !why.empty()) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      ++stats_.maps_refused;
+    }
+    spdlog::warn("anchor map {} refused: {}; keeping the map in use", m.calibration_id(), why);
+    return;
+  }
   auto map = std::make_shared<Map>();
   map->calibration_id = m.calibration_id();
   for (const msg::Anchor& a : m.anchors()) {
@@ -106,8 +142,18 @@ void LocalizerNode::on_ranges(const msg::RangeArray& r) {
   std::vector<localization::AnchorRange> input;
   for (const auto& [tag, ranges] : by_tag) {
     input.clear();
-    uint64_t unknown = 0;
+    uint64_t unknown = 0, invalid = 0, duplicate = 0;
+    std::set<uint16_t> seen;
     for (const msg::Range* range : ranges) {
+      const float d = range->distance();
+      if (!std::isfinite(d) || d <= 0.0f || d > solver_.options().max_range_m) {
+        ++invalid;
+        continue;
+      }
+      if (!seen.insert(range->responder()).second) {
+        ++duplicate;
+        continue;
+      }
       const auto it = map->anchors.find(range->responder());
       if (it == map->anchors.end()) {
         ++unknown;
@@ -121,6 +167,22 @@ void LocalizerNode::on_ranges(const msg::RangeArray& r) {
     const builtin_interfaces::msg::Time stamp =
         ranges.front()->stamp().sec() != 0 || ranges.front()->stamp().nanosec() != 0 ? ranges.front()->stamp()
                                                                                      : r.header().stamp();
+    {
+      // Out of order or repeated: an update not after the tag's last one. A last stamp far ahead
+      // of the clock means the clock was stepped back: start over from this update.
+      const double stamp_s = dds::to_seconds(stamp);
+      std::lock_guard<std::mutex> lock(mutex_);
+      stats_.invalid_ranges += invalid;
+      stats_.duplicate_ranges += duplicate;
+      if (stamp_s > 0.0) {
+        double& last = last_stamp_s_[tag];
+        if (stamp_s <= last && last < wall_now_s() + 5.0) {
+          ++stats_.stale_updates;
+          continue;
+        }
+        last = stamp_s;
+      }
+    }
     localization::Fix fix;
     const bool enough = input.size() >= 3;
     if (enough) fix = solver_.solve(input);

@@ -22,9 +22,9 @@ int main(int argc, char** argv) {
     const auto s = node->stats();
     return fmt::format(
         "map {} | tag updates {} | fixes {} | no map {} | <3 anchors {} | unsolved {} | unknown-anchor ranges {} "
-        "| outliers left out {}",
+        "| outliers left out {} | dropped: invalid ranges {}, duplicate ranges {}, stale updates {}, bad maps {}",
         s.calibration_id, s.tag_updates, s.fixes, s.no_map, s.too_few_anchors, s.unsolved, s.unknown_anchor_ranges,
-        s.outliers_rejected);
+        s.outliers_rejected, s.invalid_ranges, s.duplicate_ranges, s.stale_updates, s.maps_refused);
   };
   return uwb::dds::run_node_main(argc, argv, spec);
 }

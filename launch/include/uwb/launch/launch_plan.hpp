@@ -22,6 +22,7 @@ struct ProcessSpec {
   int max_restarts = 10;            // then the supervisor gives up on it
   bool ends_launch = false;         // its exit ends the launch (the simulation)
   bool wait_for_ports = false;      // started once every device port of devices: exists
+  std::chrono::milliseconds max_backoff{8000};  // restart backoff: 0.5 s doubling up to this
 };
 
 struct LaunchPlan {

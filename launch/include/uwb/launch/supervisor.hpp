@@ -66,8 +66,9 @@ class Supervisor {
   bool stopping_ = false;
 };
 
-// Backoff before restart number `crashes` (1, 2, ...): 0.5 s doubling up to 8 s.
-std::chrono::milliseconds restart_backoff(int crashes);
+// Backoff before restart number `crashes` (1, 2, ...): 0.5 s doubling up to `max` (8 s by default;
+// a `max` below 0.5 s is the backoff of every restart).
+std::chrono::milliseconds restart_backoff(int crashes, std::chrono::milliseconds max = std::chrono::milliseconds(8000));
 // "exit 3", "signal 9 (Killed)".
 std::string describe_status(int status);
 

@@ -33,6 +33,7 @@ struct Stats {
   uint64_t starts_refused = 0;         // START that could not reach the device (busy, not connected)
   uint64_t round_failures = 0;         // a requested round that did not come
   uint64_t tlv_switches = 0;           // pans-shell devices found in TLV mode and switched to TLV
+  uint64_t unknown_commands = 0;       // command codes other than START and ABORT (ignored)
 };
 
 class BridgeNode {

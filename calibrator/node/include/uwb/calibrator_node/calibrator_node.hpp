@@ -87,6 +87,7 @@ class CalibratorNode {
   uint16_t measurements_per_pair_ = 0;
   Clock::time_point measuring_since_{};
   Clock::time_point last_round_{Clock::now()};
+  double last_round_stamp_s_ = 0.0;  // header stamp of the last round taken (0: none yet)
   std::optional<StoredMap> last_map_;
   Stats stats_;
   bool stopping_ = false;
