@@ -63,7 +63,8 @@ PY
     [[ ${1:-} == -- ]] && { shift; pre=("$@"); }
     echo "env ${envs[*]} ${pre[*]} $BIN/bench_pipeline --samples ${LEVER_SAMPLES:-2000} --domain 94 --json $OUT/levers/$name.json" >>"$OUT/commands.txt"
     echo "bench: lever $name"
-    env "${envs[@]}" "${pre[@]}" "$BIN/bench_pipeline" --samples "${LEVER_SAMPLES:-2000}" --domain 94 --json "$OUT/levers/$name.json" | tail -3
+    # A lever that loses samples exits 1: that is its result (the report counts them), not a failure.
+    env "${envs[@]}" "${pre[@]}" "$BIN/bench_pipeline" --samples "${LEVER_SAMPLES:-2000}" --domain 94 --json "$OUT/levers/$name.json" | tail -3 || true
   }
   lever baseline
   if [[ ${#fifo[@]} -gt 0 ]]; then

@@ -230,20 +230,22 @@ and the lever rows above (`make bench`).
 
 - **The machine.** A PVM guest (`Hypervisor detected: PVM` in dmesg, Firecracker), 2 vCPUs shared by
   the team's builds. A system call costs about 1.1 µs of CPU here (a gettid/getppid loop timed with
-  CLOCK_THREAD_CPUTIME_ID), 10-20 times bare metal. A wake-up across processes costs 10-15 µs when the
-  scheduler keeps both on one vCPU and 50-60 µs when it must wake the other vCPU (the pipe floor, normal
-  and under SCHED_FIFO). eProsima's ~8 µs is measured on idle bare-metal cores.
+  CLOCK_THREAD_CPUTIME_ID), 10-20 times bare metal. A wake-up across processes costs about 7-15 µs
+  when the scheduler keeps both on one vCPU and 50-60 µs when it must wake the other vCPU (the pipe
+  floor above, and the same floor under SCHED_FIFO in the profiling session). eProsima's ~8 µs is
+  measured on idle bare-metal cores.
 - **Fast DDS itself.** Debian's libfastrtps 2.9 is built without NDEBUG, so the assertions of
   `WriterProxy` run: `WriterProxy::get_thread_id()` is `syscall(SYS_gettid)`, called from
   `next_cache_change_to_be_notified`, `available_changes_max`, `received_change_set`,
   `change_was_received` and `unknown_missing_changes_up_to` for every sample a reliable reader receives
-  (perf call graph). The count per hop is in the table above (about 8 of the ~10 system calls of the
-  receiving thread); at ~1.1 µs each, and a preemption point each on a contended vCPU. Best-effort
+  (perf call graph). The count per hop is under the lever table (about 8 of the ~10 system calls of
+  the receiving thread, in `perf trace -s`); at ~1.1 µs each, and a preemption point each on a
+  contended vCPU. Best-effort
   readers skip part of it (no WriterProxy) but gain little: the wake-ups dominate.
 - **The tail is the run queue.** With builds running (load average in the machine line), a woken receive
   thread waits behind compilers for a vCPU; every path has a millisecond p99 then, the pipe floor
-  included. SCHED_FIFO (the lever rows) takes the pipeline p99 from tens of milliseconds to about the
-  1 ms goal on the same loaded machine; QoS changes do not (asynchronous writers add a thread hop and
+  included. SCHED_FIFO (the lever rows) cuts the tails on a loaded machine (in the profiling session, at
+  load average 16-19, the pipeline p99 fell from tens of milliseconds to about 1.3 ms); QoS changes do not (asynchronous writers add a thread hop and
   are worse; keep last 1 loses samples behind the reader's worker; UDP matches SHM for 143 bytes).
 - **Our layer.** `uwb::dds::Reader` hands every sample from Fast DDS's receive thread to a worker
   thread of its own (so handlers may block): one more futex wake and context switch per hop. The
