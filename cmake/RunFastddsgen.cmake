@@ -2,13 +2,15 @@
 # fastddsgen also generates every included IDL, flat into its output folder. Generate into a scratch
 # folder and keep only the files of the IDLs asked for, so each package's folder holds its own types.
 file(REMOVE_RECURSE ${WORK_DIR})
-file(MAKE_DIRECTORY ${WORK_DIR} ${OUT_DIR})
+# -t: fastddsgen's preprocessed copies go here, not to /tmp/<Name>.idl.cc, which concurrent builds
+# in other build folders would overwrite under each other.
+file(MAKE_DIRECTORY ${WORK_DIR} ${WORK_DIR}/.fastddsgen-tmp ${OUT_DIR})
 set(inc_args)
 foreach(inc ${INCLUDES})
   list(APPEND inc_args -I ${inc})
 endforeach()
 execute_process(
-  COMMAND ${FASTDDSGEN} -typeros2 -cs -replace ${inc_args} -d ${WORK_DIR} ${IDLS}
+  COMMAND ${FASTDDSGEN} -typeros2 -cs -replace -t ${WORK_DIR}/.fastddsgen-tmp ${inc_args} -d ${WORK_DIR} ${IDLS}
   WORKING_DIRECTORY ${WORK_DIR}
   RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
