@@ -119,15 +119,20 @@ struct Calibrator::Impl {
   std::vector<Eigen::Vector3d> rival_positions;
   std::string rival_map(const std::vector<AnchorSpec>& anchors, const Problem& p, const LossSpec& loss,
                         const Eigen::VectorXd& best_x, double best_cost, double min_shift_m);
+  // by_consensus: a move is kept when it lowers the consensus cost, else the robust cost.
   void escape_local_minima(const std::vector<AnchorSpec>& anchors, const Problem& p, const LossSpec& loss,
-                           Eigen::VectorXd& xv, int& iterations);
+                           Eigen::VectorXd& xv, int& iterations, bool by_consensus);
 };
 
 void Calibrator::Impl::escape_local_minima(const std::vector<AnchorSpec>& anchors, const Problem& p,
-                                           const LossSpec& loss, Eigen::VectorXd& xv, int& iterations) {
+                                           const LossSpec& loss, Eigen::VectorXd& xv, int& iterations,
+                                           bool by_consensus) {
+  auto cost_of = [&](const Eigen::VectorXd& v) {
+    return by_consensus ? consensus_cost(p, loss, v, solver) : robust_cost(p, loss, v, solver);
+  };
   if (loss.kind == Loss::Trivial) return;
   const std::size_t n = anchors.size();
-  double cost = consensus_cost(p, loss, xv, solver);
+  double cost = cost_of(xv);
   for (int round = 0; round < 3; ++round) {
     residuals_m(p, xv, res, solver);
     suspect_count.assign(n, 0);
@@ -159,7 +164,7 @@ void Calibrator::Impl::escape_local_minima(const std::vector<AnchorSpec>& anchor
       }
       const SolveReport r = solve_lm(p, loss, options.max_iterations, x_alt, solver);
       iterations += r.iterations;
-      const double c_alt = r.singular ? cost : consensus_cost(p, loss, x_alt, solver);
+      const double c_alt = r.singular ? cost : cost_of(x_alt);
       if (!r.singular && c_alt < cost - 1e-6 * (1.0 + cost)) {
         xv = x_alt;
         cost = c_alt;
@@ -239,6 +244,8 @@ std::string Calibrator::Impl::ambiguous_outlier(const std::vector<AnchorSpec>& a
     ++count[static_cast<std::size_t>(key.second)];
   }
   for (std::size_t i = 0; i < n; ++i) {
+    // (Anchors with fewer than dims + 2 pairs are left to the redundancy check below.)
+    if (outlier_pairs[i] + kept_pairs[i] < frame.dims + 2) continue;
     if (outlier_pairs[i] < 2 || outlier_pairs[i] < kept_pairs[i]) continue;
     const int total = outlier_pairs[i] + kept_pairs[i];
     return "ambiguous outlier: anchor " + std::to_string(anchors[i].id) + ": " + std::to_string(outlier_pairs[i]) +
@@ -429,12 +436,41 @@ Result Calibrator::Impl::run(const std::vector<AnchorSpec>& anchors, const std::
     // Clear outliers (NLOS) may have bent the start: escape single stuck anchors, and try the
     // consensus start as well. Clean rounds skip both.
     if (!singular && final_loss.kind != Loss::Trivial && any_clear_outlier(problem, final_loss, x)) {
-      escape_local_minima(anchors, problem, final_loss, x, out.iterations);
+      // Choosing by counting consistent ranges needs every anchor over-determined even after one
+      // of its pairs is dropped (dims + 2 pairs); below that (4 anchors in 2-D) dropping any one
+      // pair explains the round, so the best consensus start is refined with the final loss and
+      // kept when its robust cost is lower.
+      std::vector<int> degree(n, 0);
+      {
+        std::map<std::pair<int, int>, char> pairs;
+        for (const auto& m : set.list) pairs[{std::min(m.i, m.j), std::max(m.i, m.j)}] = 1;
+        for (const auto& kv : pairs) {
+          ++degree[static_cast<std::size_t>(kv.first.first)];
+          ++degree[static_cast<std::size_t>(kv.first.second)];
+        }
+      }
+      const bool by_consensus = *std::min_element(degree.begin(), degree.end()) >= dims + 2;
+      escape_local_minima(anchors, problem, final_loss, x, out.iterations, by_consensus);
       // Some ranges disagree: NLOS may have bent the start. Try the consensus start as well.
       const double bias = with_bias ? x(frame.nfree) : 0.0;
       const double tol = consensus_tolerance();
       const int bases = n <= 16 ? 8 : 3;
-      if (consensus_configurations(anchors, dims, set, bias, tol, bases, configs)) {
+      if (!by_consensus && consensus_configurations(anchors, dims, set, bias, tol, bases, configs)) {
+        auto& cfg = configs.front();
+        align_to_frame(frame, anchors, cfg, prev.empty() ? nullptr : &prev);
+        project(frame, cfg, x_cons);
+        if (with_bias) {
+          x_cons.conservativeResize(frame.nfree + 1);
+          x_cons(frame.nfree) = bias;
+        }
+        const SolveReport rc = solve_lm(problem, final_loss, options.max_iterations, x_cons, solver);
+        out.iterations += rc.iterations;
+        if (!rc.singular) {
+          escape_local_minima(anchors, problem, final_loss, x_cons, out.iterations, false);
+          if (robust_cost(problem, final_loss, x_cons, solver) < robust_cost(problem, final_loss, x, solver) - 1e-9)
+            x.swap(x_cons);
+        }
+      } else if (by_consensus && consensus_configurations(anchors, dims, set, bias, tol, bases, configs)) {
         // Each base's configuration is a candidate outlier set: refine each, keep the one that
         // explains the most ranges (consensus cost), the current solution included.
         const LossSpec bounded{Loss::Bounded, final_loss.scale, final_loss.one_sided};
@@ -467,7 +503,7 @@ Result Calibrator::Impl::run(const std::vector<AnchorSpec>& anchors, const std::
           const SolveReport rc = solve_lm(problem, bounded, options.max_iterations, x_cons, solver);
           out.iterations += rc.iterations;
           if (rc.singular) continue;
-          escape_local_minima(anchors, problem, bounded, x_cons, out.iterations);
+          escape_local_minima(anchors, problem, bounded, x_cons, out.iterations, true);
           const double c = consensus_cost(problem, final_loss, x_cons, solver);
           candidates.emplace_back(c, x_cons);
           if (c < best - 1e-9) {
