@@ -59,7 +59,9 @@ Participant::Participant(const ParticipantOptions& options) : owned_(true) {
       qos.properties().properties().emplace_back(name, value);
   }
   // Warns about participants whose shared memory we cannot reach (the container /dev/shm trap).
-  listener_ = std::make_unique<SharedMemoryCheck>();
+  // Not with DDS Security: there a peer without endpoints is one still authenticating, or one
+  // refused (unauthenticated), and the warning would point at /dev/shm wrongly.
+  if (!options.security) listener_ = std::make_unique<SharedMemoryCheck>();
   participant_ = factory->create_participant(options.domain_id, qos, listener_.get(), fdds::StatusMask::none());
   if (participant_ == nullptr)
     throw std::runtime_error("cannot create a DDS participant on domain " +
