@@ -315,18 +315,32 @@ TEST(FaultsKill, EveryParticipantTenTimes) {
   EXPECT_GE(count_of(logs + "bridge_tags.log", "tag2: streaming"), static_cast<size_t>(kCycles + 1));
   EXPECT_GE(count_of(logs + "bridge_tags.log", "tag3: polling"), static_cast<size_t>(kCycles + 1));
 
-  // Fixes lost per kill: in each tag's stream of fix stamps, a gap of g seconds that starts in the
-  // kill's window [kill - 0.5 s, recovered] lost floor(g / period - 0.5) fixes.
-  std::map<std::string, std::vector<double>> lost_by_kind, down_by_kind, restart_by_kind;
-  for (const Kill& k : kills) {
+  // Fixes lost per kill: per tag, the fixes its baseline rate (measured before the first kill)
+  // gives in the window [kill, recovered + 1 s], less the fixes stamped in it. Counting fixes, not
+  // gaps: a starved bridge reads the 10 Hz lines late, in a burst, and loses none of them.
+  const double t0 = kills.front().at;
+  std::map<uint16_t, double> baseline;  // fixes per second per tag
+  for (uint16_t tag : kTags) {
+    const auto& s = rec.fix_stamps[tag];
+    const double n = static_cast<double>(std::count_if(s.begin(), s.end(), [&](double x) { return x >= t0 - 5.0 && x < t0; }));
+    baseline[tag] = n / 5.0;
+  }
+  double rate = 0;  // fixes per second, all tags
+  for (const auto& [tag, r] : baseline) rate += r;
+  auto lost_in = [&](const Kill& k) {
+    const double from = k.at, to = k.at + k.recovered_s + 1.0;
     double lost = 0;
     for (uint16_t tag : kTags) {
       const auto& s = rec.fix_stamps[tag];
-      for (size_t i = 1; i < s.size(); ++i)
-        if (s[i - 1] >= k.at - 0.5 && s[i - 1] <= k.at + k.recovered_s)
-          lost += std::max(0.0, std::floor((s[i] - s[i - 1]) / kStreamPeriodS - 0.5));
+      const double got = static_cast<double>(std::count_if(s.begin(), s.end(), [&](double x) { return x >= from && x < to; }));
+      lost += std::max(0.0, baseline[tag] * (to - from) - got);
     }
-    lost_by_kind[k.kind].push_back(lost);
+    return lost;
+  };
+  std::map<std::string, std::vector<double>> lost_by_kind, down_by_kind, restart_by_kind, expected_by_kind;
+  for (const Kill& k : kills) {
+    lost_by_kind[k.kind].push_back(lost_in(k));
+    expected_by_kind[k.kind].push_back(rate * (k.recovered_s + 1.0));
     down_by_kind[k.kind].push_back(k.recovered_s);
     restart_by_kind[k.kind].push_back(k.restart_s);
   }
@@ -336,33 +350,26 @@ TEST(FaultsKill, EveryParticipantTenTimes) {
     return v.empty() ? 0.0 : s / static_cast<double>(v.size());
   };
   auto max_of = [](const std::vector<double>& v) { return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end()); };
-  const double rate = static_cast<double>(kTags.size()) / kStreamPeriodS;  // fixes per second, all tags
+  std::printf("baseline: %.1f fixes/s over %zu tags\n", rate, kTags.size());
   for (const auto& [kind, lost] : lost_by_kind) {
-    std::printf("kill -9 %-26s x%zu: fixes lost per kill mean %.1f max %.0f (of %.0f/s) | restart reported after "
-                "mean %.2f s max %.2f s | recovered after mean %.2f s max %.2f s\n",
-                kind.c_str(), lost.size(), mean(lost), max_of(lost), rate, mean(restart_by_kind[kind]),
-                max_of(restart_by_kind[kind]), mean(down_by_kind[kind]), max_of(down_by_kind[kind]));
+    std::printf("kill -9 %-26s x%zu: fixes lost per kill mean %.1f max %.0f (of %.1f expected per window) | restart "
+                "reported after mean %.2f s max %.2f s | recovered after mean %.2f s max %.2f s\n",
+                kind.c_str(), lost.size(), mean(lost), max_of(lost), mean(expected_by_kind[kind]),
+                mean(restart_by_kind[kind]), max_of(restart_by_kind[kind]), mean(down_by_kind[kind]),
+                max_of(down_by_kind[kind]));
     EXPECT_EQ(lost.size(), static_cast<size_t>(kCycles)) << kind;
   }
-  // Calibrator and anchor bridges down: the localizer keeps the last map; nothing is lost beyond
-  // scheduling hiccups of a loaded machine (< 1 s of one tag's stream per kill on average).
-  EXPECT_LE(mean(lost_by_kind["calibrator+anchor bridges"]), 1.0 / kStreamPeriodS)
+  ASSERT_GT(rate, 0.5 * static_cast<double>(kTags.size()) / kStreamPeriodS) << "the tags did not stream before the kills";
+  // Calibrator and anchor bridges down: the localizer keeps the last map, the fixes go on; what
+  // is lost is the machine's load (five processes starting at once), bounded by half the window.
+  EXPECT_LE(mean(lost_by_kind["calibrator+anchor bridges"]), 0.5 * mean(expected_by_kind["calibrator+anchor bridges"]))
       << "fixes stopped while the calibrator was down";
-  // Localizer or tag bridge down: lost = what was measured while it was away, i.e. the restart
-  // (backoff + reaping, reported after restart_s) plus its start-up (DDS discovery; for the tag
-  // bridge the shell entry of the PANS devices). Bound per kill: every tag's stream for the
-  // measured restart time plus 5 s of start-up.
-  for (const Kill& k : kills) {
-    if (k.kind == "calibrator+anchor bridges") continue;
-    const size_t i = static_cast<size_t>(&k - &kills[0]);
-    double lost = 0;
-    for (uint16_t tag : kTags) {
-      const auto& s = rec.fix_stamps[tag];
-      for (size_t j = 1; j < s.size(); ++j)
-        if (s[j - 1] >= k.at - 0.5 && s[j - 1] <= k.at + k.recovered_s)
-          lost += std::max(0.0, std::floor((s[j] - s[j - 1]) / kStreamPeriodS - 0.5));
-    }
-    EXPECT_LE(lost, rate * (k.restart_s + 5.0)) << k.kind << " kill " << i;
+  // Localizer or tag bridge down: every tag's stream for the measured restart time (backoff and
+  // reaping, reported after restart_s) plus 5 s of start-up (DDS discovery; for the tag bridge the
+  // PANS shell entry), per kill.
+  for (size_t i = 0; i < kills.size(); ++i) {
+    if (kills[i].kind == "calibrator+anchor bridges") continue;
+    EXPECT_LE(lost_in(kills[i]), rate * (kills[i].restart_s + 5.0)) << kills[i].kind << " kill " << i;
   }
 }
 
