@@ -343,8 +343,12 @@ TEST(LocalizerBadInput, BadRangesStaleUpdatesAndBadMapsAreDroppedAndCounted) {
   earlier.sec(t.sec() - 1);
   later.sec(t.sec() + (t.nanosec() >= 900000000u ? 1 : 0));
   later.nanosec((t.nanosec() + 100000000u) % 1000000000u);
-  for (const auto& at : {t, earlier, t, later})
-    ASSERT_TRUE(ranges.publish(TagUpdate(0x0109, {1, 2, 3, 4, 5}, rng, at).ra));
+  const msg::RangeArray at_t = TagUpdate(0x0109, {1, 2, 3, 4, 5}, rng, t).ra;
+  const msg::RangeArray at_earlier = TagUpdate(0x0109, {1, 2, 3, 4, 5}, rng, earlier).ra;
+  const msg::RangeArray at_later = TagUpdate(0x0109, {1, 2, 3, 4, 5}, rng, later).ra;
+  for (const msg::RangeArray* update : {&at_t, &at_earlier, &at_t, &at_later}) ASSERT_TRUE(ranges.publish(*update));
+  // Two different updates with one stamp (a bridge stamps the lines of one read() alike): both fixed.
+  for (int k = 0; k < 2; ++k) ASSERT_TRUE(ranges.publish(TagUpdate(0x010A, {1, 2, 3, 4, 5}, rng, t).ra));
   // The end of the sequence (one writer: delivered in order).
   ASSERT_TRUE(eventually(
       [&] {
@@ -368,6 +372,7 @@ TEST(LocalizerBadInput, BadRangesStaleUpdatesAndBadMapsAreDroppedAndCounted) {
     EXPECT_LT((uwb::dds::to_vector(f[0].position()) - kTag).norm(), 0.3) << "tag " << tag;
   }
   EXPECT_TRUE(fixes_of(0x0108).empty()) << "two usable anchors gave a fix";
+  EXPECT_EQ(fixes_of(0x010A).size(), 2u) << "a second update with the same stamp but other ranges was dropped";
   const auto stale = fixes_of(0x0109);
   ASSERT_EQ(stale.size(), 2u) << "an out-of-order or repeated update gave a fix";
   EXPECT_EQ(uwb::dds::to_seconds(stale[0].header().stamp()), uwb::dds::to_seconds(t));

@@ -168,19 +168,26 @@ void LocalizerNode::on_ranges(const msg::RangeArray& r) {
         ranges.front()->stamp().sec() != 0 || ranges.front()->stamp().nanosec() != 0 ? ranges.front()->stamp()
                                                                                      : r.header().stamp();
     {
-      // Out of order or repeated: an update not after the tag's last one. A last stamp far ahead
-      // of the clock means the clock was stepped back: start over from this update.
+      // Out of order or repeated: an update before the tag's last one, or the same update again.
+      // Two different updates may share a stamp (a bridge stamps the lines of one read() alike).
+      // A last stamp far ahead of the clock means the clock was stepped back: start over.
       const double stamp_s = dds::to_seconds(stamp);
+      std::vector<std::pair<uint16_t, float>> signature;
+      for (const msg::Range* range : ranges) signature.emplace_back(range->responder(), range->distance());
       std::lock_guard<std::mutex> lock(mutex_);
       stats_.invalid_ranges += invalid;
       stats_.duplicate_ranges += duplicate;
       if (stamp_s > 0.0) {
-        double& last = last_stamp_s_[tag];
-        if (stamp_s <= last && last < wall_now_s() + 5.0) {
+        LastUpdate& last = last_update_[tag];
+        const bool clock_stepped_back = last.stamp_s >= wall_now_s() + 5.0;
+        const bool older = stamp_s < last.stamp_s;
+        const bool repeated = stamp_s == last.stamp_s && signature == last.ranges;
+        if ((older || repeated) && !clock_stepped_back) {
           ++stats_.stale_updates;
           continue;
         }
-        last = stamp_s;
+        last.stamp_s = stamp_s;
+        last.ranges = std::move(signature);
       }
     }
     localization::Fix fix;

@@ -15,6 +15,8 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <utility>
+#include <vector>
 
 #include <geometry_msgs/msg/PoseWithCovarianceStampedPubSubTypes.h>
 #include <uwb_msgs/msg/AnchorMapPubSubTypes.h>
@@ -42,7 +44,7 @@ struct Stats {
   uint64_t ignored_ranges = 0;         // anchor-anchor ranges on /uwb/ranges (not ours)
   uint64_t invalid_ranges = 0;         // NaN, infinite, <= 0 or beyond max_range_m (dropped)
   uint64_t duplicate_ranges = 0;       // a second range to the same anchor in one update (dropped)
-  uint64_t stale_updates = 0;          // tag updates stamped at or before the tag's last one (dropped)
+  uint64_t stale_updates = 0;          // tag updates older than the tag's last one, or repeated (dropped)
   uint64_t maps_refused = 0;           // anchor maps with non-finite or repeated anchors (last map kept)
   uint32_t calibration_id = 0;         // the map in use
 };
@@ -72,7 +74,11 @@ class LocalizerNode {
   Stats stats_;
   std::map<uint16_t, std::unique_ptr<dds::Writer<geometry_msgs::msg::PoseWithCovarianceStampedPubSubType>>>
       pose_writers_;
-  std::map<uint16_t, double> last_stamp_s_;  // per tag: stamp of the last update taken
+  struct LastUpdate {
+    double stamp_s = 0.0;                               // stamp of the last update taken
+    std::vector<std::pair<uint16_t, float>> ranges;     // its (anchor, distance) pairs
+  };
+  std::map<uint16_t, LastUpdate> last_update_;  // per tag
 
   dds::Writer<uwb_msgs::msg::TagFixPubSubType> fix_writer_;
   // Readers last: they start calling back as soon as they exist, and stop first on destruction.
