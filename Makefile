@@ -5,7 +5,7 @@ JOBS ?= $(shell nproc)
 CMAKE ?= cmake
 BUILD := build
 
-.PHONY: all setup configure build demo test test-sanitize test-tsan bench fuzz clean
+.PHONY: all setup configure build demo test test-faults-kill test-sanitize test-tsan bench fuzz clean
 
 all: build
 
@@ -27,6 +27,11 @@ demo: build
 test: build
 	@bash scripts/fuzz_smoke.sh
 	@ctest --preset default
+
+# kill -9 of every participant under uwb_launch, 10 times each (label open-bug: not in `make test`
+# until the restarted-localizer matching bug it found is fixed; see tests/faults/CMakeLists.txt).
+test-faults-kill: build
+	@ctest --test-dir $(BUILD) -L open-bug --output-on-failure
 
 # new_delete_type_mismatch=0: Fast DDS 2.9's own StatisticsReaderImpl is deleted through its base
 # (reported inside libfastrtps at every participant deletion); leaks are not checked (LSan under
