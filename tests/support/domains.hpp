@@ -1,5 +1,5 @@
 // DDS domain ids of the tests, one per test so that ctest -j runs them without crosstalk.
-// Interop tests use 30-90 (tests/interop); integration tests use 100-199 listed here.
+// Interop tests use 30-69 (tests/interop); integration tests 100-199, benches 91-99, listed here.
 #pragma once
 
 namespace uwb::test::domain {
@@ -23,12 +23,6 @@ inline constexpr int kExecutables = 150;
 inline constexpr int kInstall = 151;  // tests/install/CMakeLists.txt passes it
 inline constexpr int kInProcess = 152;
 inline constexpr int kThreeProcess = 153;
-// tests/deploy (shell scripts; tests/deploy/CMakeLists.txt passes these numbers)
-inline constexpr int kDeploySeveralHostsMulticast = 180;
-inline constexpr int kDeploySeveralHostsDiscoveryServer = 181;
-inline constexpr int kDeployShmTrapDefault = 182;
-inline constexpr int kDeployShmTrapUdpOnly = 183;
-inline constexpr int kDeployShmCheck = 185;  // 185-187: tests/deploy/shared_memory_check_test.cpp
 inline constexpr int kOdometry = 154;           // tests/integration/odometry_e2e_test.cpp
 inline constexpr int kOdometryLocalizer = 155;
 // tests/deploy (shell scripts; tests/deploy/CMakeLists.txt passes these numbers)
