@@ -54,27 +54,41 @@ void residuals_m(const Problem& p, const Eigen::VectorXd& x, std::vector<double>
   }
 }
 
-// The nonzero entries of one measurement's whitened Jacobian row (d residual / d free
-// coordinates, over sigma): the free coordinates of both anchors, then the bias. Returns the count.
-static int jacobian_row(const Problem& p, const AnchorParam& pa, const AnchorParam& pb, const Eigen::Vector3d& dv,
-                        double dist, double inv_sigma, int* idx, double* val) {
+// One measurement at the current positions: its whitened residual and the nonzero entries of its
+// whitened Jacobian row (d residual / d free coordinates, over sigma): the free coordinates of both
+// anchors, then the bias.
+struct WhitenedTerm {
+  double r = 0.0;
   int cnt = 0;
+  int idx[7];
+  double val[7];
+};
+
+static WhitenedTerm whitened_term(const Problem& p, const std::vector<Eigen::Vector3d>& pos, const Measurement& m,
+                                  double b) {
+  const AnchorParam& pa = p.frame->params[static_cast<std::size_t>(m.i)];
+  const AnchorParam& pb = p.frame->params[static_cast<std::size_t>(m.j)];
+  const Eigen::Vector3d dv = pos[static_cast<std::size_t>(m.i)] - pos[static_cast<std::size_t>(m.j)];
+  const double dist = dv.norm();
+  const double inv_sigma = 1.0 / m.sigma;
+  WhitenedTerm t;
+  t.r = (m.d - dist - b) * inv_sigma;
   if (dist > 1e-12) {
     const Eigen::Vector3d u = dv / dist;
     for (int c = 0; c < pa.nfree; ++c) {
-      idx[cnt] = pa.offset + c;
-      val[cnt++] = -u.dot(pa.basis.col(c)) * inv_sigma;
+      t.idx[t.cnt] = pa.offset + c;
+      t.val[t.cnt++] = -u.dot(pa.basis.col(c)) * inv_sigma;
     }
     for (int c = 0; c < pb.nfree; ++c) {
-      idx[cnt] = pb.offset + c;
-      val[cnt++] = u.dot(pb.basis.col(c)) * inv_sigma;
+      t.idx[t.cnt] = pb.offset + c;
+      t.val[t.cnt++] = u.dot(pb.basis.col(c)) * inv_sigma;
     }
   }
   if (p.with_bias) {
-    idx[cnt] = p.frame->nfree;
-    val[cnt++] = -inv_sigma;
+    t.idx[t.cnt] = p.frame->nfree;
+    t.val[t.cnt++] = -inv_sigma;
   }
-  return cnt;
+  return t;
 }
 
 void normal_equations(const Problem& p, const LossSpec& loss, WeightMode mode, const Eigen::VectorXd& x,
@@ -85,25 +99,17 @@ void normal_equations(const Problem& p, const LossSpec& loss, WeightMode mode, c
   const double b = bias_of(p, x);
   ws.h.setZero(n, n);
   ws.g.setZero(n);
-  int idx[7];
-  double val[7];
   for (const Measurement& m : *p.meas) {
-    const AnchorParam& pa = frame.params[static_cast<std::size_t>(m.i)];
-    const AnchorParam& pb = frame.params[static_cast<std::size_t>(m.j)];
-    const Eigen::Vector3d dv = ws.pos[static_cast<std::size_t>(m.i)] - ws.pos[static_cast<std::size_t>(m.j)];
-    const double dist = dv.norm();
-    const double inv_sigma = 1.0 / m.sigma;
-    const double r = (m.d - dist - b) * inv_sigma;
-    const LossValue lv = evaluate_loss(loss, r);
-    const double w = mode == WeightMode::Irls ? lv.d1 : std::max(lv.d1 + 2.0 * r * r * lv.d2, 0.0);
-    const int cnt = jacobian_row(p, pa, pb, dv, dist, inv_sigma, idx, val);
+    const WhitenedTerm t = whitened_term(p, ws.pos, m, b);
+    const LossValue lv = evaluate_loss(loss, t.r);
+    const double w = mode == WeightMode::Irls ? lv.d1 : std::max(lv.d1 + 2.0 * t.r * t.r * lv.d2, 0.0);
     // The IRLS gradient uses rho' whatever the mode (it is only used by the solver).
-    const double wg = lv.d1 * r;
-    for (int s = 0; s < cnt; ++s) {
-      ws.g(idx[s]) += wg * val[s];
-      const double ws_val = w * val[s];
-      for (int t = 0; t < cnt; ++t)
-        if (idx[s] >= idx[t]) ws.h(idx[s], idx[t]) += ws_val * val[t];
+    const double wg = lv.d1 * t.r;
+    for (int s = 0; s < t.cnt; ++s) {
+      ws.g(t.idx[s]) += wg * t.val[s];
+      const double ws_val = w * t.val[s];
+      for (int q = 0; q < t.cnt; ++q)
+        if (t.idx[s] >= t.idx[q]) ws.h(t.idx[s], t.idx[q]) += ws_val * t.val[q];
     }
   }
 }
@@ -114,22 +120,13 @@ void leverages(const Problem& p, const LossSpec& loss, const Eigen::VectorXd& x,
   compute_positions(frame, x, ws.pos);
   const double b = bias_of(p, x);
   out.assign(p.meas->size(), 0.0);
-  int idx[7];
-  double val[7];
   for (std::size_t k = 0; k < p.meas->size(); ++k) {
-    const Measurement& m = (*p.meas)[k];
-    const AnchorParam& pa = frame.params[static_cast<std::size_t>(m.i)];
-    const AnchorParam& pb = frame.params[static_cast<std::size_t>(m.j)];
-    const Eigen::Vector3d dv = ws.pos[static_cast<std::size_t>(m.i)] - ws.pos[static_cast<std::size_t>(m.j)];
-    const double dist = dv.norm();
-    const double inv_sigma = 1.0 / m.sigma;
-    const double r = (m.d - dist - b) * inv_sigma;
-    const LossValue lv = evaluate_loss(loss, r);
-    const double w = std::max(lv.d1 + 2.0 * r * r * lv.d2, 0.0);
-    const int cnt = jacobian_row(p, pa, pb, dv, dist, inv_sigma, idx, val);
+    const WhitenedTerm t = whitened_term(p, ws.pos, (*p.meas)[k], b);
+    const LossValue lv = evaluate_loss(loss, t.r);
+    const double w = std::max(lv.d1 + 2.0 * t.r * t.r * lv.d2, 0.0);
     double h = 0.0;
-    for (int s = 0; s < cnt; ++s)
-      for (int t = 0; t < cnt; ++t) h += val[s] * hinv(idx[s], idx[t]) * val[t];
+    for (int s = 0; s < t.cnt; ++s)
+      for (int q = 0; q < t.cnt; ++q) h += t.val[s] * hinv(t.idx[s], t.idx[q]) * t.val[q];
     out[k] = w * h;
   }
 }
