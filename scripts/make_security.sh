@@ -76,16 +76,8 @@ GOVERNANCE=$(cat <<EOF
       <rtps_protection_kind>ENCRYPT</rtps_protection_kind>
       <topic_access_rules>
         <topic_rule>
-          <topic_expression>rt/uwb/*</topic_expression>
-          <enable_discovery_protection>true</enable_discovery_protection>
-          <enable_liveliness_protection>true</enable_liveliness_protection>
-          <enable_read_access_control>true</enable_read_access_control>
-          <enable_write_access_control>true</enable_write_access_control>
-          <metadata_protection_kind>ENCRYPT</metadata_protection_kind>
-          <data_protection_kind>ENCRYPT</data_protection_kind>
-        </topic_rule>
-        <topic_rule>
-          <!-- Any other topic: only what a participant's permissions grant, encrypted as well. -->
+          <!-- Every topic (rt/uwb/* and the robots' odometry alike): only what a participant's
+               permissions grant, data and metadata encrypted. -->
           <topic_expression>*</topic_expression>
           <enable_discovery_protection>true</enable_discovery_protection>
           <enable_liveliness_protection>true</enable_liveliness_protection>
