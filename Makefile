@@ -28,10 +28,9 @@ test: build
 	@bash scripts/fuzz_smoke.sh
 	@ctest --preset default
 
-# kill -9 of every participant under uwb_launch, 10 times each (label open-bug: not in `make test`
-# until the restarted-localizer matching bug it found is fixed; see tests/faults/CMakeLists.txt).
+# kill -9 of every participant under uwb_launch, 10 times each (part of `make test` too).
 test-faults-kill: build
-	@ctest --test-dir $(BUILD) -L open-bug --output-on-failure
+	@ctest --test-dir $(BUILD) -R FaultsKill --output-on-failure
 
 # new_delete_type_mismatch=0: Fast DDS 2.9's own StatisticsReaderImpl is deleted through its base
 # (reported inside libfastrtps at every participant deletion); leaks are not checked (LSan under

@@ -7,14 +7,21 @@
   `qos_profiles:` key (or in FASTRTPS_DEFAULT_PROFILES_FILE).
 
   Participant profiles:
-    uwb_participant     shared memory + UDPv4 (same host and across hosts): Fast DDS's defaults,
-                        used when no profile is named. The default participant profile
-                        (is_default_profile) of FASTRTPS_DEFAULT_PROFILES_FILE applies instead.
-    udp_only            UDPv4 only: containers that share a network but not /dev/shm
-                        (with SHM their participants discover each other over UDP, but Fast DDS 2.9
-                        sends endpoint discovery and data through shared memory the peer cannot see,
-                        so nothing matches; our participants log a warning naming udp_only)
-    localhost_only      shared memory + UDPv4 on 127.0.0.1 only: what ROS_LOCALHOST_ONLY=1 selects, so
+    uwb_participant     UDPv4 only (same host and across hosts): used when no profile is named. The
+                        default participant profile (is_default_profile) of FASTRTPS_DEFAULT_PROFILES_FILE
+                        applies instead when there is one. No shared memory by default, because Fast DDS
+                        2.9's shared-memory transport does not survive a participant killed with kill -9:
+                        its restarted process opens the same port number anew while every peer that had
+                        written to the old port keeps writing to the old segment, so the new process
+                        discovers the others and then receives nothing from them (tests/faults kill test).
+    udp_only            UDPv4 only, by name (the same as uwb_participant; deployment files and the
+                        container image name it)
+    shared_memory       shared memory + UDPv4, Fast DDS's own default: fewer copies on one host, at the
+                        price above (a process restarted after a crash may stay deaf until its peers
+                        restart too) and of containers that share a network but not /dev/shm (Fast DDS
+                        2.9 then sends endpoint discovery and data through shared memory the peer cannot
+                        see, so nothing matches; our participants log a warning naming udp_only)
+    localhost_only      UDPv4 on 127.0.0.1 only: what ROS_LOCALHOST_ONLY=1 selects, so
                         loopback-only ROS 2 nodes (which drop non-loopback locators) reach us
     discovery_client    client of a Fast DDS Discovery Server on this host (127.0.0.1:11811), UDPv4 only.
                         For a server elsewhere, set ROS_DISCOVERY_SERVER=<ip>:<port> instead: Fast DDS 2.9
@@ -48,6 +55,10 @@
     <participant profile_name="uwb_participant">
       <rtps>
         <name>uwb</name>
+        <userTransports>
+          <transport_id>uwb_udpv4</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
       </rtps>
     </participant>
 
@@ -61,11 +72,21 @@
       </rtps>
     </participant>
 
-    <participant profile_name="localhost_only">
+    <participant profile_name="shared_memory">
       <rtps>
         <name>uwb</name>
         <userTransports>
           <transport_id>uwb_shm</transport_id>
+          <transport_id>uwb_udpv4</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+      </rtps>
+    </participant>
+
+    <participant profile_name="localhost_only">
+      <rtps>
+        <name>uwb</name>
+        <userTransports>
           <transport_id>uwb_udpv4_loopback</transport_id>
         </userTransports>
         <useBuiltinTransports>false</useBuiltinTransports>

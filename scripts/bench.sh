@@ -72,7 +72,7 @@ PY
     for v in best_effort_readers async_writers depth_1; do
       lever "fifo+$v" "FASTRTPS_DEFAULT_PROFILES_FILE=$OUT/levers/$v.xml" -- "${fifo[@]}"
     done
-    lever fifo+udp_only UWB_PARTICIPANT_PROFILE=udp_only -- "${fifo[@]}"
+    lever fifo+shared_memory UWB_PARTICIPANT_PROFILE=shared_memory -- "${fifo[@]}"
   fi
   if command -v perf >/dev/null && perf stat -e syscalls:sys_enter_gettid true >/dev/null 2>&1; then
     lever syscalls -- perf stat -x, -o "$OUT/levers/syscalls.perf.csv" -e raw_syscalls:sys_enter,syscalls:sys_enter_gettid,context-switches

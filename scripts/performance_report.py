@@ -176,7 +176,7 @@ LEVER_LABELS = {
     "fifo+best_effort_readers": "SCHED_FIFO + best-effort range and TagFix readers",
     "fifo+async_writers": "SCHED_FIFO + asynchronous range and TagFix writers",
     "fifo+depth_1": "SCHED_FIFO + keep last 1 on ranges and tags",
-    "fifo+udp_only": "SCHED_FIFO + UDPv4 only (no shared memory)",
+    "fifo+shared_memory": "SCHED_FIFO + shared memory (the shared_memory participant profile)",
 }
 
 

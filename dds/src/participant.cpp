@@ -46,13 +46,16 @@ Participant::Participant(const ParticipantOptions& options) : owned_(true) {
     if (const char* local = std::getenv("ROS_LOCALHOST_ONLY"); local != nullptr && std::string(local) == "1")
       profile = "localhost_only";
   }
-  fdds::DomainParticipantQos qos;
-  if (profile.empty()) {
-    // The default profile: FASTRTPS_DEFAULT_PROFILES_FILE's is_default_profile, else ours.
-    qos = factory->get_default_participant_qos();
-  } else if (factory->get_participant_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK) {
-    throw std::runtime_error("no participant profile '" + profile + "' in the loaded XML profiles");
-  }
+  // No profile named: the default participant profile of FASTRTPS_DEFAULT_PROFILES_FILE when it
+  // has one (the factory's default then differs from Fast DDS's own), else ours, uwb_participant:
+  // UDPv4 only, not Fast DDS's shared memory + UDPv4 (why: qos/uwb_profiles.xml).
+  fdds::DomainParticipantQos qos = factory->get_default_participant_qos();
+  const bool defaulted = profile.empty() && qos == fdds::PARTICIPANT_QOS_DEFAULT;
+  if (defaulted) profile = "uwb_participant";
+  if (!profile.empty() && factory->get_participant_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK)
+    throw std::runtime_error("no participant profile '" + profile + "'" + (defaulted ? " (the default)" : "") +
+                             " in the loaded XML profiles" +
+                             (options.profiles_file.empty() ? std::string() : " (" + options.profiles_file + ")"));
   qos.name(options.name);
   if (options.security) {
     for (auto& [name, value] : security_properties(*options.security))

@@ -46,10 +46,11 @@ std::string shared_memory_trap_message(const std::string& remote, const std::vec
     m << "none of its readers or writers was discovered within " << grace.count() / 1000.0 << " s";
   }
   m << ": the processes probably do not share " << shm_dir
-    << " (containers on one network without --ipc=host?), and then nothing will match or flow. Set "
-       "`participant_profile: udp_only` in the deployment file (or UWB_PARTICIPANT_PROFILE=udp_only) for every "
-       "participant, or share "
-    << shm_dir << " between them.";
+    << " (containers on one network without --ipc=host?), or one of the two replaces a process killed "
+       "with kill -9 whose shared-memory port the other still writes to (Fast DDS 2.9), and then nothing will "
+       "match or flow. Set `participant_profile: udp_only` in the deployment file (or "
+       "UWB_PARTICIPANT_PROFILE=udp_only; no profile named is UDPv4 only too) for every participant, or share "
+    << shm_dir << " between them and restart every participant.";
   return m.str();
 }
 

@@ -6,6 +6,11 @@
 // Fast DDS logs nothing. (Each private /dev/shm often hands out the same port numbers, so the
 // peer's port segment may well exist here: it is our own.)
 //
+// The same silence follows a restart after kill -9 on one host: the new process opens the dead
+// one's port number anew, and peers that wrote to the old port keep writing to the old segment.
+// Both are why our default participant profile has no shared memory (qos/uwb_profiles.xml); they
+// remain for the shared_memory profile and an operator's profiles.
+//
 // This listener warns, once per peer, naming the fix (participant_profile: udp_only), when a
 // participant that Fast DDS will reach over shared memory
 //  - announces a shared-memory port that our /dev/shm does not have (certain), or

@@ -112,6 +112,9 @@ void Supervisor::start(ChildState& c) {
     ::dup2(fd, 2);
     const int devnull = ::open("/dev/null", O_RDONLY);
     if (devnull >= 0) ::dup2(devnull, 0);
+    // Nothing else of ours: without this the child would keep uwb_launch's own DDS sockets (Fast
+    // DDS does not open them close-on-exec), holding uwb_launch's ports for as long as it runs.
+    ::close_range(3, ~0U, 0);
     ::signal(SIGPIPE, SIG_DFL);
     ::signal(SIGINT, SIG_DFL);
     ::signal(SIGTERM, SIG_DFL);

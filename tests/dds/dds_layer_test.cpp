@@ -2,12 +2,16 @@
 // round-trip, transient local reaches late joiners, topics are shared between nodes.
 #include <atomic>
 #include <mutex>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <uwb_msgs/msg/AnchorMapPubSubTypes.h>
 #include <uwb_msgs/msg/CalibrationCommandPubSubTypes.h>
 #include <uwb_msgs/msg/CalibrationStatusPubSubTypes.h>
@@ -76,13 +80,38 @@ TEST(DdsLayer, TransientLocalWritersHeartbeatFastForLateJoiners) {
   EXPECT_NEAR(hb.nanosec, 200000000u, 1000u);
 }
 
-TEST(DdsLayer, LocalhostOnlyProfileKeepsToLoopback) {
+// The transports of a participant of `profile` ("" = none named): "UDPv4", "UDPv4 127.0.0.1"
+// (white-listed addresses), "SHM"; "builtin" when Fast DDS's own (shared memory + UDPv4) apply.
+std::vector<std::string> transports_of(const std::string& profile) {
   uwb::dds::ParticipantOptions o = options();
-  o.participant_profile = "localhost_only";
+  o.participant_profile = profile;
   uwb::dds::Participant p(o);
   const auto qos = p.get()->get_qos();
-  EXPECT_FALSE(qos.transport().use_builtin_transports);
-  EXPECT_EQ(qos.transport().user_transports.size(), 2u);
+  std::vector<std::string> names;
+  if (qos.transport().use_builtin_transports) names.push_back("builtin");
+  for (const auto& t : qos.transport().user_transports) {
+    if (auto udp = std::dynamic_pointer_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(t)) {
+      std::string name = "UDPv4";
+      for (const auto& address : udp->interfaceWhiteList) name += " " + address;
+      names.push_back(name);
+    } else if (std::dynamic_pointer_cast<eprosima::fastdds::rtps::SharedMemTransportDescriptor>(t)) {
+      names.push_back("SHM");
+    } else {
+      names.push_back("other");
+    }
+  }
+  return names;
+}
+
+// No shared memory unless asked for: Fast DDS 2.9's does not survive a peer's kill -9 and restart
+// (tests/faults/kill_test.cpp), nor containers without a shared /dev/shm (tests/deploy).
+TEST(DdsLayer, ParticipantProfilesChooseTheirTransports) {
+  using V = std::vector<std::string>;
+  EXPECT_EQ(transports_of(""), V{"UDPv4"});
+  EXPECT_EQ(transports_of("uwb_participant"), V{"UDPv4"});
+  EXPECT_EQ(transports_of("udp_only"), V{"UDPv4"});
+  EXPECT_EQ(transports_of("localhost_only"), V{"UDPv4 127.0.0.1"});
+  EXPECT_EQ(transports_of("shared_memory"), (V{"SHM", "UDPv4"}));
 }
 
 TEST(DdsLayer, TransientLocalReachesALateReaderAndTopicsAreShared) {

@@ -17,8 +17,9 @@ endfunction()
 # Keep in step with tests/support/domains.hpp (kDeploy*).
 uwb_deploy_test(Deploy.SeveralHostsMulticast several_hosts_test.sh multicast 180)
 uwb_deploy_test(Deploy.SeveralHostsDiscoveryServer several_hosts_test.sh discovery_server 181)
-uwb_deploy_test(Deploy.ShmTrapDefaultProfileDetected shm_trap_test.sh default 182)
+uwb_deploy_test(Deploy.ShmTrapSharedMemoryProfileDetected shm_trap_test.sh shared_memory 182)
 uwb_deploy_test(Deploy.ShmTrapUdpOnlyWorks shm_trap_test.sh udp_only 183)
+uwb_deploy_test(Deploy.ShmTrapDefaultProfileWorks shm_trap_test.sh default 184)
 
 # The trap detector itself, in one process (fast; not netns).
 add_executable(test_shared_memory_check shared_memory_check_test.cpp)

@@ -10,14 +10,14 @@
 #       DDS Discovery Server (fastdds discovery) on host 4, every participant with
 #       ROS_DISCOVERY_SERVER. First proves that discovery cannot happen without the server
 #       (uwb_ctl without ROS_DISCOVERY_SERVER finds no calibrator).
-#   PROFILE: the participant profile, "default" (none named: shared memory + UDPv4; the default
+#   PROFILE: the participant profile, "default" (none named: UDPv4 only; the default
 #   for multicast) or a name of qos/uwb_profiles.xml (udp_only: the default for the Discovery
 #   Server, as deploy/compose.yaml runs the participants).
 #
 # Exit 0 pass, 1 fail, 77 skipped (no privilege for namespaces). UWB_BIN_DIR, UWB_SOURCE_DIR.
 mode=${1:?mode: multicast or discovery_server}
 domain=${2:?domain id}
-# Participant profile: "default" (none named: shared memory + UDPv4) or a profile name.
+# Participant profile: "default" (none named: UDPv4 only) or a profile name.
 profile=${3:-$([[ $mode == multicast ]] && echo default || echo udp_only)}
 profile_line=()
 [[ $profile == default ]] || profile_line=("participant_profile: $profile")

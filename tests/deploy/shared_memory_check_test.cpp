@@ -1,6 +1,7 @@
 // The /dev/shm trap detector (dds/src/shared_memory_check): the port lookup, and in one process
 // (one /dev/shm, shared memory reachable): a peer with readers or writers is never reported, a
-// peer that shows none within the grace period is, and udp_only peers are not watched at all.
+// peer that shows none within the grace period is, and peers of the default or the udp_only
+// profile (UDPv4 only) are not watched at all.
 // The real trap (private /dev/shm per process) is tests/deploy/shm_trap_test.sh.
 #include <fstream>
 #include <thread>
@@ -71,7 +72,7 @@ TEST(SharedMemoryCheck, APeerWithEndpointsIsNotReported) {
   const int domain = uwb::test::domain::kDeployShmCheck;
   Watched w(domain, 300ms);
   ASSERT_NE(w.participant, nullptr);
-  uwb::dds::Participant peer(options(domain));
+  uwb::dds::Participant peer(options(domain, "shared_memory"));
   uwb::dds::Writer<uwb_msgs::msg::RangeArrayPubSubType> writer(peer, uwb::dds::kRanges);
   ASSERT_TRUE(eventually([&] { return w.check.peers_over_shared_memory() == 1; }, 10s));
   std::this_thread::sleep_for(1s);  // > 3 x the grace
@@ -82,17 +83,20 @@ TEST(SharedMemoryCheck, APeerWithoutEndpointsIsReportedOnce) {
   const int domain = uwb::test::domain::kDeployShmCheck + 1;
   Watched w(domain, 300ms);
   ASSERT_NE(w.participant, nullptr);
-  uwb::dds::Participant peer(options(domain));  // no reader, no writer: as seen across private /dev/shm
+  // No reader, no writer: as seen across private /dev/shm.
+  uwb::dds::Participant peer(options(domain, "shared_memory"));
   ASSERT_TRUE(eventually([&] { return w.check.warnings() == 1; }, 10s));
   std::this_thread::sleep_for(600ms);
   EXPECT_EQ(w.check.warnings(), 1);
 }
 
-TEST(SharedMemoryCheck, UdpOnlyPeersAreNotWatched) {
+TEST(SharedMemoryCheck, DefaultAndUdpOnlyPeersAreNotWatched) {
   const int domain = uwb::test::domain::kDeployShmCheck + 2;
   Watched w(domain, 300ms);
   ASSERT_NE(w.participant, nullptr);
-  uwb::dds::Participant peer(options(domain, "udp_only"));  // announces no shared-memory locator
+  // Neither announces a shared-memory locator: no profile named is UDPv4 only, like udp_only.
+  uwb::dds::Participant by_default(options(domain));
+  uwb::dds::Participant udp_only(options(domain, "udp_only"));
   std::this_thread::sleep_for(1500ms);
   EXPECT_EQ(w.check.peers_over_shared_memory(), 0);
   EXPECT_EQ(w.check.warnings(), 0);

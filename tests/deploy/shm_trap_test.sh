@@ -4,16 +4,17 @@
 # (`unshare --ipc --mount` with a tmpfs on /dev/shm, which is what a container without
 # --ipc=host gets).
 #
-#   shm_trap_test.sh default DOMAIN   the default participant profile (shared memory + UDPv4):
-#       Fast DDS 2.9 believes the peers are on this host, sends even endpoint discovery through
-#       shared memory that the peer cannot see, so nothing matches and nothing flows
-#       (uwb_ctl calibrate finds no calibrator). Passes when that failure is detected: each
-#       participant logs the warning that names `participant_profile: udp_only`.
-#   shm_trap_test.sh udp_only DOMAIN  participant_profile: udp_only in the deployment file: the
-#       whole pipeline (START -> map -> fixes) works, and nobody warns.
+#   shm_trap_test.sh shared_memory DOMAIN   participant_profile: shared_memory (shared memory +
+#       UDPv4, Fast DDS's own default): Fast DDS 2.9 believes the peers are on this host, sends even
+#       endpoint discovery through shared memory that the peer cannot see, so nothing matches and
+#       nothing flows (uwb_ctl calibrate finds no calibrator). Passes when that failure is detected:
+#       each participant logs the warning that names `participant_profile: udp_only`.
+#   shm_trap_test.sh udp_only DOMAIN   participant_profile: udp_only in the deployment file, and
+#   shm_trap_test.sh default DOMAIN    no profile named (ours is UDPv4 only): the whole pipeline
+#       (START -> map -> fixes) works, and nobody warns.
 #
 # Exit 0 pass, 1 fail, 77 skipped (no privilege). UWB_BIN_DIR, UWB_SOURCE_DIR.
-mode=${1:?mode: default or udp_only}
+mode=${1:?mode: shared_memory, udp_only or default}
 domain=${2:?domain id}
 source "$(dirname "$0")/netns_lib.sh"
 
@@ -21,8 +22,8 @@ require_netns
 require_private_shm
 make_hosts on 1       # one "host": its own namespace, so nothing else on the domain can answer
 case $mode in
+  shared_memory | udp_only) write_deployment "$domain" "participant_profile: $mode" >/dev/null ;;
   default) write_deployment "$domain" >/dev/null ;;
-  udp_only) write_deployment "$domain" "participant_profile: udp_only" >/dev/null ;;
   *) fail "unknown mode '$mode'" ;;
 esac
 host=$(host_ns 1)
@@ -39,10 +40,10 @@ start localizer "${private[@]}" -- localizer
 # The bridge runs as a child of uwb_launch: its warnings land in uwb_launch's log folder.
 bridge_log() { cat "$WORK/devices.log" "$(bridge_log_file)" 2>/dev/null; }
 
-if [[ $mode == default ]]; then
+if [[ $mode == shared_memory ]]; then
   rc=0
   run_role ctl_calibrate "${private[@]}" -- ctl calibrate --timeout 8 || rc=$?
-  ((rc == 1)) || fail "uwb_ctl calibrate exited $rc across private /dev/shm with the default profile (expected 1)"
+  ((rc == 1)) || fail "uwb_ctl calibrate exited $rc across private /dev/shm with the shared_memory profile (expected 1)"
   grep -q "no calibrator on domain $domain" "$WORK/ctl_calibrate.log" ||
     fail "expected 'no calibrator' from uwb_ctl: endpoints should not have matched"
   grep -q "$warning" "$WORK/ctl_calibrate.log" || fail "uwb_ctl did not warn about the /dev/shm trap"
@@ -53,8 +54,8 @@ if [[ $mode == default ]]; then
   # And indeed nothing flows: no fix reaches a reader.
   rc=0
   run_role ctl_echo_tags "${private[@]}" -- ctl echo tags --count 1 --timeout 3 || rc=$?
-  ((rc == 1)) || fail "a tag fix crossed private /dev/shm with the default profile (exit $rc)"
-  log "PASSED (default profile: the failure is detected and named)"
+  ((rc == 1)) || fail "a tag fix crossed private /dev/shm with the shared_memory profile (exit $rc)"
+  log "PASSED (shared_memory profile: the failure is detected and named)"
   exit 0
 fi
 
@@ -67,12 +68,12 @@ for attempt in 1 2 3 4; do
   fi
   log "calibrate attempt $attempt failed: $(tail -n 1 "$WORK/ctl_calibrate_$attempt.log")"
 done
-((calibrated)) || fail "uwb_ctl calibrate did not get a map with udp_only"
+((calibrated)) || fail "uwb_ctl calibrate did not get a map with profile $mode"
 check_map "$WORK/ctl_calibrate_$attempt.log"
-run_role ctl_echo_tags "${private[@]}" -- ctl echo tags --count 5 --timeout 15 || fail "no 5 tag fixes with udp_only"
+run_role ctl_echo_tags "${private[@]}" -- ctl echo tags --count 5 --timeout 15 || fail "no 5 tag fixes with profile $mode"
 check_fixes "$WORK/ctl_echo_tags.log" 5
 for f in calibrator localizer "ctl_calibrate_$attempt" ctl_echo_tags; do
-  ! grep -q "$warning" "$WORK/$f.log" || fail "$f warned about the trap although udp_only avoids it"
+  ! grep -q "$warning" "$WORK/$f.log" || fail "$f warned about the trap although profile $mode avoids it"
 done
-! bridge_log | grep -q "$warning" || fail "the bridge warned about the trap although udp_only avoids it"
-log "PASSED (udp_only: map $(tr '\n' ';' <"$WORK/map.rows") and fixes across private /dev/shm)"
+! bridge_log | grep -q "$warning" || fail "the bridge warned about the trap although profile $mode avoids it"
+log "PASSED ($mode: map $(tr '\n' ';' <"$WORK/map.rows") and fixes across private /dev/shm)"

@@ -28,9 +28,8 @@ if(TARGET uwb_bridge AND TARGET uwb_calibrator AND TARGET uwb_localizer AND TARG
   # it carries the label "slow".
   uwb_faults_test(test_faults_kill kill_test.cpp)
   add_dependencies(test_faults_kill uwb_bridge uwb_calibrator uwb_localizer uwb_sim uwb_launch)
-  # Label open-bug: left out of `make test` (the presets exclude it) until the bug it found is fixed:
-  # a uwb_localizer restarted after kill -9 sometimes never matches the calibrator's map writer
-  # (2 of 3 runs). Run it with `make test-faults-kill`.
+  # It found that a participant restarted after kill -9 often never heard from its peers over
+  # Fast DDS 2.9's shared memory; our default participant profile is UDPv4 only since.
   add_test(NAME FaultsKill.EveryParticipantTenTimes COMMAND test_faults_kill)
-  set_tests_properties(FaultsKill.EveryParticipantTenTimes PROPERTIES LABELS "integration;faults;slow;open-bug" TIMEOUT 300)
+  set_tests_properties(FaultsKill.EveryParticipantTenTimes PROPERTIES LABELS "integration;faults;slow" TIMEOUT 300)
 endif()

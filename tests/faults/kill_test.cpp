@@ -4,11 +4,14 @@
 // folder) and uwb_localizer. A test participant records every TagFix and AnchorMap. Each cycle:
 //   1. kill -9 the calibrator and the four anchor bridges: the localizer must keep publishing
 //      fixes with the last map while they are down; the restarted calibrator republishes the map
-//      of its state file (calibration_id not reset), and the restarted bridges reopen their devices;
+//      of its state file (calibration_id not reset), the restarted bridges reopen their devices,
+//      and a newer round through them gives a newer map;
 //   2. kill -9 the localizer: fixes stop until it is back;
 //   3. kill -9 the tag bridge: fixes stop until it has reopened the three tag devices.
 // Fixes lost per kill are counted from the gaps in each tag's fix stamps (10 Hz streams) and held
 // against a bound derived from the restart time; the numbers are printed.
+// This test is why our default participant profile has no shared memory: with Fast DDS 2.9's, a
+// participant restarted after kill -9 often never heard from its peers again (qos/uwb_profiles.xml).
 #include <signal.h>
 #include <unistd.h>
 
@@ -45,6 +48,7 @@ using Wall = std::chrono::system_clock;
 constexpr int kCycles = 10;
 constexpr double kStreamPeriodS = 0.1;  // PANS 10 Hz
 constexpr double kBackoffS = 0.5;       // max_backoff_s below: every restart after 0.5 s
+constexpr double kBaselineS = 5.0;      // fixes per second per tag: counted over this before the first kill
 const std::vector<uint16_t> kTags = {0x1A01, 0x1A02, 0x1A03};
 
 double now_s() { return std::chrono::duration<double>(Wall::now().time_since_epoch()).count(); }
@@ -196,6 +200,8 @@ TEST(FaultsKill, EveryParticipantTenTimes) {
   // Up: fixes from every tag with a map, and a first map.
   ASSERT_TRUE(eventually([&] { return all_fixing(now_s() - 1.0) && rec.maps_since(0) > 0; }, 60s))
       << launch.output();
+  // The baseline rate is counted over the 5 s before the first kill: all of them steady streaming.
+  std::this_thread::sleep_for(std::chrono::duration<double>(kBaselineS + 1.0));
 
   std::vector<Kill> kills;
   // kill -9 the named children; waits for uwb_launch to report new pids, then for `recovered`.
@@ -268,6 +274,15 @@ TEST(FaultsKill, EveryParticipantTenTimes) {
         break;
       }
     }
+    // ... and it calibrates again: a map of a newer round through the restarted anchor bridges.
+    ASSERT_EQ(id_after_restart.size(), static_cast<size_t>(cycle + 1));
+    ASSERT_TRUE(eventually(
+        [&] {
+          std::lock_guard<std::mutex> l(rec.mutex);
+          return rec.maps.back().second > id_after_restart.back();
+        },
+        20s))
+        << "cycle " << cycle << ": no calibration after the restart\n" << launch.output();
     // 2. The localizer. Recovered: fixes of every tag again.
     kill_and_wait("localizer", {"localizer"}, [] {}, [&](double since) { return all_fixing(since); });
     if (HasFatalFailure()) return;
@@ -275,17 +290,6 @@ TEST(FaultsKill, EveryParticipantTenTimes) {
     kill_and_wait("tag bridge", {"bridge_tags"}, [] {}, [&](double since) { return all_fixing(since); });
     if (HasFatalFailure()) return;
   }
-  // One more map after the last restarts: the calibration goes on (rounds through the restarted
-  // origin bridge, ids continuing from the state file).
-  const double end_kills = now_s();
-  ASSERT_TRUE(eventually(
-      [&] {
-        std::lock_guard<std::mutex> l(rec.mutex);
-        return !id_after_restart.empty() && rec.maps.back().first >= end_kills &&
-               rec.maps.back().second > id_after_restart.back();
-      },
-      20s))
-      << launch.output();
   launch.signal(SIGTERM);
   const auto status = launch.wait(15s);
   ASSERT_TRUE(status.has_value()) << launch.output();
@@ -303,10 +307,6 @@ TEST(FaultsKill, EveryParticipantTenTimes) {
     EXPECT_TRUE(restored == before || restored == before + 1)
         << "cycle " << c << ": the restarted calibrator published map " << restored << " after map " << before;
   }
-  std::vector<uint32_t> distinct;
-  for (const auto& m : rec.maps)
-    if (distinct.empty() || m.second != distinct.back()) distinct.push_back(m.second);
-  EXPECT_GE(distinct.size(), static_cast<size_t>(kCycles)) << "too few calibrations across the restarts";
   // The restarted bridges reopened their devices: one more "idle" / "streaming" / "polling" per start.
   for (int i = 1; i <= 4; ++i)
     EXPECT_GE(count_of(logs + "bridge_anchor" + std::to_string(i) + ".log", "anchor" + std::to_string(i) + ": idle"),
@@ -322,8 +322,9 @@ TEST(FaultsKill, EveryParticipantTenTimes) {
   std::map<uint16_t, double> baseline;  // fixes per second per tag
   for (uint16_t tag : kTags) {
     const auto& s = rec.fix_stamps[tag];
-    const double n = static_cast<double>(std::count_if(s.begin(), s.end(), [&](double x) { return x >= t0 - 5.0 && x < t0; }));
-    baseline[tag] = n / 5.0;
+    const double n =
+        static_cast<double>(std::count_if(s.begin(), s.end(), [&](double x) { return x >= t0 - kBaselineS && x < t0; }));
+    baseline[tag] = n / kBaselineS;
   }
   double rate = 0;  // fixes per second, all tags
   for (const auto& [tag, r] : baseline) rate += r;

@@ -28,8 +28,9 @@ inline constexpr int kOdometryLocalizer = 155;
 // tests/deploy (shell scripts; tests/deploy/CMakeLists.txt passes these numbers)
 inline constexpr int kDeploySeveralHostsMulticast = 180;
 inline constexpr int kDeploySeveralHostsDiscoveryServer = 181;
-inline constexpr int kDeployShmTrapDefault = 182;
+inline constexpr int kDeployShmTrapSharedMemory = 182;
 inline constexpr int kDeployShmTrapUdpOnly = 183;
+inline constexpr int kDeployShmTrapDefault = 184;
 inline constexpr int kDeployShmCheck = 185;  // 185-187: tests/deploy/shared_memory_check_test.cpp
 // tests/faults (170-179): bad input over DDS, kill -9 under the supervisor.
 inline constexpr int kFaultsCalibratorInput = 170;
