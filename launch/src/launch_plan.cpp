@@ -16,7 +16,7 @@ using config::ConfigError;
 
 const char* const kProcessKeys[] = {"name", "executable", "args", "restart", "max_restarts",
                                     "ends_launch", "wait_for_ports", "pass_config", "max_backoff_s"};
-const char* const kLaunchKeys[] = {"processes", "grace_s", "port_timeout_s"};
+const char* const kLaunchKeys[] = {"processes", "grace_s", "port_timeout_s", "start_spacing_s"};
 
 struct SectionReader {
   std::string file;
@@ -184,6 +184,7 @@ LaunchPlan make_launch_plan(const config::Deployment& d, const std::string& bin_
   LaunchPlan plan;
   plan.domain_id = config::effective_domain_id(d);
   for (const auto& dev : d.devices) plan.ports.push_back(dev.port);
+  if (d.security) plan.start_spacing = std::chrono::milliseconds(500);
   const YAML::Node section = d.root ? d.root["launch"] : YAML::Node();
   if (!section) {
     plan.processes = default_processes(d, bin_dir);
@@ -193,6 +194,10 @@ LaunchPlan make_launch_plan(const config::Deployment& d, const std::string& bin_
   r.only_keys(section, "launch", kLaunchKeys);
   if (section["grace_s"]) plan.grace = r.seconds(section["grace_s"], "launch.grace_s");
   if (section["port_timeout_s"]) plan.port_timeout = r.seconds(section["port_timeout_s"], "launch.port_timeout_s");
+  if (section["start_spacing_s"]) {
+    plan.start_spacing = r.seconds(section["start_spacing_s"], "launch.start_spacing_s");
+    if (plan.start_spacing > std::chrono::seconds(10)) r.fail("launch.start_spacing_s", "must be in 0..10 seconds");
+  }
   if (!section["processes"]) r.fail("launch.processes", "missing (list the processes to run)");
   plan.processes = listed_processes(r, section["processes"], d, bin_dir);
   return plan;

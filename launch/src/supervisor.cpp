@@ -210,6 +210,11 @@ void Supervisor::poll() {
         continue;
       }
     }
+    // First starts one start_spacing apart (restarts are spaced by their backoff already).
+    if (c.starts == 0 && plan_.start_spacing.count() > 0) {
+      if (last_first_start_ && now - *last_first_start_ < plan_.start_spacing) continue;
+      last_first_start_ = now;
+    }
     start(c);
   }
   bool any_left = false;

@@ -1,11 +1,17 @@
 // uwb_launch as a process: it starts the default participants (no sim:, no devices: the
 // calibrator and the localizer), restarts a child killed with SIGKILL and counts the restart,
-// stops everything on SIGTERM, sends SIGKILL to a child that ignores SIGTERM after the grace, and
-// refuses a bad launch: section with one line and exit 2.
+// stops everything on SIGTERM, sends SIGKILL to a child that ignores SIGTERM after the grace, spaces
+// the first starts by launch.start_spacing_s, and refuses a bad launch: section with one line and
+// exit 2.
 #include <signal.h>
+
+#include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
+#include <fstream>
+#include <iterator>
+#include <sstream>
 #include <thread>
 #include <regex>
 #include <string>
@@ -94,6 +100,40 @@ TEST(LaunchSupervisor, EndsWhenTheProcessThatEndsTheLaunchExits) {
   const pid_t long_pid = last_pid(out, "long");
   ASSERT_GT(long_pid, 0) << out;
   EXPECT_FALSE(alive(long_pid));
+}
+
+// When `pid` started, in seconds since boot (field 22 of /proc/PID/stat, in clock ticks).
+double start_time_s(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+  std::string stat((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::istringstream rest(stat.substr(stat.rfind(')') + 2));  // after "pid (comm) "
+  std::string field;
+  for (int i = 3; i <= 22 && rest >> field; ++i) {
+  }
+  return std::stod(field) / static_cast<double>(::sysconf(_SC_CLK_TCK));
+}
+
+TEST(LaunchSupervisor, SpacesTheFirstStartsByStartSpacing) {
+  uwb::test::TempDir dir("launch_spacing");
+  const std::string yaml = deployment(
+      "launch:\n  start_spacing_s: 0.4\n  processes:\n"
+      "    - {name: a, executable: /bin/sh, pass_config: false, args: [-c, \"sleep 60\"]}\n"
+      "    - {name: b, executable: /bin/sh, pass_config: false, args: [-c, \"sleep 60\"]}\n"
+      "    - {name: c, executable: /bin/sh, pass_config: false, args: [-c, \"sleep 60\"]}\n");
+  uwb::test::Process launch("uwb_launch", {dir.write("d.yaml", yaml), "--quiet"}, dir.file("launch.log"));
+  ASSERT_TRUE(eventually([&] { return last_pid(launch.output(), "c") > 0; }, 10s)) << launch.output();
+  const double a = start_time_s(last_pid(launch.output(), "a"));
+  const double b = start_time_s(last_pid(launch.output(), "b"));
+  const double c = start_time_s(last_pid(launch.output(), "c"));
+  EXPECT_GE(b - a, 0.35) << launch.output();
+  EXPECT_GE(c - b, 0.35) << launch.output();
+  launch.signal(SIGTERM);
+  ASSERT_TRUE(launch.wait(10s).has_value()) << launch.output();
+
+  const auto [status, out] = uwb::test::run(
+      "uwb_launch", {dir.write("e.yaml", deployment("launch:\n  start_spacing_s: 20\n  processes:\n    - {executable: /bin/true}\n"))});
+  EXPECT_EQ(status, 2) << out;
+  EXPECT_NE(out.find("launch.start_spacing_s: must be in 0..10 seconds"), std::string::npos) << out;
 }
 
 TEST(LaunchSupervisor, RefusesABadLaunchSectionWithOneLine) {

@@ -272,6 +272,7 @@ void CalibratorNode::run_timer() {
     wake_.wait_for(lock, std::chrono::milliseconds(100));
     if (stopping_) break;
     const auto now = Clock::now();
+    const bool settled = commands_settled(now);
     if (phase_ == Phase::Measuring) {
       const double elapsed = std::chrono::duration<double>(now - measuring_since_).count();
       if (elapsed > timeout_s) {
@@ -293,7 +294,8 @@ void CalibratorNode::run_timer() {
         lock.lock();
       }
     } else if (phase_ == Phase::Idle && period_s > 0 &&
-               std::chrono::duration<double>(now - last_round_).count() >= period_s) {
+               std::chrono::duration<double>(now - last_round_).count() >= period_s &&
+               (settled || std::chrono::duration<double>(now - last_round_).count() >= 2 * period_s)) {
       last_round_ = now;
       lock.unlock();
       request_round();
@@ -314,6 +316,18 @@ void CalibratorNode::run_timer() {
       }
     }
   }
+}
+
+bool CalibratorNode::commands_settled(Clock::time_point now) {
+  // A START reaches every command reader matched when it is written, no later one: wait until some
+  // reader besides our own is matched and their number has held for a second (participants still
+  // discovering or authenticating, DDS Security's handshakes above all, change it).
+  const int readers = command_writer_.matched_readers();
+  if (readers != command_readers_) {
+    command_readers_ = readers;
+    command_readers_since_ = now;
+  }
+  return readers >= 2 && now - command_readers_since_ >= std::chrono::seconds(1);
 }
 
 void CalibratorNode::request_round() {

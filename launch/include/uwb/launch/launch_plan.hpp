@@ -29,6 +29,11 @@ struct LaunchPlan {
   std::vector<ProcessSpec> processes;  // in start order
   std::chrono::milliseconds grace{5000};       // SIGTERM -> SIGKILL
   std::chrono::milliseconds port_timeout{15000};  // waiting for the device ports
+  // Between the first starts of two processes (launch.start_spacing_s). Default 0, and 0.5 s with
+  // DDS Security: eight participants authenticating at once left a pair never matched in 1 of 4
+  // secure demos (Fast DDS 2.9 gives up a handshake whose requests all came before the peer had
+  // discovered it, and logs nothing).
+  std::chrono::milliseconds start_spacing{0};
   std::vector<std::string> ports;      // devices[].port
   int domain_id = 0;                   // ROS_DOMAIN_ID given to every child
 };

@@ -61,6 +61,7 @@ class Supervisor {
   Report report_;
   std::vector<ChildState> children_;
   std::chrono::steady_clock::time_point created_;
+  std::optional<std::chrono::steady_clock::time_point> last_first_start_;  // for plan_.start_spacing
   bool finished_ = false;
   int exit_code_ = 0;
   bool stopping_ = false;

@@ -73,6 +73,7 @@ class CalibratorNode {
   void publish_status(uint32_t request_id, uint8_t state, float progress, const std::string& message);
   void publish_map(const StoredMap& map);
   void request_round();  // START with request_id 0 (periodic, or the odometry trigger)
+  bool commands_settled(Clock::time_point now);  // called with mutex_ held, by run_timer
   void restore_state();
   double expected_round_s(uint16_t measurements_per_pair) const;
 
@@ -87,6 +88,11 @@ class CalibratorNode {
   uint16_t measurements_per_pair_ = 0;
   Clock::time_point measuring_since_{};
   Clock::time_point last_round_{Clock::now()};
+  // Command readers matched (ours included), and since when that number holds: a periodic START
+  // waits for a steady number above ours (commands_settled), since a START published before the
+  // bridge's reader matched is lost (the topic is volatile).
+  int command_readers_ = 0;
+  Clock::time_point command_readers_since_{Clock::now()};
   double last_round_stamp_s_ = 0.0;  // header stamp of the last round taken (0: none yet)
   std::optional<StoredMap> last_map_;
   Stats stats_;
