@@ -23,7 +23,6 @@
 #include <iterator>
 #include <map>
 #include <mutex>
-#include <regex>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -115,15 +114,6 @@ struct Recorder {
   }
 };
 
-// The pid uwb_launch reported last for `name` ("started NAME (pid N" / "restarted NAME (pid N").
-pid_t current_pid(const std::string& launch_out, const std::string& name) {
-  const std::regex re("(?:re)?started " + name + " \\(pid ([0-9]+)");
-  pid_t pid = -1;
-  for (auto it = std::sregex_iterator(launch_out.begin(), launch_out.end(), re); it != std::sregex_iterator(); ++it)
-    pid = static_cast<pid_t>(std::stol((*it)[1]));
-  return pid;
-}
-
 // Is `pid` the process of ours: running with our deployment file on its command line?
 bool runs_config(pid_t pid, const std::string& cfg) {
   std::ifstream in("/proc/" + std::to_string(pid) + "/cmdline");
@@ -209,7 +199,7 @@ TEST(FaultsKill, EveryParticipantTenTimes) {
                            auto recovered) {
     std::vector<pid_t> old;
     for (const auto& n : names) {
-      const pid_t pid = current_pid(launch.output(), n);
+      const pid_t pid = uwb::test::last_started_pid(launch.output(), n);
       ASSERT_GT(pid, 0) << n << "\n" << launch.output();
       ASSERT_TRUE(runs_config(pid, cfg)) << n << " (pid " << pid << ") is not ours";
       old.push_back(pid);
@@ -222,7 +212,7 @@ TEST(FaultsKill, EveryParticipantTenTimes) {
     ASSERT_TRUE(eventually(
         [&] {
           for (size_t i = 0; i < names.size(); ++i) {
-            const pid_t now = current_pid(launch.output(), names[i]);
+            const pid_t now = uwb::test::last_started_pid(launch.output(), names[i]);
             if (now == old[i] || now <= 0) return false;
           }
           return true;

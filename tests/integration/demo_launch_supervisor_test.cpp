@@ -13,7 +13,6 @@
 #include <iterator>
 #include <sstream>
 #include <thread>
-#include <regex>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -29,15 +28,6 @@ constexpr int kDomain = uwb::test::domain::kLaunchSupervisor;
 
 bool alive(pid_t pid) { return ::kill(pid, 0) == 0 || errno != ESRCH; }
 
-// The pid of the last "started NAME (pid N" / "restarted NAME (pid N" line, or -1.
-pid_t last_pid(const std::string& out, const std::string& name) {
-  const std::regex re("started " + name + " \\(pid ([0-9]+)");
-  pid_t pid = -1;
-  for (auto it = std::sregex_iterator(out.begin(), out.end(), re); it != std::sregex_iterator(); ++it)
-    pid = static_cast<pid_t>(std::stol((*it)[1]));
-  return pid;
-}
-
 std::string deployment(const std::string& extra = "") {
   return "domain_id: " + std::to_string(kDomain) +
          "\nnetwork: launchnet\nanchors:\n  - id: 1\n  - id: 2\n  - id: 3\ncalibrator:\n  period_s: 0\n" + extra;
@@ -46,18 +36,18 @@ std::string deployment(const std::string& extra = "") {
 TEST(LaunchSupervisor, RestartsAKilledChildAndStopsAllOnSigterm) {
   uwb::test::TempDir dir("launch_sup");
   uwb::test::Process launch("uwb_launch", {dir.write("d.yaml", deployment()), "--quiet"}, dir.file("launch.log"));
-  ASSERT_TRUE(eventually([&] { return last_pid(launch.output(), "uwb_calibrator") > 0 &&
-                                      last_pid(launch.output(), "uwb_localizer") > 0; }, 10s))
+  ASSERT_TRUE(eventually([&] { return uwb::test::last_started_pid(launch.output(), "uwb_calibrator") > 0 &&
+                                      uwb::test::last_started_pid(launch.output(), "uwb_localizer") > 0; }, 10s))
       << launch.output();
-  const pid_t calibrator = last_pid(launch.output(), "uwb_calibrator");
-  const pid_t localizer = last_pid(launch.output(), "uwb_localizer");
+  const pid_t calibrator = uwb::test::last_started_pid(launch.output(), "uwb_calibrator");
+  const pid_t localizer = uwb::test::last_started_pid(launch.output(), "uwb_localizer");
   std::this_thread::sleep_for(1s);  // let it get going: a crash, not a failed start
   ASSERT_EQ(::kill(calibrator, SIGKILL), 0);
   ASSERT_TRUE(eventually([&] { return launch.output().find("restarted uwb_calibrator") != std::string::npos; }, 10s))
       << launch.output();
   EXPECT_NE(launch.output().find("signal 9"), std::string::npos) << launch.output();
   EXPECT_NE(launch.output().find("restart 1)"), std::string::npos) << launch.output();
-  const pid_t restarted = last_pid(launch.output(), "uwb_calibrator");
+  const pid_t restarted = uwb::test::last_started_pid(launch.output(), "uwb_calibrator");
   ASSERT_GT(restarted, 0);
   EXPECT_NE(restarted, calibrator);
   EXPECT_TRUE(alive(restarted));
@@ -77,8 +67,8 @@ TEST(LaunchSupervisor, SigkillsAChildThatIgnoresSigtermAfterTheGrace) {
       "launch:\n  grace_s: 1\n  processes:\n"
       "    - {name: stubborn, executable: /bin/sh, pass_config: false, args: [-c, \"trap '' TERM; while :; do sleep 0.1; done\"]}\n");
   uwb::test::Process launch("uwb_launch", {dir.write("d.yaml", yaml), "--quiet"}, dir.file("launch.log"));
-  ASSERT_TRUE(eventually([&] { return last_pid(launch.output(), "stubborn") > 0; }, 10s)) << launch.output();
-  const pid_t child = last_pid(launch.output(), "stubborn");
+  ASSERT_TRUE(eventually([&] { return uwb::test::last_started_pid(launch.output(), "stubborn") > 0; }, 10s)) << launch.output();
+  const pid_t child = uwb::test::last_started_pid(launch.output(), "stubborn");
   std::this_thread::sleep_for(300ms);
   launch.signal(SIGINT);
   const auto status = launch.wait(10s);
@@ -97,7 +87,7 @@ TEST(LaunchSupervisor, EndsWhenTheProcessThatEndsTheLaunchExits) {
   const auto [status, out] = uwb::test::run("uwb_launch", {dir.write("d.yaml", yaml), "--quiet"}, 15s);
   EXPECT_EQ(status, 0) << out;
   EXPECT_NE(out.find("the launch is complete"), std::string::npos) << out;
-  const pid_t long_pid = last_pid(out, "long");
+  const pid_t long_pid = uwb::test::last_started_pid(out, "long");
   ASSERT_GT(long_pid, 0) << out;
   EXPECT_FALSE(alive(long_pid));
 }
@@ -121,10 +111,10 @@ TEST(LaunchSupervisor, SpacesTheFirstStartsByStartSpacing) {
       "    - {name: b, executable: /bin/sh, pass_config: false, args: [-c, \"sleep 60\"]}\n"
       "    - {name: c, executable: /bin/sh, pass_config: false, args: [-c, \"sleep 60\"]}\n");
   uwb::test::Process launch("uwb_launch", {dir.write("d.yaml", yaml), "--quiet"}, dir.file("launch.log"));
-  ASSERT_TRUE(eventually([&] { return last_pid(launch.output(), "c") > 0; }, 10s)) << launch.output();
-  const double a = start_time_s(last_pid(launch.output(), "a"));
-  const double b = start_time_s(last_pid(launch.output(), "b"));
-  const double c = start_time_s(last_pid(launch.output(), "c"));
+  ASSERT_TRUE(eventually([&] { return uwb::test::last_started_pid(launch.output(), "c") > 0; }, 10s)) << launch.output();
+  const double a = start_time_s(uwb::test::last_started_pid(launch.output(), "a"));
+  const double b = start_time_s(uwb::test::last_started_pid(launch.output(), "b"));
+  const double c = start_time_s(uwb::test::last_started_pid(launch.output(), "c"));
   EXPECT_GE(b - a, 0.35) << launch.output();
   EXPECT_GE(c - b, 0.35) << launch.output();
   launch.signal(SIGTERM);

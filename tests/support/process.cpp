@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -115,6 +116,18 @@ std::string TempDir::write(const std::string& name, const std::string& text) con
   const std::string p = file(name);
   std::ofstream(p) << text;
   return p;
+}
+
+pid_t last_started_pid(const std::string& launch_out, const std::string& name) {
+  const std::string key = "started " + name + " (pid ";
+  pid_t pid = -1;
+  for (size_t at = launch_out.find(key); at != std::string::npos; at = launch_out.find(key, at + 1)) {
+    const char* digits = launch_out.c_str() + at + key.size();
+    char* end = nullptr;
+    const long n = std::strtol(digits, &end, 10);
+    if (end != digits) pid = static_cast<pid_t>(n);
+  }
+  return pid;
 }
 
 }  // namespace uwb::test

@@ -60,6 +60,10 @@ class TempDir {
   std::string path_;
 };
 
+// The pid uwb_launch reported last for child `name` in its output `launch_out` ("started NAME
+// (pid N" or "restarted NAME (pid N"), or -1.
+pid_t last_started_pid(const std::string& launch_out, const std::string& name);
+
 // Polls `pred` every 10 ms until it holds or `timeout` passes.
 template <typename Pred>
 bool eventually(Pred pred, std::chrono::milliseconds timeout) {
