@@ -70,6 +70,10 @@ TEST(BridgeBadInput, UnknownCommandCodesAreCountedAndIgnored) {
       << bridge.output();
   ASSERT_TRUE(eventually([&] { return bridge.output().find("anchor1: idle") != std::string::npos; }, 10s))
       << bridge.output();
+  // Our writer has matched the bridge's command reader; the reader matches our writer on its own
+  // side of discovery, and a volatile reader drops what was written before that (seen once in a
+  // loaded full run). A second is plenty on loopback.
+  std::this_thread::sleep_for(1s);
 
   ASSERT_TRUE(send(5, 1));
   ASSERT_TRUE(send(200, 2));

@@ -7,7 +7,6 @@
 // Each ends with the operator's START as the control: the same observation sees it at once.
 #include <fstream>
 #include <functional>
-#include <regex>
 #include <sstream>
 #include <thread>
 
@@ -143,9 +142,14 @@ std::string forge_permissions(const std::string& legit_keys, const std::string& 
   std::ifstream in(legit_keys + "/localizer/permissions.xml");
   std::stringstream ss;
   ss << in.rdbuf();
-  const std::string forged = std::regex_replace(
-      ss.str(), std::regex("<publish>.*</publish>"),
-      "<publish><topics><topic>rt/uwb/*</topic></topics></publish>");
+  // Every one-line <publish>...</publish> (make_security.sh writes each rule on one line).
+  std::string forged = ss.str();
+  const std::string open = "<publish>", close = "</publish>", all = "<publish><topics><topic>rt/uwb/*</topic></topics></publish>";
+  for (size_t at = forged.find(open); at != std::string::npos; at = forged.find(open, at + all.size())) {
+    const size_t end = forged.find(close, at);
+    if (end == std::string::npos || forged.find('\n', at) < end) break;
+    forged.replace(at, end + close.size() - at, all);
+  }
   EXPECT_NE(forged, ss.str()) << "the localizer's permissions have no <publish> to forge";
   const std::string xml = dir.write("forged.xml", forged);
   const std::string p7s = dir.file("forged.p7s");
