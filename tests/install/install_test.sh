@@ -2,9 +2,10 @@
 # Installs uwb-autocal into a temporary prefix, builds examples/embed_localizer against it with
 # find_package(uwb_autocal) (no path into the source tree), and runs it against a simulated
 # deployment whose bridge and calibrator are the installed executables.
-#   install_test.sh <build dir> <source dir> <domain id>
+#   install_test.sh <build dir> <source dir> <domain id> [<CXX flags> <linker flags>]
+# The flags are the build's own (a sanitizer build's installed libraries need the same to link).
 set -euo pipefail
-build=$1 src=$2 domain=$3
+build=$1 src=$2 domain=$3 cxx_flags=${4:-} link_flags=${5:-}
 work=$(mktemp -d /tmp/uwb_install_XXXXXX)
 pids=()
 cleanup() {
@@ -21,7 +22,8 @@ test -f "$work/prefix/include/uwb_msgs/msg/AnchorMap.h"
 test -f "$work/prefix/share/uwb_autocal/idl/uwb_msgs/msg/AnchorMap.idl"
 
 cp -r "$src/examples/embed_localizer" "$work/example"   # built away from the source tree
-cmake -S "$work/example" -B "$work/example-build" -DCMAKE_PREFIX_PATH="$work/prefix" >"$work/cfg.log"
+cmake -S "$work/example" -B "$work/example-build" -DCMAKE_PREFIX_PATH="$work/prefix" \
+  -DCMAKE_CXX_FLAGS="$cxx_flags" -DCMAKE_EXE_LINKER_FLAGS="$link_flags" >"$work/cfg.log"
 cmake --build "$work/example-build" -j2 >"$work/build.log" || { cat "$work/build.log"; exit 1; }
 
 cat >"$work/deploy.yaml" <<YAML

@@ -96,11 +96,13 @@ Capture run_captured(int domain, bool secure, const std::string& tcpdump, const 
   std::ifstream in(c.pcap, std::ios::binary);
   const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_GT(bytes.size(), 10000u) << "hardly any traffic captured: " << dump.output();
-  for (uint32_t round = 1; round <= 3; ++round)
-    for (const auto& r : sec::round_of(round).ranges()) {
+  for (uint32_t round = 1; round <= 3; ++round) {
+    const auto sent = sec::round_of(round);  // held: ranges() refers into it
+    for (const auto& r : sent.ranges()) {
       ++c.distances;
       if (bytes.find(bytes_of(r.distance())) != std::string::npos) ++c.distances_found;
     }
+  }
   c.network_found = bytes.find(sec::kNetwork) != std::string::npos;
   c.bytes = bytes.size();
   std::cout << (secure ? "security on" : "security off") << ": " << c.bytes << " bytes captured, "
