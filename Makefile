@@ -41,10 +41,14 @@ test-sanitize: setup
 	@ASAN_OPTIONS=detect_leaks=0:abort_on_error=1:new_delete_type_mismatch=0 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
 	  ctest --preset sanitize
 
+# The threaded parts without DDS (serial ports, device runners, the emulator's pseudo-terminals,
+# the poll loop). Not the nodes' tests (label faults_threads): Debian's Fast DDS is not built with
+# TSan, and its timed mutexes (pthread_mutex_clocklock, not intercepted by GCC 12's TSan) and the
+# hand-over of our listeners to its threads show up as errors inside and around libfastrtps.
 test-tsan: setup
 	@$(CMAKE) --preset tsan >/dev/null
 	@$(CMAKE) --build --preset tsan -j $(JOBS)
-	@TSAN_OPTIONS=halt_on_error=1 ctest --preset tsan -L threads
+	@TSAN_OPTIONS=halt_on_error=1 ctest --preset tsan -L threads -LE faults
 
 # Benchmarks; writes docs/performance.md.
 bench: build

@@ -26,7 +26,8 @@ add_executable(test_shared_memory_check shared_memory_check_test.cpp)
 target_include_directories(test_shared_memory_check PRIVATE ${PROJECT_SOURCE_DIR}/dds/src)
 target_link_libraries(test_shared_memory_check PRIVATE uwb_dds uwb_test_support GTest::gtest_main)
 uwb_warnings(test_shared_memory_check)
-gtest_discover_tests(test_shared_memory_check DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "deploy;integration" TIMEOUT 60)
+# One label (gtest_discover_tests splits a list value; see tests/faults/CMakeLists.txt).
+gtest_discover_tests(test_shared_memory_check DISCOVERY_TIMEOUT 60 PROPERTIES LABELS deploy TIMEOUT 60)
 
 # The container files: Dockerfile and compose parse, every Debian package exists, the entrypoint's
 # roles run the executables of this build.

@@ -9,14 +9,17 @@ endfunction()
 if(TARGET uwb_calibrator AND TARGET uwb_localizer)
   uwb_faults_test(test_faults_node_input node_input_test.cpp summary_line.hpp)
   add_dependencies(test_faults_node_input uwb_calibrator uwb_localizer)
-  # The nodes' threads (DDS callbacks, the calibrator's timer): label "threads" for make test-tsan.
-  gtest_discover_tests(test_faults_node_input DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "integration;faults;threads" TIMEOUT 300)
+  # The nodes' threads (DDS callbacks, the calibrator's timer): `ctest -L threads` (make test-tsan)
+  # must find them. One label: gtest_discover_tests (CMake 3.25) splits a list value, and then
+  # "faults" becomes a property name and only "integration" remains; ctest -L is a regular
+  # expression, so "faults_threads" answers both -L faults and -L threads.
+  gtest_discover_tests(test_faults_node_input DISCOVERY_TIMEOUT 60 PROPERTIES LABELS faults_threads TIMEOUT 300)
 endif()
 
 if(TARGET uwb_bridge AND TARGET uwb_sim)
   uwb_faults_test(test_faults_bridge_commands bridge_commands_test.cpp summary_line.hpp)
   add_dependencies(test_faults_bridge_commands uwb_bridge uwb_sim)
-  gtest_discover_tests(test_faults_bridge_commands DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "integration;faults;threads" TIMEOUT 300)
+  gtest_discover_tests(test_faults_bridge_commands DISCOVERY_TIMEOUT 60 PROPERTIES LABELS faults_threads TIMEOUT 300)
 endif()
 
 if(TARGET uwb_bridge AND TARGET uwb_calibrator AND TARGET uwb_localizer AND TARGET uwb_sim AND TARGET uwb_launch)

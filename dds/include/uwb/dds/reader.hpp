@@ -36,6 +36,9 @@ class Reader : private eprosima::fastdds::dds::DataReaderListener {
     topic_ = participant.topic(wire_topic_name(ros_name), fdds::TypeSupport(new PubSubType()));
     subscriber_ = participant.get()->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
     if (subscriber_ == nullptr) throw std::runtime_error("cannot create a subscriber for " + ros_name);
+    // Samples may arrive (transient local) before the worker runs: it looks once at start. Set
+    // before the reader exists, since from then on the listener thread writes it (under mutex_).
+    pending_ = true;
     reader_ = subscriber_->create_datareader_with_profile(topic_.get(), profile + "_reader", this,
                                                           fdds::StatusMask::data_available());
     if (reader_ == nullptr) {
@@ -43,8 +46,6 @@ class Reader : private eprosima::fastdds::dds::DataReaderListener {
       throw std::runtime_error("cannot create the reader of " + ros_name + " from QoS profile '" +
                                profile + "_reader' (is it in the XML profiles?)");
     }
-    // Samples may have arrived (transient local) before the worker ran: it looks once at start.
-    pending_ = true;
     worker_ = std::thread([this] { run(); });
   }
   Reader(Participant& participant, const TopicSpec& spec, Handler handler)
