@@ -38,6 +38,8 @@
       <transport_descriptor>
         <transport_id>uwb_udpv4</transport_id>
         <type>UDPv4</type>
+        <sendBufferSize>4194304</sendBufferSize>
+        <receiveBufferSize>4194304</receiveBufferSize>
       </transport_descriptor>
       <transport_descriptor>
         <transport_id>uwb_udpv4_loopback</transport_id>
