@@ -38,6 +38,9 @@
       <transport_descriptor>
         <transport_id>uwb_udpv4</transport_id>
         <type>UDPv4</type>
+        <!-- 4 MiB socket buffers (the kernel caps them at net.core.rmem_max / wmem_max; nothing
+             fails when it is lower): bursts of 10 000 updates a second without shared memory
+             (docs/performance/load.md) -->
         <sendBufferSize>4194304</sendBufferSize>
         <receiveBufferSize>4194304</receiveBufferSize>
       </transport_descriptor>
