@@ -171,7 +171,7 @@ for name in ("bench_calibrator", "bench_localizer", "uwb_sim_bench"):
     lines += google_benchmark_section(name)
 
 LEVER_LABELS = {
-    "baseline": "as shipped (SHM + UDPv4, reliable, keep last 100, synchronous writes)",
+    "baseline": "as shipped (UDPv4 only, reliable, keep last 100, synchronous writes)",
     "fifo": "SCHED_FIFO (chrt -f 10): every process of the run",
     "fifo+best_effort_readers": "SCHED_FIFO + best-effort range and TagFix readers",
     "fifo+async_writers": "SCHED_FIFO + asynchronous range and TagFix writers",
