@@ -248,11 +248,14 @@ TEST(FaultsKill, EveryParticipantTenTimes) {
                     return true;
                   });
     if (HasFatalFailure()) return;
+    // The first map of the new process (received after uwb_launch reported it) against the last
+    // one received before. (The map that ended the wait above may be one of the old process's
+    // handed to our reader late, on a loaded machine: wait for one after the restart.)
+    const double restarted = kills.back().at + kills.back().restart_s;
+    ASSERT_TRUE(eventually([&] { return rec.maps_since(restarted) > 0; }, 20s))
+        << "cycle " << cycle << ": no map from the restarted calibrator\n" << launch.output();
     {
-      // The first map of the new process (received after uwb_launch reported it) against the last
-      // one received before.
       std::lock_guard<std::mutex> l(rec.mutex);
-      const double restarted = kills.back().at + kills.back().restart_s;
       uint32_t before = 0;
       for (const auto& m : rec.maps) {
         if (m.first < restarted) {
