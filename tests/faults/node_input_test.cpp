@@ -22,6 +22,7 @@
 #include <uwb_msgs/msg/RangeArrayPubSubTypes.h>
 #include <uwb_msgs/msg/TagFixPubSubTypes.h>
 
+#include "calibrator_harness.hpp"
 #include "domains.hpp"
 #include "process.hpp"
 #include "round_messages.hpp"
@@ -74,63 +75,6 @@ std::string calibrator_yaml(int domain) {
          "calibrator:\n  dimensions: 2\n  period_s: 0\n  round_timeout_s: 30\n";
 }
 
-struct CalibratorHarness {
-  explicit CalibratorHarness(int domain)
-      : participant(test_participant(domain)),
-        rounds(participant, uwb::dds::kRanges),
-        commands(participant, uwb::dds::kCalibrationCommand),
-        maps(participant, uwb::dds::kAnchors,
-             [this](const msg::AnchorMap& m) {
-               std::lock_guard<std::mutex> l(mutex);
-               map_log.push_back(m);
-             }),
-        statuses(participant, uwb::dds::kCalibrationStatusLog, [this](const msg::CalibrationStatus& s) {
-          std::lock_guard<std::mutex> l(mutex);
-          status_log.push_back(s);
-        }) {}
-
-  size_t map_count() {
-    std::lock_guard<std::mutex> l(mutex);
-    return map_log.size();
-  }
-  msg::AnchorMap last_map() {
-    std::lock_guard<std::mutex> l(mutex);
-    return map_log.back();
-  }
-  size_t status_count() {
-    std::lock_guard<std::mutex> l(mutex);
-    return status_log.size();
-  }
-  // The first status from index `from` on in state `state` (DONE or FAILED ...) for `request`.
-  std::optional<msg::CalibrationStatus> status_after(size_t from, uint32_t request, uint8_t state) {
-    std::lock_guard<std::mutex> l(mutex);
-    for (size_t i = from; i < status_log.size(); ++i)
-      if (status_log[i].request_id() == request && status_log[i].state() == state) return status_log[i];
-    return std::nullopt;
-  }
-  void command(uint8_t code, uint32_t request, uint16_t mpp = 0) {
-    msg::CalibrationCommand c;
-    c.header(uwb::dds::make_header(kNet));
-    c.command(code);
-    c.request_id(request);
-    c.measurements_per_pair(mpp);
-    commands.publish(c);
-  }
-  bool connected() {
-    return rounds.matched_readers() > 0 && commands.matched_readers() > 0 && maps.matched_writers() > 0 &&
-           statuses.matched_writers() > 0;
-  }
-
-  std::mutex mutex;
-  std::vector<msg::AnchorMap> map_log;
-  std::vector<msg::CalibrationStatus> status_log;
-  uwb::dds::Participant participant;
-  uwb::dds::Writer<msg::RangeArrayPubSubType> rounds;
-  uwb::dds::Writer<msg::CalibrationCommandPubSubType> commands;
-  uwb::dds::Reader<msg::AnchorMapPubSubType> maps;
-  uwb::dds::Reader<msg::CalibrationStatusPubSubType> statuses;
-};
-
 void expect_map_near_truth(const msg::AnchorMap& m, double tolerance) {
   ASSERT_EQ(m.anchors().size(), kAnchors2d.size());
   for (size_t i = 0; i < kAnchors2d.size(); ++i) {
@@ -144,7 +88,7 @@ void expect_map_near_truth(const msg::AnchorMap& m, double tolerance) {
 TEST(CalibratorBadInput, BadRangesAreDroppedAndCountedStaleRoundsGiveNoMap) {
   const int domain = uwb::test::domain::kFaultsCalibratorInput;
   uwb::test::TempDir dir("faults_cal_input");
-  CalibratorHarness h(domain);
+  uwb::test::CalibratorHarness h(domain, "faults_node_input_test", kNet);
   uwb::test::Process cal("uwb_calibrator", {"--config", dir.write("d.yaml", calibrator_yaml(domain))},
                          dir.file("cal.log"), env(domain));
   ASSERT_TRUE(eventually([&] { return h.connected(); }, 15s)) << cal.output();
@@ -220,7 +164,7 @@ TEST(CalibratorBadInput, BadRangesAreDroppedAndCountedStaleRoundsGiveNoMap) {
 TEST(CalibratorBadInput, UnknownCommandCodesFailWithTheReason) {
   const int domain = uwb::test::domain::kFaultsCalibratorCommands;
   uwb::test::TempDir dir("faults_cal_commands");
-  CalibratorHarness h(domain);
+  uwb::test::CalibratorHarness h(domain, "faults_node_input_test", kNet);
   uwb::test::Process cal("uwb_calibrator", {"--config", dir.write("d.yaml", calibrator_yaml(domain))},
                          dir.file("cal.log"), env(domain));
   ASSERT_TRUE(eventually([&] { return h.connected(); }, 15s)) << cal.output();

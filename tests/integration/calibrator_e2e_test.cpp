@@ -15,6 +15,7 @@
 #include <uwb_msgs/msg/CalibrationStatusPubSubTypes.h>
 #include <uwb_msgs/msg/RangeArrayPubSubTypes.h>
 
+#include "calibrator_harness.hpp"
 #include "domains.hpp"
 #include "process.hpp"
 #include "round_messages.hpp"
@@ -43,64 +44,12 @@ msg::RangeArray round_of(const std::vector<Eigen::Vector3d>& truth, uint32_t rou
   return uwb::test::inter_anchor_round(truth, round, "calnet", sigma / std::sqrt(5.0), sigma, 5, rng);
 }
 
-struct Harness {
-  explicit Harness(int domain)
-      : participant([&] {
-          uwb::dds::ParticipantOptions o;
-          o.domain_id = domain;
-          o.name = "calibrator_e2e_test";
-          return o;
-        }()),
-        rounds(participant, uwb::dds::kRanges),
-        commands(participant, uwb::dds::kCalibrationCommand),
-        maps(participant, uwb::dds::kAnchors,
-             [this](const msg::AnchorMap& m) {
-               std::lock_guard<std::mutex> l(mutex);
-               map_log.push_back(m);
-             }),
-        statuses(participant, uwb::dds::kCalibrationStatusLog, [this](const msg::CalibrationStatus& s) {
-          std::lock_guard<std::mutex> l(mutex);
-          status_log.push_back(s);
-        }) {}
-
-  std::vector<msg::AnchorMap> map_snapshot() {
-    std::lock_guard<std::mutex> l(mutex);
-    return map_log;
-  }
-  std::vector<msg::CalibrationStatus> status_snapshot() {
-    std::lock_guard<std::mutex> l(mutex);
-    return status_log;
-  }
-  bool has_status(uint32_t request, uint8_t state) {
-    for (const auto& s : status_snapshot())
-      if (s.request_id() == request && s.state() == state) return true;
-    return false;
-  }
-  void start(uint32_t request) {
-    msg::CalibrationCommand c;
-    c.header(uwb::dds::make_header("calnet"));
-    c.command(msg::CalibrationCommand_Constants::START);
-    c.request_id(request);
-    commands.publish(c);
-  }
-  bool connected() { return rounds.matched_readers() > 0 && maps.matched_writers() > 0; }
-
-  std::mutex mutex;
-  std::vector<msg::AnchorMap> map_log;
-  std::vector<msg::CalibrationStatus> status_log;
-  uwb::dds::Participant participant;
-  uwb::dds::Writer<msg::RangeArrayPubSubType> rounds;
-  uwb::dds::Writer<msg::CalibrationCommandPubSubType> commands;
-  uwb::dds::Reader<msg::AnchorMapPubSubType> maps;
-  uwb::dds::Reader<msg::CalibrationStatusPubSubType> statuses;
-};
-
 std::map<std::string, std::string> env(int domain) { return {{"ROS_DOMAIN_ID", std::to_string(domain)}}; }
 
 TEST(CalibratorEndToEnd, RoundGivesAMapWithinThreeSigma) {
   const int domain = uwb::test::domain::kCalibratorEndToEnd;
   uwb::test::TempDir dir("cal_e2e");
-  Harness h(domain);
+  uwb::test::CalibratorHarness h(domain, "calibrator_e2e_test", "calnet");
   uwb::test::Process cal("uwb_calibrator", {"--config", dir.write("d.yaml", deployment(domain))},
                          dir.file("cal.log"), env(domain));
   ASSERT_TRUE(eventually([&] { return h.connected(); }, 10s)) << cal.output();
@@ -143,7 +92,7 @@ TEST(CalibratorEndToEnd, RoundGivesAMapWithinThreeSigma) {
 TEST(CalibratorEndToEnd, StartMeasuresSolvesAndTimesOut) {
   const int domain = uwb::test::domain::kCalibratorStart;
   uwb::test::TempDir dir("cal_start");
-  Harness h(domain);
+  uwb::test::CalibratorHarness h(domain, "calibrator_e2e_test", "calnet");
   uwb::test::Process cal("uwb_calibrator",
                          {"--config", dir.write("d.yaml", deployment(domain, "  round_timeout_s: 1.0\n"))},
                          dir.file("cal.log"), env(domain));
@@ -199,7 +148,7 @@ TEST(CalibratorEndToEnd, RestartRestoresTheMapAndIdsKeepIncreasing) {
   uint32_t first_id = 0;
   std::vector<double> first_x;
   {
-    Harness h(domain);
+    uwb::test::CalibratorHarness h(domain, "calibrator_e2e_test", "calnet");
     uwb::test::Process cal("uwb_calibrator", {"--config", cfg}, dir.file("cal1.log"), env(domain));
     ASSERT_TRUE(eventually([&] { return h.connected(); }, 10s)) << cal.output();
     for (uint32_t k = 1; k <= 3; ++k) {
@@ -213,7 +162,7 @@ TEST(CalibratorEndToEnd, RestartRestoresTheMapAndIdsKeepIncreasing) {
     EXPECT_EQ(cal.stop(), 0);
   }
   // A new reader and a restarted calibrator: the map comes back (transient local) unchanged.
-  Harness h(domain);
+  uwb::test::CalibratorHarness h(domain, "calibrator_e2e_test", "calnet");
   uwb::test::Process cal("uwb_calibrator", {"--config", cfg}, dir.file("cal2.log"), env(domain));
   ASSERT_TRUE(eventually([&] { return !h.map_snapshot().empty(); }, 10s)) << cal.output();
   const auto restored = h.map_snapshot().front();
