@@ -169,6 +169,21 @@ CalibratorConfig read_calibrator(const Reader& r, const YAML::Node& n) {
   return c;
 }
 
+RangeModelConfig read_range_model(const Reader& r, const YAML::Node& n) {
+  RangeModelConfig m;
+  if (!n) return m;
+  r.require_map(n, "range_model");
+  auto non_negative = [&](const char* name, double& field) {
+    if (!n[name]) return;
+    const std::string key = std::string("range_model.") + name;
+    field = r.number(n[name], key);
+    if (!(field >= 0.0) || field > 10.0) r.fail(key, "must be in 0..10 metres");
+  };
+  non_negative("systematic_sigma_m", m.systematic_sigma_m);
+  non_negative("offset_sigma_m", m.offset_sigma_m);
+  return m;
+}
+
 LocalizerConfig read_localizer(const Reader& r, const YAML::Node& n) {
   LocalizerConfig l;
   if (!n) return l;
@@ -245,6 +260,7 @@ Deployment parse_deployment(const std::string& yaml_text, const std::string& nam
 
   d.calibrator = read_calibrator(r, root["calibrator"]);
   d.localizer = read_localizer(r, root["localizer"]);
+  d.range_model = read_range_model(r, root["range_model"]);
   d.security = read_security(root["security"], name, base_dir);
   if (d.calibrator.dimensions == 3 && d.anchors.size() < 4)
     r.fail("anchors", "calibrator.dimensions 3 needs at least 4 anchors, got " + std::to_string(d.anchors.size()));

@@ -96,6 +96,8 @@ void flatten(const uwb_msgs_msg_dds__Anchor_& m, const std::string& at, Leaves& 
   flatten(m.position, field(at, "position"), out);
   flatten_array(m.covariance, field(at, "covariance"), out);
   out.add(field(at, "is_fixed"), m.is_fixed);
+  out.add(field(at, "range_offset"), m.range_offset);
+  out.add(field(at, "range_offset_variance"), m.range_offset_variance);
 }
 
 void flatten(const uwb_msgs_msg_dds__AnchorMap_& m, const std::string& at, Leaves& out) {

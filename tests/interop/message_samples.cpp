@@ -75,6 +75,8 @@ void fill(uwb_msgs::msg::Anchor& m, Values& v) {
   fill(m.position(), v);
   fill(m.covariance(), v);
   m.is_fixed(true);
+  m.range_offset(-v.f64());
+  m.range_offset_variance(v.f64() * 1.0e-3);
 }
 
 }  // namespace

@@ -95,6 +95,8 @@ void to_cyclone(const uwb_msgs::msg::Anchor& in, uwb_msgs_msg_dds__Anchor_& out)
   copy(in.position(), out.position);
   copy(in.covariance(), out.covariance);
   out.is_fixed = in.is_fixed();
+  out.range_offset = in.range_offset();
+  out.range_offset_variance = in.range_offset_variance();
 }
 
 void to_cyclone(const uwb_msgs::msg::AnchorMap& in, uwb_msgs_msg_dds__AnchorMap_& out) {

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include "uwb/calibrator_node/map_message.hpp"
 #include "uwb/dds/convert.hpp"
 #include "uwb/dds/stamp.hpp"
 #include "uwb/dds/topics.hpp"
@@ -349,21 +350,6 @@ void CalibratorNode::publish_status(uint32_t request_id, uint8_t state, float pr
   status_writer_.publish(s);
 }
 
-void CalibratorNode::publish_map(const StoredMap& map) {
-  msg::AnchorMap m;
-  m.header(dds::make_header(deployment_.network));
-  m.calibration_id(map.calibration_id);
-  m.request_id(map.request_id);
-  m.residual_rms(static_cast<float>(map.residual_rms));
-  for (const auto& a : map.anchors) {
-    msg::Anchor out;
-    out.id(a.id);
-    out.position(dds::to_point(a.position));
-    out.covariance(dds::to_row_major(a.covariance));
-    out.is_fixed(a.is_fixed);
-    m.anchors().push_back(out);
-  }
-  map_writer_.publish(m);
-}
+void CalibratorNode::publish_map(const StoredMap& map) { map_writer_.publish(to_message(map, deployment_.network)); }
 
 }  // namespace uwb::calibrator_node

@@ -1,5 +1,7 @@
 #include "uwb/calibrator_node/odometry_link.hpp"
 
+#include "uwb/calibrator_node/map_message.hpp"
+
 #include <cmath>
 #include <limits>
 
@@ -66,8 +68,7 @@ void OdometryLink::on_map(const StoredMap& map) {
     spdlog::warn("map {}: not taken for odometry propagation: {}", map.calibration_id, why);
     return;
   }
-  calibration_id_ = map.calibration_id;
-  residual_rms_ = map.residual_rms;
+  last_map_ = map;
   changed_ = false;  // the map itself is on /uwb/anchors already
   if (propagator_.heading_known())
     spdlog::info("map {}: odometry heading {:.2f} deg (1-sigma {:.2f} deg)", map.calibration_id,
@@ -126,20 +127,23 @@ std::string OdometryLink::tick(Clock::time_point now) {
 }
 
 void OdometryLink::publish_propagated() {
-  uwb_msgs::msg::AnchorMap m;
-  m.header(dds::make_header(network_));
-  m.calibration_id(calibration_id_);
-  m.request_id(0);
-  m.residual_rms(static_cast<float>(residual_rms_));
+  // The calibrated map moved by odometry: the devices' range offsets do not move with the robots.
+  StoredMap moved = last_map_;
+  moved.request_id = 0;
+  moved.anchors.clear();
   for (const auto& a : propagator_.propagated()) {
-    uwb_msgs::msg::Anchor out;
-    out.id(a.id);
-    out.position(dds::to_point(a.position));
-    out.covariance(dds::to_row_major(a.covariance));
-    out.is_fixed(false);
-    m.anchors().push_back(out);
+    calibration::AnchorEstimate e;
+    e.id = a.id;
+    e.position = a.position;
+    e.covariance = a.covariance;
+    for (const auto& c : last_map_.anchors)
+      if (c.id == a.id) {
+        e.range_offset = c.range_offset;
+        e.range_offset_variance = c.range_offset_variance;
+      }
+    moved.anchors.push_back(e);
   }
-  writer_.publish(m);
+  writer_.publish(to_message(moved, network_));
   ++stats_.propagated_maps;
 }
 

@@ -29,7 +29,9 @@ void save_state(const std::string& path, const StoredMap& map) {
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < 3; ++c) out << a.covariance(r, c);
     out << YAML::EndSeq;
-    out << YAML::Key << "is_fixed" << YAML::Value << a.is_fixed << YAML::EndMap;
+    out << YAML::Key << "is_fixed" << YAML::Value << a.is_fixed;
+    out << YAML::Key << "range_offset" << YAML::Value << a.range_offset;
+    out << YAML::Key << "range_offset_variance" << YAML::Value << a.range_offset_variance << YAML::EndMap;
   }
   out << YAML::EndSeq << YAML::EndMap;
 
@@ -79,7 +81,11 @@ std::optional<StoredMap> load_state(const std::string& path) {
         for (int k = 0; k < 9; ++k) a.covariance(k / 3, k % 3) = c[k].as<double>();
       }
       if (n["is_fixed"]) a.is_fixed = n["is_fixed"].as<bool>();
-      if (!a.position.allFinite() || !a.covariance.allFinite())
+      // (State files written before range offsets were estimated have neither key: 0 = none known.)
+      if (n["range_offset"]) a.range_offset = n["range_offset"].as<double>();
+      if (n["range_offset_variance"]) a.range_offset_variance = n["range_offset_variance"].as<double>();
+      if (!a.position.allFinite() || !a.covariance.allFinite() || !std::isfinite(a.range_offset) ||
+          !(a.range_offset_variance >= 0.0) || !std::isfinite(a.range_offset_variance))
         throw bad("anchor " + std::to_string(a.id) + ": non-finite values");
       m.anchors.push_back(a);
     }

@@ -86,6 +86,10 @@ struct AnchorEstimate {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();      // map frame, metres
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();    // map frame, m^2
   bool is_fixed = false;
+  // Metres this device adds to every range it takes part in (its share of the antenna delays):
+  // measured range = |p_i - p_j| + range_offset_i + range_offset_j. 0 and 0 = not estimated.
+  double range_offset = 0.0;
+  double range_offset_variance = 0.0;  // m^2
 };
 
 // A pair of anchors whose range(s) the robust loss discounted.

@@ -62,10 +62,20 @@ struct OdometryConfig {
   double min_interval_s = 1.0;            // no uncertainty-triggered round sooner than this after the last
 };
 
+// range_model: how real ranges err, shared by the calibrator and the localizer. The defaults are
+// fitted to real DWM1001/DW1000 ranges with motion-capture truth (docs/real_ranges.md): a range is
+// |p_i - p_j| + o_i + o_j + e, o the devices' range offsets (antenna delays, after the bridge's
+// devices[].range_offset correction), e a per-pair error that averaging samples does not remove.
+struct RangeModelConfig {
+  double systematic_sigma_m = 0.07;  // SD of e: sigma^2 = sample_sd^2 / n + systematic_sigma_m^2
+  double offset_sigma_m = 0.06;      // SD of the devices' offsets about their common value
+};
+
 struct CalibratorConfig {
   int dimensions = 2;
   uint16_t measurements_per_pair = 5;
-  bool estimate_bias = false;
+  bool estimate_bias = true;     // solve the devices' range offsets (their common value and each
+                                 // device's share, range_model.offset_sigma_m) with the positions
   double period_s = 10.0;        // 0 = only on command
   std::string state_file;        // empty = none; resolved against the deployment file's folder
   CalibrationMethod method = CalibrationMethod::Robust;
@@ -88,6 +98,7 @@ struct Deployment {
   std::vector<AnchorConfig> anchors;
   CalibratorConfig calibrator;
   LocalizerConfig localizer;
+  RangeModelConfig range_model;
   std::vector<DeviceConfig> devices;
   std::optional<SecurityConfig> security;  // security: (DDS Security); nullopt = off
   YAML::Node root;               // the whole document, for sections other tools own (e.g. sim:)

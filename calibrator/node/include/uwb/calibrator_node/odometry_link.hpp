@@ -63,8 +63,7 @@ class OdometryLink {
   mutable std::mutex mutex_;  // guards everything below but the DDS entities
   propagation::AnchorPropagator propagator_;
   std::map<uint16_t, propagation::OdometryPose> last_pose_;
-  uint32_t calibration_id_ = 0;
-  double residual_rms_ = 0.0;
+  StoredMap last_map_;  // the calibrated map the propagation started from
   bool changed_ = false;
   Clock::time_point last_publish_{};
   OdometryStats stats_;
