@@ -65,10 +65,25 @@ std::string validate_options(const Options& o) {
   if (!(o.default_sigma_m > 0.0) || !std::isfinite(o.default_sigma_m))
     return "invalid options: default_sigma_m must be > 0";
   if (!(o.min_sigma_m > 0.0)) return "invalid options: min_sigma_m must be > 0";
+  if (!(o.systematic_sigma_m >= 0.0) || !std::isfinite(o.systematic_sigma_m))
+    return "invalid options: systematic_sigma_m must be >= 0";
+  if (!(o.offset_sigma_m >= 0.0) || !std::isfinite(o.offset_sigma_m))
+    return "invalid options: offset_sigma_m must be >= 0";
   if (!(o.min_consensus_gap >= 0.0)) return "invalid options: min_consensus_gap must be >= 0";
   if (o.max_iterations < 1) return "invalid options: max_iterations must be >= 1";
   if (!(o.max_range_m > 0.0)) return "invalid options: max_range_m must be > 0";
   return {};
+}
+
+// The parameter vector of `positions` (projected onto the frame's free coordinates), with the
+// range-offset part (bias, devices' offsets) copied from `tail` or zero.
+void to_params(const FrameModel& frame, const Problem& p, const std::vector<Eigen::Vector3d>& positions,
+               const Eigen::VectorXd* tail, Eigen::VectorXd& out) {
+  const int nt = p.size() - frame.nfree;
+  Eigen::VectorXd keep = tail && nt > 0 ? Eigen::VectorXd(tail->tail(nt)) : Eigen::VectorXd::Zero(nt);
+  project(frame, positions, out);
+  out.conservativeResize(p.size());
+  if (nt > 0) out.tail(nt) = keep;
 }
 
 }  // namespace
@@ -90,7 +105,7 @@ struct Calibrator::Impl {
 
   Result run(const std::vector<AnchorSpec>& anchors, const std::vector<PairRange>& ranges,
              const std::vector<AnchorPosition>* previous);
-  bool start_from_mds(const std::vector<AnchorSpec>& anchors, bool with_bias, Eigen::VectorXd& out,
+  bool start_from_mds(const std::vector<AnchorSpec>& anchors, const Problem& p, Eigen::VectorXd& out,
                       std::string& reason);
   double discounted_fraction(const Problem& p, const LossSpec& loss, const Eigen::VectorXd& xv);
   bool clear_outlier(const LossSpec& loss, std::size_t k) const {
@@ -114,6 +129,20 @@ struct Calibrator::Impl {
     if (sig.empty()) return 0.15;
     std::nth_element(sig.begin(), sig.begin() + static_cast<std::ptrdiff_t>(sig.size() / 2), sig.end());
     return std::max(0.15, 6.0 * sig[sig.size() / 2]);
+  }
+  std::string ambiguity;                  // an outlier suspected but not located (empty: none)
+  std::vector<Eigen::Matrix3d> growth;    // per anchor: what its covariance grows by for it
+  void report_offsets(const Problem& p, const Eigen::VectorXd& xv, const Eigen::MatrixXd& cov, Result& out) const;
+  void grow_for_ambiguity(const std::vector<AnchorSpec>& anchors, Result& out) const;
+  // Records an ambiguity (growth already added by the caller), or returns true: refuse instead.
+  bool note_ambiguity(const std::string& why) {
+    if (options.refuse_ambiguous_outliers) return true;
+    if (ambiguity.empty()) ambiguity = why;
+    return false;
+  }
+  void grow_anchor(std::size_t i, double radius_m) {
+    const AnchorParam& a = frame.params[i];
+    for (int c = 0; c < a.nfree; ++c) growth[i] += radius_m * radius_m * a.basis.col(c) * a.basis.col(c).transpose();
   }
   std::vector<std::pair<double, Eigen::VectorXd>> candidates;  // (consensus cost, solution)
   std::vector<Eigen::Vector3d> rival_positions;
@@ -153,15 +182,11 @@ void Calibrator::Impl::escape_local_minima(const std::vector<AnchorSpec>& anchor
     for (int k : round_suspects) {
       // One anchor at a time: move it to its best candidate, re-solve everything, keep if better.
       positions_of(frame, xv.head(frame.nfree), positions);
-      const double bias = p.with_bias ? xv(frame.nfree) : 0.0;
+      const double bias = p.with_bias ? xv(p.bias_index()) : 0.0;
       const std::vector<int> one{k};
       if (relocalize_anchors(frame, set.list, loss, bias, one, positions, relo) == 0) continue;
       align_to_frame(frame, anchors, positions, prev.empty() ? nullptr : &prev);
-      project(frame, positions, x_alt);
-      if (p.with_bias) {
-        x_alt.conservativeResize(frame.nfree + 1);
-        x_alt(frame.nfree) = bias;
-      }
+      to_params(frame, p, positions, &xv, x_alt);
       const SolveReport r = solve_lm(p, loss, options.max_iterations, x_alt, solver);
       iterations += r.iterations;
       const double c_alt = r.singular ? cost : cost_of(x_alt);
@@ -198,6 +223,10 @@ std::string Calibrator::Impl::rival_map(const std::vector<AnchorSpec>& anchors, 
       }
     }
     if (shift <= min_shift_m) continue;
+    for (std::size_t i = 0; i < positions.size(); ++i) {
+      const Eigen::Vector3d d = rival_positions[i] - positions[i];
+      growth[i] += d * d.transpose();
+    }
     int disagree_best = 0, disagree_rival = 0;
     residuals_m(p, best_x, res, solver);
     for (std::size_t k = 0; k < res.size(); ++k) disagree_best += is_discounted(loss, res[k] / set.list[k].sigma);
@@ -220,11 +249,14 @@ std::string Calibrator::Impl::ambiguous_outlier(const std::vector<AnchorSpec>& a
   residuals_m(p, xv, res, solver);
   std::vector<char> near_outlier(n, 0);
   std::vector<std::pair<int, int>> outliers;
+  std::vector<double> worst_outlier(n, 0.0);  // per anchor: its longest clear outlier, metres
   for (std::size_t k = 0; k < res.size(); ++k) {
     const Measurement& m = set.list[k];
     if (clear_outlier(loss, k)) {
       near_outlier[static_cast<std::size_t>(m.i)] = near_outlier[static_cast<std::size_t>(m.j)] = 1;
       outliers.emplace_back(std::min(m.i, m.j), std::max(m.i, m.j));
+      for (int a : {m.i, m.j})
+        worst_outlier[static_cast<std::size_t>(a)] = std::max(worst_outlier[static_cast<std::size_t>(a)], std::abs(res[k]));
     }
   }
   if (outliers.empty()) return {};
@@ -248,6 +280,7 @@ std::string Calibrator::Impl::ambiguous_outlier(const std::vector<AnchorSpec>& a
     if (outlier_pairs[i] + kept_pairs[i] < frame.dims + 2) continue;
     if (outlier_pairs[i] < 2 || outlier_pairs[i] < kept_pairs[i]) continue;
     const int total = outlier_pairs[i] + kept_pairs[i];
+    grow_anchor(i, worst_outlier[i]);
     return "ambiguous outlier: anchor " + std::to_string(anchors[i].id) + ": " + std::to_string(outlier_pairs[i]) +
            " of its " + std::to_string(total) + " ranged pairs disagree with the others (NLOS?); the remaining " +
            std::to_string(kept_pairs[i]) + " are too few to tell which ranges are wrong; add anchors or ranges";
@@ -263,6 +296,7 @@ std::string Calibrator::Impl::ambiguous_outlier(const std::vector<AnchorSpec>& a
   for (const auto& [key, h] : pair_leverage) {
     if (1.0 - h < options.min_redundancy) {
       const auto& o = outliers.front();
+      for (int a : {o.first, o.second}) grow_anchor(static_cast<std::size_t>(a), worst_outlier[static_cast<std::size_t>(a)]);
       return "ambiguous outlier: the range " + std::to_string(anchors[static_cast<std::size_t>(o.first)].id) + "-" +
              std::to_string(anchors[static_cast<std::size_t>(o.second)].id) +
              " disagrees with the others (NLOS?) but the network has too few redundant ranges to tell which "
@@ -282,7 +316,7 @@ double Calibrator::Impl::discounted_fraction(const Problem& p, const LossSpec& l
   return res.empty() ? 0.0 : static_cast<double>(k) / static_cast<double>(res.size());
 }
 
-bool Calibrator::Impl::start_from_mds(const std::vector<AnchorSpec>& anchors, bool with_bias, Eigen::VectorXd& out,
+bool Calibrator::Impl::start_from_mds(const std::vector<AnchorSpec>& anchors, const Problem& p, Eigen::VectorXd& out,
                                       std::string& reason) {
   double extent = 0.0;
   if (!mds_configuration(anchors, frame.dims, set, mds, config, extent, reason)) return false;
@@ -294,11 +328,7 @@ bool Calibrator::Impl::start_from_mds(const std::vector<AnchorSpec>& anchors, bo
     return false;
   }
   align_to_frame(frame, anchors, config, prev.empty() ? nullptr : &prev);
-  project(frame, config, out);
-  if (with_bias) {
-    out.conservativeResize(frame.nfree + 1);
-    out(frame.nfree) = 0.0;
-  }
+  to_params(frame, p, config, nullptr, out);
   return true;
 }
 
@@ -319,6 +349,8 @@ Result Calibrator::Impl::run(const std::vector<AnchorSpec>& anchors, const std::
       return refuse(out, "anchor " + std::to_string(a.id) + " has a non-finite height or position");
   }
   if (!build_frame(anchors, dims, frame, reason)) return refuse(out, reason);
+  ambiguity.clear();
+  growth.assign(n, Eigen::Matrix3d::Zero());
   if (!clean_ranges(anchors, ranges, options.max_range_m, set, reason)) return refuse(out, reason);
   out.input = set.counts;
   if (set.list.empty())
@@ -369,7 +401,7 @@ Result Calibrator::Impl::run(const std::vector<AnchorSpec>& anchors, const std::
     out.notes.push_back("previous map ignored by the Paper method");
   }
 
-  const Problem problem{&frame, &set.list, with_bias};
+  const Problem problem{&frame, &set.list, with_bias, with_bias ? options.offset_sigma_m : 0.0};
   const LossSpec huber{Loss::Huber, options.loss == Loss::Huber ? options.loss_scale : options.warm_start_scale,
                        options.nlos_one_sided};
   const LossSpec final_loss{options.loss, options.loss_scale, options.nlos_one_sided};
@@ -380,13 +412,9 @@ Result Calibrator::Impl::run(const std::vector<AnchorSpec>& anchors, const std::
       config.resize(n);
       for (std::size_t i = 0; i < n; ++i) config[i] = *prev[i];
       align_to_frame(frame, anchors, config, &prev);
-      project(frame, config, x);
-      if (with_bias) {
-        x.conservativeResize(frame.nfree + 1);
-        x(frame.nfree) = 0.0;
-      }
+      to_params(frame, problem, config, nullptr, x);
       from_previous = true;
-    } else if (!start_from_mds(anchors, with_bias, x, reason)) {
+    } else if (!start_from_mds(anchors, problem, x, reason)) {
       return refuse(out, reason);
     }
     auto solve_stages = [&](Eigen::VectorXd& xv, int& iterations, bool& singular) {
@@ -422,7 +450,7 @@ Result Calibrator::Impl::run(const std::vector<AnchorSpec>& anchors, const std::
     if (from_previous && (singular || discounted_fraction(problem, final_loss, x) > 0.25)) {
       // The previous map may be too far from the anchors' new places: try the MDS start as well.
       Eigen::VectorXd x_mds;
-      if (start_from_mds(anchors, with_bias, x_mds, reason)) {
+      if (start_from_mds(anchors, problem, x_mds, reason)) {
         bool singular_alt = false;
         const double cost_alt = solve_stages(x_mds, out.iterations, singular_alt);
         if (!singular_alt && (singular || cost_alt < cost)) {
@@ -452,17 +480,13 @@ Result Calibrator::Impl::run(const std::vector<AnchorSpec>& anchors, const std::
       const bool by_consensus = *std::min_element(degree.begin(), degree.end()) >= dims + 2;
       escape_local_minima(anchors, problem, final_loss, x, out.iterations, by_consensus);
       // Some ranges disagree: NLOS may have bent the start. Try the consensus start as well.
-      const double bias = with_bias ? x(frame.nfree) : 0.0;
+      const double bias = with_bias ? x(problem.bias_index()) : 0.0;
       const double tol = consensus_tolerance();
       const int bases = n <= 16 ? 8 : 3;
       if (!by_consensus && consensus_configurations(anchors, dims, set, bias, tol, bases, configs)) {
         auto& cfg = configs.front();
         align_to_frame(frame, anchors, cfg, prev.empty() ? nullptr : &prev);
-        project(frame, cfg, x_cons);
-        if (with_bias) {
-          x_cons.conservativeResize(frame.nfree + 1);
-          x_cons(frame.nfree) = bias;
-        }
+        to_params(frame, problem, cfg, &x, x_cons);
         const SolveReport rc = solve_lm(problem, final_loss, options.max_iterations, x_cons, solver);
         out.iterations += rc.iterations;
         if (!rc.singular) {
@@ -489,11 +513,7 @@ Result Calibrator::Impl::run(const std::vector<AnchorSpec>& anchors, const std::
         starts.clear();
         for (auto& cfg : configs) {
           align_to_frame(frame, anchors, cfg, prev.empty() ? nullptr : &prev);
-          project(frame, cfg, x_cons);
-          if (with_bias) {
-            x_cons.conservativeResize(frame.nfree + 1);
-            x_cons(frame.nfree) = bias;
-          }
+          to_params(frame, problem, cfg, &x, x_cons);
           // Bases often grow the same configuration: refine each distinct one once.
           bool seen = false;
           for (const auto& s0 : starts) seen = seen || (s0 - x_cons).lpNorm<Eigen::Infinity>() < tol;
@@ -511,10 +531,8 @@ Result Calibrator::Impl::run(const std::vector<AnchorSpec>& anchors, const std::
             x.swap(x_cons);
           }
         }
-        if (options.refuse_ambiguous_outliers) {
-          const std::string why = rival_map(anchors, problem, final_loss, x, best, 2.0 * tol);
-          if (!why.empty()) return refuse(out, why);
-        }
+        const std::string why = rival_map(anchors, problem, final_loss, x, best, 2.0 * tol);
+        if (!why.empty() && note_ambiguity(why)) return refuse(out, why);
       }
     }
     if (singular) return refuse(out, "degenerate geometry: the normal equations are singular at the solution");
@@ -587,9 +605,9 @@ Result Calibrator::Impl::run(const std::vector<AnchorSpec>& anchors, const std::
                          "(collinear/coplanar anchors or the ranges the loss kept are not rigid)");
     }
     cov = solver.llt.solve(Eigen::MatrixXd::Identity(np, np));
-    if (robust && options.refuse_ambiguous_outliers) {
+    if (robust && ambiguity.empty()) {
       const std::string why = ambiguous_outlier(anchors, problem, used_loss, x, cov);
-      if (!why.empty()) return refuse(out, why);
+      if (!why.empty() && note_ambiguity(why)) return refuse(out, why);
     }
     const bool posterior = !robust || !set.any_stddev_known;
     if (posterior) {
@@ -624,13 +642,45 @@ Result Calibrator::Impl::run(const std::vector<AnchorSpec>& anchors, const std::
     return refuse(out, "degenerate geometry: anchor " + std::to_string(anchors[worst_anchor].id) +
                            " is determined only to +-" + fmt_m(worst_sigma) + " (max_position_sigma_m " +
                            fmt_m(options.max_position_sigma_m) + ")");
-  if (with_bias) {
-    out.bias_estimated = true;
-    out.bias_m = x(frame.nfree);
-    out.bias_stddev_m = std::sqrt(std::max(cov(np - 1, np - 1), 0.0));
-  }
+  if (with_bias) report_offsets(problem, x, cov, out);
+  grow_for_ambiguity(anchors, out);
   out.ok = true;
   return out;
+}
+
+// The devices' range offsets: device i adds b / 2 + d_i to every range it takes part in (b the
+// common bias, d_i its own share; d = 0 without per-device offsets), with the variance of that sum.
+void Calibrator::Impl::report_offsets(const Problem& p, const Eigen::VectorXd& xv, const Eigen::MatrixXd& cov,
+                                      Result& out) const {
+  const int b = p.bias_index();
+  out.bias_estimated = true;
+  out.bias_m = xv(b);
+  out.bias_stddev_m = std::sqrt(std::max(cov(b, b), 0.0));
+  for (int i = 0; i < p.anchors(); ++i) {
+    AnchorEstimate& e = out.anchors[static_cast<std::size_t>(i)];
+    e.range_offset = 0.5 * xv(b);
+    double var = 0.25 * cov(b, b);
+    if (p.with_offsets()) {
+      const int k = p.offset_index(i);
+      e.range_offset += xv(k);
+      var += cov(k, k) + cov(b, k);
+    }
+    e.range_offset_variance = std::max(var, 1e-12);
+  }
+}
+
+// Outliers the round suspects but cannot locate: the map is published, with each suspect
+// anchor's covariance grown by the alternative placement (rival map) or by the size of the
+// disagreement (an unchecked outlier), and a note that names them.
+void Calibrator::Impl::grow_for_ambiguity(const std::vector<AnchorSpec>& anchors, Result& out) const {
+  if (ambiguity.empty()) return;
+  std::string who;
+  for (std::size_t i = 0; i < growth.size() && i < out.anchors.size(); ++i) {
+    if (growth[i].trace() <= 0.0) continue;
+    out.anchors[i].covariance += growth[i];
+    who += (who.empty() ? "" : ", ") + std::to_string(anchors[i].id) + " (+-" + fmt_m(std::sqrt(growth[i].trace())) + ")";
+  }
+  out.notes.push_back(ambiguity + (who.empty() ? "" : "; covariance grown for anchor(s) " + who));
 }
 
 Calibrator::Calibrator(Options options) : impl_(std::make_unique<Impl>()) { impl_->options = options; }

@@ -16,63 +16,59 @@ void compute_positions(const FrameModel& frame, const Eigen::VectorXd& x, std::v
   }
 }
 
-double bias_of(const Problem& p, const Eigen::VectorXd& x) { return p.with_bias ? x(p.frame->nfree) : 0.0; }
-
 }  // namespace
 
 double robust_cost(const Problem& p, const LossSpec& loss, const Eigen::VectorXd& x, SolverWorkspace& ws) {
   compute_positions(*p.frame, x, ws.pos);
-  const double b = bias_of(p, x);
   double cost = 0.0;
   for (const Measurement& m : *p.meas) {
     const double dist = (ws.pos[static_cast<std::size_t>(m.i)] - ws.pos[static_cast<std::size_t>(m.j)]).norm();
-    cost += evaluate_loss(loss, (m.d - dist - b) / m.sigma).rho;
+    cost += evaluate_loss(loss, (m.d - dist - p.offset_of(x, m)) / m.sigma).rho;
   }
-  return 0.5 * cost;
+  return 0.5 * cost + p.prior_cost(x);
 }
 
 double consensus_cost(const Problem& p, const LossSpec& loss, const Eigen::VectorXd& x, SolverWorkspace& ws) {
   compute_positions(*p.frame, x, ws.pos);
-  const double b = bias_of(p, x);
   const double a2 = loss.scale * loss.scale;
   double cost = 0.0;
   for (const Measurement& m : *p.meas) {
     const double dist = (ws.pos[static_cast<std::size_t>(m.i)] - ws.pos[static_cast<std::size_t>(m.j)]).norm();
-    const double r = (m.d - dist - b) / m.sigma;
+    const double r = (m.d - dist - p.offset_of(x, m)) / m.sigma;
     cost += (loss.one_sided && r < 0.0) ? r * r : std::min(r * r, a2);
   }
-  return 0.5 * cost;
+  return 0.5 * cost + p.prior_cost(x);
 }
 
 void residuals_m(const Problem& p, const Eigen::VectorXd& x, std::vector<double>& out, SolverWorkspace& ws) {
   compute_positions(*p.frame, x, ws.pos);
-  const double b = bias_of(p, x);
   out.resize(p.meas->size());
   for (std::size_t k = 0; k < p.meas->size(); ++k) {
     const Measurement& m = (*p.meas)[k];
-    out[k] = m.d - (ws.pos[static_cast<std::size_t>(m.i)] - ws.pos[static_cast<std::size_t>(m.j)]).norm() - b;
+    out[k] = m.d - (ws.pos[static_cast<std::size_t>(m.i)] - ws.pos[static_cast<std::size_t>(m.j)]).norm() -
+             p.offset_of(x, m);
   }
 }
 
 // One measurement at the current positions: its whitened residual and the nonzero entries of its
 // whitened Jacobian row (d residual / d free coordinates, over sigma): the free coordinates of both
-// anchors, then the bias.
+// anchors, then the bias and the two devices' offsets.
 struct WhitenedTerm {
   double r = 0.0;
   int cnt = 0;
-  int idx[7];
-  double val[7];
+  int idx[9];
+  double val[9];
 };
 
 static WhitenedTerm whitened_term(const Problem& p, const std::vector<Eigen::Vector3d>& pos, const Measurement& m,
-                                  double b) {
+                                  const Eigen::VectorXd& x) {
   const AnchorParam& pa = p.frame->params[static_cast<std::size_t>(m.i)];
   const AnchorParam& pb = p.frame->params[static_cast<std::size_t>(m.j)];
   const Eigen::Vector3d dv = pos[static_cast<std::size_t>(m.i)] - pos[static_cast<std::size_t>(m.j)];
   const double dist = dv.norm();
   const double inv_sigma = 1.0 / m.sigma;
   WhitenedTerm t;
-  t.r = (m.d - dist - b) * inv_sigma;
+  t.r = (m.d - dist - p.offset_of(x, m)) * inv_sigma;
   if (dist > 1e-12) {
     const Eigen::Vector3d u = dv / dist;
     for (int c = 0; c < pa.nfree; ++c) {
@@ -85,10 +81,28 @@ static WhitenedTerm whitened_term(const Problem& p, const std::vector<Eigen::Vec
     }
   }
   if (p.with_bias) {
-    t.idx[t.cnt] = p.frame->nfree;
+    t.idx[t.cnt] = p.bias_index();
+    t.val[t.cnt++] = -inv_sigma;
+  }
+  if (p.with_offsets()) {
+    t.idx[t.cnt] = p.offset_index(m.i);
+    t.val[t.cnt++] = -inv_sigma;
+    t.idx[t.cnt] = p.offset_index(m.j);
     t.val[t.cnt++] = -inv_sigma;
   }
   return t;
+}
+
+// The prior d_i ~ N(0, offset_sigma^2) as a pseudo-measurement with residual d_i / offset_sigma:
+// it adds 1 / offset_sigma^2 to the diagonal and d_i / offset_sigma^2 to the gradient.
+static void add_offset_prior(const Problem& p, const Eigen::VectorXd& x, SolverWorkspace& ws) {
+  if (!p.with_offsets()) return;
+  const double w = 1.0 / (p.offset_sigma * p.offset_sigma);
+  for (int i = 0; i < p.anchors(); ++i) {
+    const int k = p.offset_index(i);
+    ws.h(k, k) += w;
+    ws.g(k) += w * x(k);
+  }
 }
 
 void normal_equations(const Problem& p, const LossSpec& loss, WeightMode mode, const Eigen::VectorXd& x,
@@ -96,11 +110,11 @@ void normal_equations(const Problem& p, const LossSpec& loss, WeightMode mode, c
   const FrameModel& frame = *p.frame;
   const int n = p.size();
   compute_positions(frame, x, ws.pos);
-  const double b = bias_of(p, x);
   ws.h.setZero(n, n);
   ws.g.setZero(n);
+  add_offset_prior(p, x, ws);
   for (const Measurement& m : *p.meas) {
-    const WhitenedTerm t = whitened_term(p, ws.pos, m, b);
+    const WhitenedTerm t = whitened_term(p, ws.pos, m, x);
     const LossValue lv = evaluate_loss(loss, t.r);
     const double w = mode == WeightMode::Irls ? lv.d1 : std::max(lv.d1 + 2.0 * t.r * t.r * lv.d2, 0.0);
     // The IRLS gradient uses rho' whatever the mode (it is only used by the solver).
@@ -118,10 +132,9 @@ void leverages(const Problem& p, const LossSpec& loss, const Eigen::VectorXd& x,
                std::vector<double>& out, SolverWorkspace& ws) {
   const FrameModel& frame = *p.frame;
   compute_positions(frame, x, ws.pos);
-  const double b = bias_of(p, x);
   out.assign(p.meas->size(), 0.0);
   for (std::size_t k = 0; k < p.meas->size(); ++k) {
-    const WhitenedTerm t = whitened_term(p, ws.pos, (*p.meas)[k], b);
+    const WhitenedTerm t = whitened_term(p, ws.pos, (*p.meas)[k], x);
     const LossValue lv = evaluate_loss(loss, t.r);
     const double w = std::max(lv.d1 + 2.0 * t.r * t.r * lv.d2, 0.0);
     double h = 0.0;

@@ -1,5 +1,12 @@
-// Levenberg-Marquardt over the frame's free coordinates (and an optional common range bias),
-// analytic Jacobians, dense normal equations, robust losses by iteratively reweighting.
+// Levenberg-Marquardt over the frame's free coordinates, an optional common range bias b and
+// optional per-device range offsets d_i, with analytic Jacobians, dense normal equations and robust
+// losses by iteratively reweighting.
+//
+// The range model: measured(i, j) = |p_i - p_j| + b + d_i + d_j + e. b is the offset every range
+// shares (twice the devices' mean antenna delay); d_i is device i's own share about it, with the
+// prior d_i ~ N(0, offset_sigma^2): a Gaussian pseudo-measurement d_i / offset_sigma in the cost.
+// The prior makes d identifiable whatever the network (b + d_i + d_j alone trades d against b),
+// and the data move d_i only as far as they outweigh the prior.
 #pragma once
 
 #include "frame_model.hpp"
@@ -36,7 +43,26 @@ struct Problem {
   const FrameModel* frame = nullptr;
   const std::vector<Measurement>* meas = nullptr;
   bool with_bias = false;
-  int size() const { return frame->nfree + (with_bias ? 1 : 0); }
+  double offset_sigma = 0.0;  // > 0 (with with_bias): per-device offsets d_i are parameters too
+  bool with_offsets() const { return with_bias && offset_sigma > 0.0; }
+  int anchors() const { return static_cast<int>(frame->params.size()); }
+  int bias_index() const { return frame->nfree; }           // valid with with_bias
+  int offset_index(int i) const { return frame->nfree + 1 + i; }  // valid with with_offsets()
+  int size() const { return frame->nfree + (with_bias ? 1 : 0) + (with_offsets() ? anchors() : 0); }
+  // What the model adds to the distance of a measurement: b + d_i + d_j.
+  double offset_of(const Eigen::VectorXd& x, const Measurement& m) const {
+    if (!with_bias) return 0.0;
+    double o = x(bias_index());
+    if (with_offsets()) o += x(offset_index(m.i)) + x(offset_index(m.j));
+    return o;
+  }
+  // 1/2 sum (d_i / offset_sigma)^2: the prior's share of the cost.
+  double prior_cost(const Eigen::VectorXd& x) const {
+    if (!with_offsets()) return 0.0;
+    double c = 0.0;
+    for (int i = 0; i < anchors(); ++i) c += x(offset_index(i)) * x(offset_index(i));
+    return 0.5 * c / (offset_sigma * offset_sigma);
+  }
 };
 
 double robust_cost(const Problem& p, const LossSpec& loss, const Eigen::VectorXd& x, SolverWorkspace& ws);
@@ -59,7 +85,7 @@ SolveReport solve_lm(const Problem& p, const LossSpec& loss, int max_iterations,
 void leverages(const Problem& p, const LossSpec& loss, const Eigen::VectorXd& x, const Eigen::MatrixXd& hinv,
                std::vector<double>& out, SolverWorkspace& ws);
 
-// Residual of every measurement in metres (measured - fitted - bias).
+// Residual of every measurement in metres (measured - fitted distance - b - d_i - d_j).
 void residuals_m(const Problem& p, const Eigen::VectorXd& x, std::vector<double>& out, SolverWorkspace& ws);
 
 }  // namespace uwb::calibration::detail

@@ -88,7 +88,8 @@ void assign_robust_sigmas(MeasurementSet& set, const Options& options) {
     } else {
       sample_var = options.default_sigma_m * options.default_sigma_m;
     }
-    m.sigma = std::max(std::sqrt(sample_var / n), floor);
+    const double statistical = std::max(std::sqrt(sample_var / n), floor);
+    m.sigma = std::sqrt(statistical * statistical + options.systematic_sigma_m * options.systematic_sigma_m);
   }
 }
 

@@ -29,7 +29,7 @@ bool clean_ranges(const std::vector<AnchorSpec>& anchors, const std::vector<Pair
 
 // Robust weighting: each reported SD is shrunk toward the median SD of the round
 // (sigma_prior_dof pseudo-samples), divided by sqrt(samples) and floored at min_sigma_m; unknown
-// SDs use default_sigma_m / sqrt(samples).
+// SDs use default_sigma_m / sqrt(samples); then systematic_sigma_m is added in quadrature.
 void assign_robust_sigmas(MeasurementSet& set, const Options& options);
 
 // Paper weighting: every range has sigma 1 (plain least squares).

@@ -36,6 +36,8 @@ calibration::Options calibration_options(const config::Deployment& deployment) {
                                                                               : calibration::Method::Robust;
   o.dimensions = deployment.calibrator.dimensions;
   o.estimate_bias = deployment.calibrator.estimate_bias;
+  o.systematic_sigma_m = deployment.range_model.systematic_sigma_m;
+  o.offset_sigma_m = deployment.range_model.offset_sigma_m;
   return o;
 }
 

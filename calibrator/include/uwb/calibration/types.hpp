@@ -48,6 +48,13 @@ struct Options {
   Method method = Method::Robust;
   int dimensions = 2;          // 2: planar solve, z = known height (default 0); 3: full 3-D
   bool estimate_bias = false;  // solve a common additive range offset with the positions
+  // The range error model of real devices (the deployment's range_model:, fitted to real DWM1001
+  // ranges in docs/real_ranges.md; 0 here keeps the purely statistical model of simulations).
+  double systematic_sigma_m = 0.0;  // per-pair error that averaging does not remove: a range's
+                                    // sigma^2 = (sample SD)^2 / samples + systematic_sigma_m^2
+  double offset_sigma_m = 0.0;      // > 0 with estimate_bias: each device's range offset (antenna
+                                    // delay) is estimated too, with a prior of this SD about the
+                                    // common one; 0: one common bias only
 
   // Robust method only.
   Loss loss = Loss::Cauchy;    // final loss (Cauchy: quadratic inside loss_scale, Cauchy tail beyond);
@@ -63,8 +70,10 @@ struct Options {
   double min_sigma_m = 0.01;      // floor on the sigma of a reported mean (cm quantisation, pair bias)
   double sigma_prior_dof = 4.0;   // reported SDs are shrunk toward their median with this weight
   double max_discounted_fraction = 0.5;  // refuse when the loss discounts more of the ranges
-  bool refuse_ambiguous_outliers = true;  // refuse when a range is clearly NLOS but the ranges
-                                          // around it have no redundancy to tell which one it is
+  bool refuse_ambiguous_outliers = false; // refuse when a range is clearly NLOS but the ranges
+                                          // around it have no redundancy to tell which one it is;
+                                          // false: publish the best map with the suspects'
+                                          // covariance grown to cover the alternative, and a note
   double min_outlier_m = 0.1;             // ... "clearly NLOS": beyond 4/3 loss_scale and this
   double min_redundancy = 0.02;           // redundancy number 1 - leverage below which a pair has
                                           // no check (an outlier there could be swapped for it)
@@ -117,7 +126,8 @@ struct Result {
   double residual_rms_m = 0.0;      // RMS of measured - fitted over the ranges the loss kept
   double residual_rms_all_m = 0.0;  // ... over every range used
   bool bias_estimated = false;
-  double bias_m = 0.0;              // measured = true distance + bias
+  double bias_m = 0.0;              // measured = true distance + bias (+ the devices' own shares,
+                                    // AnchorEstimate::range_offset, which include bias / 2 each)
   double bias_stddev_m = 0.0;
   std::vector<DiscountedPair> discounted;
   int iterations = 0;

@@ -1,0 +1,103 @@
+// The calibrator on the real TIERS recording (7 static robots, DW1000, motion-capture truth).
+// Errors are mean anchor distances after the best 2-D rigid alignment onto the truth.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "tiers_data.hpp"
+#include "uwb/calibration/calibrator.hpp"
+#include "uwb/config/deployment.hpp"
+
+namespace uwb::real_data {
+namespace {
+
+using calibration::Options;
+using calibration::Result;
+
+const TiersSet& tiers() {
+  static const TiersSet set = load_tiers(std::string(UWB_REAL_DATA_DIR) + "/tiers_case4_test1");
+  return set;
+}
+
+// What uwb_calibrator runs with the deployment file's defaults: the robust method and the fitted
+// range model (range_model: systematic_sigma_m, offset_sigma_m), offsets estimated.
+Options deployment_default() {
+  const config::RangeModelConfig model;
+  const config::CalibratorConfig calibrator;
+  Options o;
+  o.estimate_bias = calibrator.estimate_bias;
+  o.systematic_sigma_m = model.systematic_sigma_m;
+  o.offset_sigma_m = model.offset_sigma_m;
+  return o;
+}
+
+// Plain (unweighted) least squares, with or without one common range bias: the references.
+Options least_squares(bool with_bias) {
+  Options o;
+  o.loss = calibration::Loss::Trivial;
+  o.estimate_bias = with_bias;
+  o.systematic_sigma_m = 1.0;  // dominates every sample SD: equal weights
+  o.max_position_sigma_m = 1e3;  // (its covariance is in units of that 1 m)
+  return o;
+}
+
+double error_of(const Result& r) { return r.ok ? rigid_error_2d(r.anchors, tiers().truth) : 1e9; }
+
+TEST(TiersReal, TheRoundIsAnsweredAndBeatsLeastSquaresWithACommonBias) {
+  const auto& set = tiers();
+  const Result model = calibration::calibrate(set.anchors, set.round, deployment_default());
+  ASSERT_TRUE(model.ok) << model.reason;
+  const Result ls = calibration::calibrate(set.anchors, set.round, least_squares(false));
+  const Result ls_bias = calibration::calibrate(set.anchors, set.round, least_squares(true));
+  Options paper;
+  paper.method = calibration::Method::Paper;
+  const Result pp = calibration::calibrate(set.anchors, set.round, paper);
+  std::printf("TIERS round, mean anchor error after the best 2-D rigid alignment:\n"
+              "  robust + range model (default) %.3f m\n  least squares + common bias    %.3f m\n"
+              "  least squares, no bias         %.3f m\n  paper                          %.3f m\n",
+              error_of(model), error_of(ls_bias), error_of(ls), error_of(pp));
+  for (const auto& a : model.anchors)
+    std::printf("  anchor %u: range offset %+.3f m (+- %.3f)\n", a.id, a.range_offset,
+                std::sqrt(a.range_offset_variance));
+  EXPECT_LE(error_of(model), error_of(ls_bias) + 1e-3);
+  EXPECT_LT(error_of(model), 0.135);
+  for (const auto& a : model.anchors) {
+    // Every DW1000 node here reads long (+0.13..+0.27 m per node against motion capture).
+    EXPECT_GT(a.range_offset, 0.05) << a.id;
+    EXPECT_LT(a.range_offset, 0.4) << a.id;
+    EXPECT_GT(a.range_offset_variance, 0.0) << a.id;
+  }
+}
+
+TEST(TiersReal, EveryTwoSecondWindowIsAnsweredAndConsecutiveMapsAgree) {
+  const auto& set = tiers();
+  calibration::Calibrator model(deployment_default());
+  std::vector<calibration::AnchorPosition> previous;
+  std::vector<calibration::AnchorEstimate> last;
+  double sum = 0.0, worst = 0.0, worst_shift = 0.0, sum_ls = 0.0;
+  int windows = 0;
+  for (double t0 = 0.0; t0 + 2.0 <= 34.0; t0 += 2.0, ++windows) {
+    const auto round = window_round(set, t0, 2.0);
+    const Result r = model.calibrate(set.anchors, round, previous.empty() ? nullptr : &previous);
+    ASSERT_TRUE(r.ok) << "window at " << t0 << " s: " << r.reason;
+    const double e = error_of(r);
+    const Result ls = calibration::calibrate(set.anchors, round, least_squares(true));
+    ASSERT_TRUE(ls.ok) << "window at " << t0 << " s, least squares: " << ls.reason;
+    const double e_ls = error_of(ls);
+    EXPECT_LE(e, e_ls + 0.01) << "window at " << t0 << " s";
+    if (!last.empty()) worst_shift = std::max(worst_shift, max_shift_2d(last, r.anchors));
+    sum += e;
+    sum_ls += e_ls;
+    worst = std::max(worst, e);
+    previous = r.positions();
+    last = r.anchors;
+  }
+  std::printf("TIERS, %d windows of 2 s: mean error %.3f m (least squares + common bias %.3f m), worst %.3f m, "
+              "largest move between consecutive maps %.3f m\n",
+              windows, sum / windows, sum_ls / windows, worst, worst_shift);
+  EXPECT_EQ(windows, 17);
+  EXPECT_LT(worst_shift, 0.15);  // the robots stand still: consecutive maps agree
+}
+
+}  // namespace
+}  // namespace uwb::real_data
