@@ -150,6 +150,8 @@ CalibratorConfig read_calibrator(const Reader& r, const YAML::Node& n) {
     c.measurements_per_pair = static_cast<uint16_t>(
         r.integer(n["measurements_per_pair"], "calibrator.measurements_per_pair", 1, 1000));
   if (n["estimate_bias"]) c.estimate_bias = r.boolean(n["estimate_bias"], "calibrator.estimate_bias");
+  if (n["refuse_ambiguous_outliers"])
+    c.refuse_ambiguous_outliers = r.boolean(n["refuse_ambiguous_outliers"], "calibrator.refuse_ambiguous_outliers");
   if (n["period_s"]) {
     c.period_s = r.number(n["period_s"], "calibrator.period_s");
     if (c.period_s < 0) r.fail("calibrator.period_s", "must be >= 0 (0 = only on command)");

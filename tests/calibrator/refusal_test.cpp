@@ -186,5 +186,26 @@ TEST(Refusal, MostOfOneAnchorsRangesNlos) {
   for (std::size_t i = 0; i < expect.size(); ++i) EXPECT_LT((ok.anchors[i].position - expect[i]).norm(), 1e-3);
 }
 
+TEST(Refusal, AnAmbiguousRoundCanBePublishedWithItsSuspectsCovarianceGrown) {
+  // The same 4-of-7 round with refuse_ambiguous_outliers off (the deployment's default): a map,
+  // a note that names anchor 6, and a covariance that covers where it may really be.
+  auto a = sim::anchor_specs(8);
+  Options o;
+  o.refuse_ambiguous_outliers = false;
+  const Result r = calibrate(a, square8_with_nlos_at_anchor6(a, 4), o);
+  ASSERT_TRUE(r.ok) << r.reason;
+  ASSERT_FALSE(r.notes.empty());
+  bool named = false;
+  for (const auto& n : r.notes) named = named || (n.find("ambiguous outlier") != std::string::npos &&
+                                                   n.find("covariance grown for anchor(s) 6") != std::string::npos);
+  EXPECT_TRUE(named) << r.notes.front();
+  const auto expect = to_gauge_frame(sim::square_layout(8, 20.0), 2);
+  const Eigen::Vector3d err = r.anchors[5].position - expect[5];
+  const Eigen::Matrix2d cov = r.anchors[5].covariance.topLeftCorner<2, 2>();
+  // Inside the 3-sigma ellipse: err^T C^-1 err <= 9 (xy; z is the known height).
+  EXPECT_LE(err.head<2>().dot(cov.ldlt().solve(err.head<2>())), 9.0) << "error " << err.transpose();
+  EXPECT_GT(std::sqrt(cov.trace()), 0.3);  // grown: the clean ranges alone would say millimetres
+}
+
 }  // namespace
 }  // namespace uwb::calibration

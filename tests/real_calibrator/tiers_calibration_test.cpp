@@ -28,6 +28,7 @@ Options deployment_default() {
   o.estimate_bias = calibrator.estimate_bias;
   o.systematic_sigma_m = model.systematic_sigma_m;
   o.offset_sigma_m = model.offset_sigma_m;
+  o.refuse_ambiguous_outliers = calibrator.refuse_ambiguous_outliers;
   return o;
 }
 

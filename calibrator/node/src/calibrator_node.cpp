@@ -38,6 +38,7 @@ calibration::Options calibration_options(const config::Deployment& deployment) {
   o.estimate_bias = deployment.calibrator.estimate_bias;
   o.systematic_sigma_m = deployment.range_model.systematic_sigma_m;
   o.offset_sigma_m = deployment.range_model.offset_sigma_m;
+  o.refuse_ambiguous_outliers = deployment.calibrator.refuse_ambiguous_outliers;
   return o;
 }
 

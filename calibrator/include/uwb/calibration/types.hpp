@@ -70,10 +70,11 @@ struct Options {
   double min_sigma_m = 0.01;      // floor on the sigma of a reported mean (cm quantisation, pair bias)
   double sigma_prior_dof = 4.0;   // reported SDs are shrunk toward their median with this weight
   double max_discounted_fraction = 0.5;  // refuse when the loss discounts more of the ranges
-  bool refuse_ambiguous_outliers = false; // refuse when a range is clearly NLOS but the ranges
+  bool refuse_ambiguous_outliers = true;  // refuse when a range is clearly NLOS but the ranges
                                           // around it have no redundancy to tell which one it is;
-                                          // false: publish the best map with the suspects'
-                                          // covariance grown to cover the alternative, and a note
+                                          // false (the deployment's default): publish the best map
+                                          // with the suspects' covariance grown to cover the
+                                          // alternative, and a note naming them
   double min_outlier_m = 0.1;             // ... "clearly NLOS": beyond 4/3 loss_scale and this
   double min_redundancy = 0.02;           // redundancy number 1 - leverage below which a pair has
                                           // no check (an outlier there could be swapped for it)

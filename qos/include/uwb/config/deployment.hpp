@@ -76,6 +76,9 @@ struct CalibratorConfig {
   uint16_t measurements_per_pair = 5;
   bool estimate_bias = true;     // solve the devices' range offsets (their common value and each
                                  // device's share, range_model.offset_sigma_m) with the positions
+  bool refuse_ambiguous_outliers = false;  // true: refuse a round whose NLOS ranges cannot be
+                                           // located; false: publish the best map, the suspect
+                                           // anchors' covariance grown, and say so in DONE
   double period_s = 10.0;        // 0 = only on command
   std::string state_file;        // empty = none; resolved against the deployment file's folder
   CalibrationMethod method = CalibrationMethod::Robust;
