@@ -75,8 +75,19 @@ anchors:                     # calibration order: 1 is the origin, 2 defines +x,
 calibrator:
   dimensions: 2
   measurements_per_pair: 5   # the firmware's MAX_ITER: a round takes about 1 s
-  estimate_bias: false
+  estimate_bias: false       # default true: solve the devices' range offsets (their common value and
+                             # each device's share) with the positions; 4 anchors in 2-D cannot
+                             # determine them, so the demo's emulated devices are corrected in devices:
   period_s: 5                # every 10 steps of 0.5 s
+  # refuse_ambiguous_outliers: false   # true: refuse a round whose NLOS ranges cannot be located
+  #                                    # (default: publish the best map, the suspects' covariance grown)
+
+# How real ranges err (shared by the calibrator and the localizer). The defaults are fitted to real
+# DWM1001/DW1000 data with motion-capture truth (docs/real_ranges.md, scripts/fit_range_model.py).
+# range_model:
+#   systematic_sigma_m: 0.07   # per-pair error that averaging does not remove (multipath, antenna
+#                              # orientation): sigma^2 = sample_sd^2 / samples + this^2
+#   offset_sigma_m: 0.06       # spread of the devices' range offsets about their common value
 
 localizer:
   dimensions: 2              # the anchors are coplanar: z is not observable

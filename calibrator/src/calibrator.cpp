@@ -481,12 +481,13 @@ Result Calibrator::Impl::run(const std::vector<AnchorSpec>& anchors, const std::
       escape_local_minima(anchors, problem, final_loss, x, out.iterations, by_consensus);
       // Some ranges disagree: NLOS may have bent the start. Try the consensus start as well.
       const double bias = with_bias ? x(problem.bias_index()) : 0.0;
+      const Eigen::VectorXd x_before = x;  // the consensus starts take its bias and offsets
       const double tol = consensus_tolerance();
       const int bases = n <= 16 ? 8 : 3;
       if (!by_consensus && consensus_configurations(anchors, dims, set, bias, tol, bases, configs)) {
         auto& cfg = configs.front();
         align_to_frame(frame, anchors, cfg, prev.empty() ? nullptr : &prev);
-        to_params(frame, problem, cfg, &x, x_cons);
+        to_params(frame, problem, cfg, &x_before, x_cons);
         const SolveReport rc = solve_lm(problem, final_loss, options.max_iterations, x_cons, solver);
         out.iterations += rc.iterations;
         if (!rc.singular) {
@@ -513,7 +514,7 @@ Result Calibrator::Impl::run(const std::vector<AnchorSpec>& anchors, const std::
         starts.clear();
         for (auto& cfg : configs) {
           align_to_frame(frame, anchors, cfg, prev.empty() ? nullptr : &prev);
-          to_params(frame, problem, cfg, &x, x_cons);
+          to_params(frame, problem, cfg, &x_before, x_cons);
           // Bases often grow the same configuration: refine each distinct one once.
           bool seen = false;
           for (const auto& s0 : starts) seen = seen || (s0 - x_cons).lpNorm<Eigen::Infinity>() < tol;

@@ -57,6 +57,13 @@ TEST(TiersReal, TheRoundIsAnsweredAndBeatsLeastSquaresWithACommonBias) {
               "  robust + range model (default) %.3f m\n  least squares + common bias    %.3f m\n"
               "  least squares, no bias         %.3f m\n  paper                          %.3f m\n",
               error_of(model), error_of(ls_bias), error_of(ls), error_of(pp));
+  Options before = deployment_default();  // the model before range_model: sample SDs only
+  before.systematic_sigma_m = 0.0;
+  before.offset_sigma_m = 0.0;
+  before.refuse_ambiguous_outliers = true;
+  const Result old = calibration::calibrate(set.anchors, set.round, before);
+  std::printf("  robust, sample-SD sigmas only    %s\n  common bias estimated %+.3f m\n",
+              old.ok ? std::to_string(error_of(old)).c_str() : ("refused: " + old.reason).c_str(), model.bias_m);
   for (const auto& a : model.anchors)
     std::printf("  anchor %u: range offset %+.3f m (+- %.3f)\n", a.id, a.range_offset,
                 std::sqrt(a.range_offset_variance));
