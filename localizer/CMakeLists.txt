@@ -1,10 +1,12 @@
-# uwb::localization — DDS-free tag multilateration (linear fix, Gauss-Newton, outlier rejection).
+# uwb::localization — DDS-free tag multilateration (linear fix, Gauss-Newton, outlier rejection,
+# the tag's range offset and its tracker).
 add_library(uwb_localization STATIC
   src/chi_square.cpp
   src/crlb.cpp
   src/localizer.cpp
   src/options.cpp
   src/range_set.cpp
+  src/tag_offset_tracker.cpp
 )
 add_library(uwb::localization ALIAS uwb_localization)
 target_include_directories(uwb_localization

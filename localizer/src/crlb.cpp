@@ -2,6 +2,7 @@
 
 #include <limits>
 
+#include "gauss_newton.hpp"
 #include "range_set.hpp"
 #include "spd_inverse.hpp"
 #include "uwb/localization/localizer.hpp"
@@ -15,14 +16,22 @@ Crlb crlb_in(const Eigen::Vector3d& tag, const detail::RangeSet& set) noexcept {
   Crlb out;
   out.trace = std::numeric_limits<double>::infinity();
   MatD fim = MatD::Zero();
+  Eigen::Matrix<double, D, 1> coupling = Eigen::Matrix<double, D, 1>::Zero();  // sum w u
+  double sum_w = 0.0;
   for (int i = 0; i < set.count; ++i) {
     const Eigen::Vector3d delta = tag - set.anchor[i];
     const double r = delta.norm();
     if (!(r > 1e-9)) continue;
     const Eigen::Vector3d u = delta / r;
     const Eigen::Matrix<double, D, 1> ud = u.template head<D>();
-    fim.noalias() += ud * ud.transpose() / detail::range_variance_along(set, i, u);
+    const double w = 1.0 / detail::range_variance_along(set, i, u);
+    fim.noalias() += w * ud * ud.transpose();
+    coupling += w * ud;
+    sum_w += w;
   }
+  // An unknown tag offset b ~ N(., P): the position's share of the joint (p, b) information is
+  // the Schur complement F - h h^T / (sum w + 1/P).
+  fim.noalias() -= detail::offset_gain(set, sum_w) * coupling * coupling.transpose();
   MatD inverse;
   if (!detail::spd_inverse(fim, inverse)) return out;
   out.ok = true;
@@ -34,14 +43,17 @@ Crlb crlb_in(const Eigen::Vector3d& tag, const detail::RangeSet& set) noexcept {
 }  // namespace
 
 Crlb crlb(const Eigen::Vector3d& tag, const AnchorRange* ranges, std::size_t count,
-          const Options& options) noexcept {
+          const Options& options, double offset_prior_variance) noexcept {
   Crlb bad;
   bad.trace = std::numeric_limits<double>::infinity();
   if (validate_options(options) != nullptr || !tag.allFinite()) return bad;
+  if (!(std::isfinite(offset_prior_variance) && offset_prior_variance >= 0.0)) return bad;
   detail::RangeSet set;
   Options loose = options;
   loose.max_range_m = std::numeric_limits<double>::max();  // distances are not used here
-  if (detail::load_ranges(ranges, count, loose, set).too_many) return bad;
+  OffsetPrior prior;
+  prior.variance_m2 = offset_prior_variance;
+  if (detail::load_ranges(ranges, count, loose, prior, set).too_many) return bad;
   if (options.dimensions == 2) {
     Eigen::Vector3d planar = tag;
     planar.z() = options.tag_height;

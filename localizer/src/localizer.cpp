@@ -59,9 +59,64 @@ MirrorResult mirror_test(const RangeSet& set, int skip, const detail::AnchorGeom
   return MirrorResult::kAmbiguous;
 }
 
+// Marginal variance of b' at the solution: Var(b' | p) + (db'/dp) Cov(p) (db'/dp)^T, with
+// b' = -k sum w_i e_i and db'/dp = -k h (see gauss_newton.hpp).
+template <int D>
+double offset_variance(const Solution<D>& s, const Eigen::Matrix<double, D, D>& covariance) noexcept {
+  const double k = s.at.offset_gain;
+  const Eigen::Matrix<double, D, 1>& h = s.at.offset_coupling;
+  return k + k * k * h.dot(detail::times<D>(covariance, h));
+}
+
+// The published fix from the final solution `s` over `final_set` less `skip`.
+template <int D>
+Fix assemble_fix(const RangeSet& final_set, int skip, const RangeSet& set, const AnchorRange* input,
+                 const Solution<D>& s, const detail::OutlierDecision<D>& outlier, int dof,
+                 double threshold, bool ambiguous,
+                 const Eigen::Matrix<double, D, D>& ambiguous_covariance, int dropped,
+                 double prior_mean) noexcept {
+  const bool consistent = s.at.chi2 <= threshold;
+  Eigen::Matrix<double, D, D> covariance = ambiguous ? ambiguous_covariance : s.covariance;
+  if (!consistent) covariance *= s.at.chi2 / dof;
+
+  Fix fix;
+  fix.ok = true;
+  fix.status = FixStatus::kOk;
+  fix.reason = ambiguous ? "other solutions fit as well; the covariance is widened to cover them"
+               : !consistent ? "residuals too large for the stated noise; covariance scaled by "
+                               "chi2/dof"
+               : outlier.count > 1  ? "an outlier could not be named: all candidate ranges left out"
+               : outlier.count == 1 ? "one range rejected as an outlier"
+                                    : "";
+  fix.position = s.position;
+  fix.covariance.setZero();
+  fix.covariance.template topLeftCorner<D, D>() = covariance;
+  fix.anchors_used = final_set.count - (skip >= 0 ? 1 : 0);
+  fix.ranges_dropped = dropped;
+  fix.residual_rms = std::sqrt(s.at.sum_sq / fix.anchors_used);
+  fix.chi2 = s.at.chi2;
+  fix.dof = dof;
+  fix.consistent = consistent;
+  fix.ambiguous = ambiguous;
+  fix.iterations = s.iterations;
+  fix.offset_m = prior_mean + s.at.offset;
+  fix.offset_variance_m2 = offset_variance<D>(s, covariance);
+  fix.rejected_count = outlier.count;
+  for (int k = 0; k < outlier.count; ++k) {
+    const std::size_t index = set.input_index[outlier.indices[k]];
+    fix.rejected_indices[k] = index;
+    fix.rejected_anchor_ids[k] = input[index].anchor_id;
+  }
+  if (outlier.count > 0) {
+    fix.rejected_index = fix.rejected_indices[0];
+    fix.rejected_anchor_id = fix.rejected_anchor_ids[0];
+  }
+  return fix;
+}
+
 template <int D>
 Fix solve_in(const RangeSet& set, const AnchorRange* input, const Options& o,
-             const Thresholds& threshold, int dropped) noexcept {
+             const Thresholds& threshold, int dropped, double prior_mean) noexcept {
   if (set.count < 3) {
     return failure(FixStatus::kTooFewAnchors, "fewer than 3 usable anchors", dropped);
   }
@@ -147,41 +202,8 @@ Fix solve_in(const RangeSet& set, const AnchorRange* input, const Options& o,
     return failure(FixStatus::kNotConverged,
                    "Gauss-Newton still moving by more than one standard deviation", dropped);
   }
-  const bool consistent = s.at.chi2 <= threshold[dof];
-  Eigen::Matrix<double, D, D> covariance = ambiguous ? ambiguous_covariance : s.covariance;
-  if (!consistent) covariance *= s.at.chi2 / dof;
-
-  Fix fix;
-  fix.ok = true;
-  fix.status = FixStatus::kOk;
-  fix.reason = ambiguous ? "other solutions fit as well; the covariance is widened to cover them"
-               : !consistent ? "residuals too large for the stated noise; covariance scaled by "
-                               "chi2/dof"
-               : outlier.count > 1  ? "an outlier could not be named: all candidate ranges left out"
-               : outlier.count == 1 ? "one range rejected as an outlier"
-                                    : "";
-  fix.position = s.position;
-  fix.covariance.setZero();
-  fix.covariance.template topLeftCorner<D, D>() = covariance;
-  fix.anchors_used = final_set->count - (skip >= 0 ? 1 : 0);
-  fix.ranges_dropped = dropped;
-  fix.residual_rms = std::sqrt(s.at.sum_sq / fix.anchors_used);
-  fix.chi2 = s.at.chi2;
-  fix.dof = dof;
-  fix.consistent = consistent;
-  fix.ambiguous = ambiguous;
-  fix.iterations = s.iterations;
-  fix.rejected_count = outlier.count;
-  for (int k = 0; k < outlier.count; ++k) {
-    const std::size_t index = set.input_index[outlier.indices[k]];
-    fix.rejected_indices[k] = index;
-    fix.rejected_anchor_ids[k] = input[index].anchor_id;
-  }
-  if (outlier.count > 0) {
-    fix.rejected_index = fix.rejected_indices[0];
-    fix.rejected_anchor_id = fix.rejected_anchor_ids[0];
-  }
-  return fix;
+  return assemble_fix<D>(*final_set, skip, set, input, s, outlier, dof, threshold[dof], ambiguous,
+                         ambiguous_covariance, dropped, prior_mean);
 }
 
 }  // namespace
@@ -196,16 +218,26 @@ Localizer::Localizer(const Options& options) : options_(options) {
 }
 
 Fix Localizer::solve(const AnchorRange* ranges, std::size_t count) const noexcept {
+  return solve(ranges, count, OffsetPrior{});
+}
+
+Fix Localizer::solve(const AnchorRange* ranges, std::size_t count,
+                     const OffsetPrior& offset) const noexcept {
   if (invalid_reason_ != nullptr) return failure(FixStatus::kInvalidOptions, invalid_reason_, 0);
+  if (!(std::isfinite(offset.mean_m) && std::isfinite(offset.variance_m2) &&
+        offset.variance_m2 >= 0.0)) {
+    return failure(FixStatus::kInvalidOptions,
+                   "offset prior must be finite with variance >= 0", 0);
+  }
   RangeSet set;
-  const detail::LoadResult load = detail::load_ranges(ranges, count, options_, set);
+  const detail::LoadResult load = detail::load_ranges(ranges, count, options_, offset, set);
   if (load.too_many) {
     return failure(FixStatus::kTooManyAnchors, "more than kMaxAnchors (32) usable ranges",
                    load.dropped);
   }
   return options_.dimensions == 2
-             ? solve_in<2>(set, ranges, options_, chi2_threshold_, load.dropped)
-             : solve_in<3>(set, ranges, options_, chi2_threshold_, load.dropped);
+             ? solve_in<2>(set, ranges, options_, chi2_threshold_, load.dropped, offset.mean_m)
+             : solve_in<3>(set, ranges, options_, chi2_threshold_, load.dropped, offset.mean_m);
 }
 
 }  // namespace uwb::localization

@@ -68,6 +68,14 @@ struct OutlierDecision {
   Eigen::Matrix<double, D, D> mixture_covariance;
 };
 
+// Range j reads longer than the fix without it predicts (with that fix's tag offset b'). NLOS
+// and multipath only delay the first path: a range that reads short is not explained by them.
+template <int D>
+bool reads_long(const RangeSet& set, int j, const Solution<D>& without_j) noexcept {
+  const double predicted = (without_j.position - set.anchor[j]).norm() + without_j.at.offset;
+  return set.distance[j] > predicted;
+}
+
 // `full` is the solution over all ranges with chi2 above threshold[dof]; dof = count - D.
 template <int D>
 OutlierDecision<D> search_outlier(const RangeSet& set, const Options& o, const Solution<D>& full,
@@ -79,7 +87,8 @@ OutlierDecision<D> search_outlier(const RangeSet& set, const Options& o, const S
   std::array<bool, kMaxAnchors> solved{};
   int best = -1;
   for (int j = 0; j < set.count; ++j) {
-    solved[j] = solve_subset<D>(set, j, o, candidate[j]);
+    solved[j] = solve_subset<D>(set, j, o, candidate[j]) &&
+                (!o.outliers_long_only || reads_long(set, j, candidate[j]));
     if (solved[j] && (best < 0 || candidate[j].at.chi2 < candidate[best].at.chi2)) best = j;
   }
   if (best < 0) return decision;

@@ -6,17 +6,21 @@
 namespace uwb::localization::detail {
 
 LoadResult load_ranges(const AnchorRange* ranges, std::size_t count, const Options& options,
-                       RangeSet& out) noexcept {
+                       const OffsetPrior& prior, RangeSet& out) noexcept {
   LoadResult result;
   out.count = 0;
+  out.offset_prior_variance = prior.variance_m2;
   if (ranges == nullptr) return result;
   const double default_variance = options.default_range_stddev_m * options.default_range_stddev_m;
+  const double systematic_variance = options.systematic_sigma_m * options.systematic_sigma_m;
   for (std::size_t k = 0; k < count; ++k) {
     const AnchorRange& r = ranges[k];
     const bool valid =
         std::isfinite(r.distance_m) && r.distance_m >= 0.0 && r.distance_m <= options.max_range_m &&
         std::isfinite(r.stddev_m) && r.stddev_m >= 0.0 && r.anchor_position.allFinite() &&
-        r.anchor_covariance.allFinite() && (r.anchor_covariance.diagonal().array() >= 0.0).all();
+        r.anchor_covariance.allFinite() && (r.anchor_covariance.diagonal().array() >= 0.0).all() &&
+        std::isfinite(r.range_offset_m) && std::isfinite(r.range_offset_variance_m2) &&
+        r.range_offset_variance_m2 >= 0.0;
     if (!valid) {
       ++result.dropped;
       continue;
@@ -27,10 +31,12 @@ LoadResult load_ranges(const AnchorRange* ranges, std::size_t count, const Optio
     }
     const int i = out.count++;
     out.anchor[i] = r.anchor_position;
-    out.distance[i] = r.distance_m;
-    // Floor of (1 um)^2 so that a tiny stated stddev cannot give an infinite weight.
+    out.distance[i] = r.distance_m - r.range_offset_m - prior.mean_m;
+    // A tag range is one sample (n = 1): sample variance + the systematic floor + the map's
+    // uncertainty of the anchor's offset. Floor of (1 um)^2 so that no weight is infinite.
+    const double sample_variance = r.stddev_m > 0.0 ? r.stddev_m * r.stddev_m : default_variance;
     out.range_variance[i] =
-        std::max(r.stddev_m > 0.0 ? r.stddev_m * r.stddev_m : default_variance, 1e-12);
+        std::max(sample_variance + systematic_variance + r.range_offset_variance_m2, 1e-12);
     out.inverse_variance[i] = 1.0 / out.range_variance[i];
     out.anchor_covariance[i] = r.anchor_covariance.isZero(0.0) ? nullptr : &r.anchor_covariance;
     out.input_index[i] = k;

@@ -11,11 +11,17 @@ namespace uwb::localization::detail {
 struct RangeSet {
   int count = 0;
   std::array<Eigen::Vector3d, kMaxAnchors> anchor;
+  // distance_m - range_offset_m - the prior's mean offset: the range the tag's position and the
+  // remaining offset b' = b - OffsetPrior::mean_m explain.
   std::array<double, kMaxAnchors> distance;
-  std::array<double, kMaxAnchors> range_variance;                     // stddev^2 (default applied)
+  // stddev^2 (default applied) + systematic_sigma^2 + range_offset_variance
+  std::array<double, kMaxAnchors> range_variance;
   std::array<double, kMaxAnchors> inverse_variance;                   // 1 / range_variance
   std::array<const Eigen::Matrix3d*, kMaxAnchors> anchor_covariance;  // nullptr when zero
   std::array<std::size_t, kMaxAnchors> input_index;
+  // Prior variance of b' (mean 0): 0 = no offset is estimated. Solvers profile b' out of the
+  // cost (see gauss_newton.hpp), so the position is still solved over D coordinates only.
+  double offset_prior_variance = 0.0;
 };
 
 struct LoadResult {
@@ -23,11 +29,12 @@ struct LoadResult {
   bool too_many = false;  // more than kMaxAnchors valid inputs
 };
 
-// Keeps the ranges with finite position, covariance (non-negative diagonal) and stddev >= 0, and
-// 0 <= distance <= options.max_range_m. The covariances are referenced, not copied: `ranges` must
-// outlive `out`.
+// Keeps the ranges with finite position, covariance (non-negative diagonal), stddev >= 0, finite
+// range offset and offset variance >= 0, and 0 <= distance <= options.max_range_m. The
+// covariances are referenced, not copied: `ranges` must outlive `out`. `prior` must be finite
+// with variance >= 0 (the caller checks).
 LoadResult load_ranges(const AnchorRange* ranges, std::size_t count, const Options& options,
-                       RangeSet& out) noexcept;
+                       const OffsetPrior& prior, RangeSet& out) noexcept;
 
 // Variance of range i at unit line of sight u: stddev^2 + u^T Sigma_anchor u.
 inline double range_variance_along(const RangeSet& set, int i, const Eigen::Vector3d& u) noexcept {
@@ -64,6 +71,7 @@ inline void copy_without(const RangeSet& set, const int* removed, int removed_co
     out.anchor_covariance[n] = set.anchor_covariance[i];
     out.input_index[n] = set.input_index[i];
   }
+  out.offset_prior_variance = set.offset_prior_variance;
 }
 
 }  // namespace uwb::localization::detail

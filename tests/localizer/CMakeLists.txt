@@ -7,7 +7,10 @@ add_executable(test_localizer
   test_concurrency.cpp
   test_covariance.cpp
   test_degenerate.cpp
+  test_offset.cpp
+  test_offset_monte_carlo.cpp
   test_outliers.cpp
+  test_tag_offset_tracker.cpp
 )
 target_link_libraries(test_localizer PRIVATE uwb::localization GTest::gtest_main Threads::Threads)
 uwb_warnings(test_localizer)

@@ -1,6 +1,8 @@
 // Cramér-Rao lower bound of a tag fix: FIM = sum u_i u_i^T / sigma_i^2 over the free coordinates
 // (x, y, z in 3-D; x, y in 2-D with z = tag_height known), with u_i the unit vector from anchor i
-// to the tag and sigma_i^2 = stddev_i^2 + u_i^T Sigma_anchor_i u_i (stddev 0 = the default).
+// to the tag and sigma_i^2 = stddev_i^2 + systematic^2 + offset variance + u_i^T Sigma_anchor_i u_i
+// (stddev 0 = the default). With offset_prior_variance P > 0 the tag's range offset is a nuisance
+// parameter with prior variance P (as Localizer::solve with an OffsetPrior of that variance).
 #pragma once
 
 #include <cstddef>
@@ -18,11 +20,12 @@ struct Crlb {
 // The tag's true position is `tag` (in 2-D its z is replaced by options.tag_height); the ranges'
 // distance_m is ignored. Ranges the localizer would drop (non-finite, bad stddev) are skipped.
 Crlb crlb(const Eigen::Vector3d& tag, const AnchorRange* ranges, std::size_t count,
-          const Options& options) noexcept;
+          const Options& options, double offset_prior_variance = 0.0) noexcept;
 
 template <class Container>
-Crlb crlb(const Eigen::Vector3d& tag, const Container& ranges, const Options& options) noexcept {
-  return crlb(tag, ranges.data(), ranges.size(), options);
+Crlb crlb(const Eigen::Vector3d& tag, const Container& ranges, const Options& options,
+          double offset_prior_variance = 0.0) noexcept {
+  return crlb(tag, ranges.data(), ranges.size(), options, offset_prior_variance);
 }
 
 }  // namespace uwb::localization

@@ -21,11 +21,20 @@ class Localizer {
 
   const Options& options() const noexcept { return options_; }
 
+  // Without an offset prior: the tag's own range offset is taken as 0.
   Fix solve(const AnchorRange* ranges, std::size_t count) const noexcept;
+  // With the tag's range offset b ~ `offset` (see OffsetPrior): variance 0 corrects every range
+  // by offset.mean_m; variance > 0 estimates b with the position (Fix::offset_m and its
+  // variance). A non-finite or negative-variance prior gives FixStatus::kInvalidOptions.
+  Fix solve(const AnchorRange* ranges, std::size_t count, const OffsetPrior& offset) const noexcept;
 
   template <class Container>
   Fix solve(const Container& ranges) const noexcept {
     return solve(ranges.data(), ranges.size());
+  }
+  template <class Container>
+  Fix solve(const Container& ranges, const OffsetPrior& offset) const noexcept {
+    return solve(ranges.data(), ranges.size(), offset);
   }
 
  private:

@@ -24,12 +24,31 @@ struct AnchorRange {
   Eigen::Matrix3d anchor_covariance = Eigen::Matrix3d::Zero();  // map frame, m^2; zero = exact
   double distance_m = 0.0;
   double stddev_m = 0.0;  // range noise; 0 = unknown, Options::default_range_stddev_m applies
+  // The anchor's range offset from the map (metres it adds to every range, e.g. its antenna
+  // delay share) and that estimate's variance (m^2): the solver ranges with distance_m -
+  // range_offset_m and adds range_offset_variance_m2 to the range's variance. 0/0 = none known.
+  double range_offset_m = 0.0;
+  double range_offset_variance_m2 = 0.0;
+};
+
+// Prior on the tag's own range offset b, common to all of one update's ranges (the tag's antenna
+// delay plus whatever the anchors share beyond their map offsets): the model is
+// d_i = |p - a_i| + o_i + b + e_i. variance_m2 == 0: b is known to be mean_m (not estimated);
+// variance_m2 > 0: b is estimated with the position under the prior N(mean_m, variance_m2).
+struct OffsetPrior {
+  double mean_m = 0.0;
+  double variance_m2 = 0.0;
 };
 
 struct Options {
   int dimensions = 3;                    // 3: full 3-D fix; 2: planar fix with z = tag_height
   double tag_height = 0.0;               // metres, map frame; used when dimensions == 2
   double default_range_stddev_m = 0.10;  // for ranges that give stddev_m == 0
+  // Per-pair systematic range error that does not average out (range_model.systematic_sigma_m):
+  // a range's variance is stddev^2 + systematic_sigma_m^2 (+ its anchor's offset variance). The
+  // chi-square test then tolerates ranges biased by a few systematic sigmas and still leaves out
+  // NLOS ranges metres long. 0 = ranges err only by their stated stddev.
+  double systematic_sigma_m = 0.0;
   // Outlier test: chi-square test of the normalised residuals at this false-alarm probability;
   // with at least outlier_min_anchors usable ranges, a failing fix is re-solved leaving each
   // anchor out in turn; the best subset is kept when it passes the test or lowers chi-square by
@@ -37,6 +56,11 @@ struct Options {
   bool reject_outliers = true;
   int outlier_min_anchors = 5;
   double outlier_false_alarm = 1e-3;
+  // Only a range that reads longer than the fix without it predicts may be left out (NLOS and
+  // multipath only delay the first path). Halves the rival explanations of a misfit, so fewer
+  // outliers are unnameable; off, a range that reads short (e.g. a wrong anchor position) can
+  // be left out too.
+  bool outliers_long_only = false;
   int max_iterations = 20;      // Gauss-Newton iterations per solve
   double max_range_m = 1000.0;  // ranges above this (or negative, NaN, inf) are dropped
   // Ambiguity test: the mirror image of the fix across the anchors' best-fit plane (3-D) / line
@@ -88,6 +112,10 @@ struct Fix {
   std::array<std::size_t, kMaxRejected> rejected_indices{};
   std::array<std::uint16_t, kMaxRejected> rejected_anchor_ids{};
   int iterations = 0;  // Gauss-Newton iterations of the final solve
+  // The tag's range offset b at the fix (OffsetPrior::mean_m when it was not estimated) and its
+  // marginal variance (with the prior, the data and the position's uncertainty; 0 when known).
+  double offset_m = 0.0;
+  double offset_variance_m2 = 0.0;
 };
 
 }  // namespace uwb::localization

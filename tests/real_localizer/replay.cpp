@@ -1,0 +1,77 @@
+#include "replay.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include "uwb/localization/localizer.hpp"
+
+namespace uwb::real_data {
+namespace {
+
+localization::OffsetPrior prior_for(const ReplayConfig& config,
+                                    const localization::TagOffsetTracker& tracker,
+                                    const TagUpdate& u) {
+  localization::OffsetPrior p;
+  if (config.offset == TagOffset::kPerUpdate) {
+    p.variance_m2 = config.tracker.initial_sigma_m * config.tracker.initial_sigma_m;
+  } else if (config.offset == TagOffset::kTracked) {
+    p = tracker.prior(u.tag, u.stamp_s);
+  }
+  return p;
+}
+
+double quantile(std::vector<double> values, double q) {
+  if (values.empty()) return NAN;
+  std::sort(values.begin(), values.end());
+  return values[static_cast<std::size_t>(q * (values.size() - 1) + 0.5)];
+}
+
+}  // namespace
+
+Score replay(const Run& run, const ReplayConfig& config) {
+  const localization::Localizer localizer(config.options);
+  localization::TagOffsetTracker tracker(config.tracker);
+  const int dims = config.options.dimensions;
+  Score score;
+  std::vector<double> horizontal;
+  int covered[3] = {0, 0, 0};
+  double offset_sum = 0.0;
+  for (const TagUpdate& u : run.updates) {
+    ++score.updates;
+    const localization::Fix fix = localizer.solve(u.ranges, prior_for(config, tracker, u));
+    if (config.offset == TagOffset::kTracked) tracker.update(u.tag, u.stamp_s, fix, dims);
+    if (!fix.ok) continue;
+    ++score.fixed;
+    score.left_out += fix.rejected_count > 0 ? 1 : 0;
+    offset_sum += fix.offset_m;
+    const Eigen::Vector3d error = fix.position - u.truth;
+    horizontal.push_back(error.head<2>().norm());
+    for (int k = 0; k < dims; ++k) {
+      covered[k] += std::fabs(error[k]) <= 3.0 * std::sqrt(fix.covariance(k, k)) ? 1 : 0;
+    }
+  }
+  const double n = std::max(1, score.fixed);
+  for (double h : horizontal) score.mean_horizontal_m += h / n;
+  score.median_horizontal_m = quantile(horizontal, 0.5);
+  score.p95_horizontal_m = quantile(horizontal, 0.95);
+  for (int k = 0; k < 3; ++k) score.coverage[k] = covered[k] / n;
+  score.mean_offset_m = offset_sum / n;
+  return score;
+}
+
+std::string describe(const std::string& label, const Score& s, int dimensions) {
+  char line[320];
+  std::snprintf(line, sizeof line,
+                "%s: horizontal mean %.4f median %.4f p95 %.4f m, fixed %d/%d, left a range out %d, "
+                "3-sigma coverage x %.1f %% y %.1f %% z %s, mean offset %+.3f m",
+                label.c_str(), s.mean_horizontal_m, s.median_horizontal_m, s.p95_horizontal_m,
+                s.fixed, s.updates, s.left_out, 100.0 * s.coverage[0], 100.0 * s.coverage[1],
+                dimensions == 3 ? (std::to_string(100.0 * s.coverage[2]).substr(0, 5) + " %").c_str()
+                                : "-",
+                s.mean_offset_m);
+  return line;
+}
+
+}  // namespace uwb::real_data

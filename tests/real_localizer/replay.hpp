@@ -1,0 +1,40 @@
+// Replays a recorded run through uwb::localization (solver + per-tag offset tracker) and scores
+// the fixes against the truth: horizontal error, share fixed, 3-sigma coverage per axis.
+#pragma once
+
+#include <string>
+
+#include "real_data.hpp"
+#include "uwb/localization/tag_offset_tracker.hpp"
+
+namespace uwb::real_data {
+
+enum class TagOffset {
+  kNone,       // b = 0 (the localizer before issue #16)
+  kPerUpdate,  // b estimated in every update from N(0, initial_sigma^2), nothing carried over
+  kTracked,    // b carried per tag by TagOffsetTracker
+};
+
+struct ReplayConfig {
+  localization::Options options;
+  TagOffset offset = TagOffset::kTracked;
+  localization::TagOffsetOptions tracker;
+};
+
+struct Score {
+  int updates = 0;
+  int fixed = 0;
+  int left_out = 0;  // fixes that left at least one range out
+  double mean_horizontal_m = 0.0;
+  double median_horizontal_m = 0.0;
+  double p95_horizontal_m = 0.0;
+  double coverage[3] = {0.0, 0.0, 0.0};  // share of fixes with |error| <= 3 sigma, per axis
+  double mean_offset_m = 0.0;            // mean Fix::offset_m
+};
+
+Score replay(const Run& run, const ReplayConfig& config);
+
+// One line: "<label>: mean .. median .. p95 .. m, fixed ../.., coverage x .. y .. z .., ...".
+std::string describe(const std::string& label, const Score& score, int dimensions);
+
+}  // namespace uwb::real_data

@@ -1,0 +1,83 @@
+// LIAS static run (tests/data/real/lias_static_pos4, MIT): 3 DWM1001 tags at surveyed points
+// under 8 surveyed anchors at ~1.04 m, 1000 updates each, every range long by the anchors' and
+// the tag's antenna delays (+0.18 m on average). Replayed through uwb::localization with the
+// shared range model (range_model defaults: systematic 0.07 m) and the tag offset tracker, as the
+// localizer node runs it. The map carries no range offsets (0/0), so "map offsets" change nothing
+// here. Thresholds are what this run achieves, with a small margin.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "replay.hpp"
+
+namespace uwb::real_data {
+namespace {
+
+const Run& lias() {
+  static const Run run = load_run(std::string(UWB_REAL_DATA_DIR) + "/lias_static_pos4");
+  return run;
+}
+
+// The node's settings (localizer_node.cpp, solver_options): range_model floor, and a fix even
+// where the mirror image across the anchors' plane fits as well.
+ReplayConfig node_config(int dimensions, TagOffset offset) {
+  ReplayConfig c;
+  c.options.dimensions = dimensions;
+  c.options.tag_height = 0.971;  // deploy.yaml: localizer.tag_height
+  c.options.systematic_sigma_m = 0.07;
+  c.options.refuse_ambiguous = false;
+  c.offset = offset;
+  return c;
+}
+
+TEST(LiasStatic, LoadsTheWholeRun) {
+  ASSERT_EQ(lias().anchors.size(), 8u);
+  ASSERT_EQ(lias().updates.size(), 3000u);
+  for (const TagUpdate& u : lias().updates) ASSERT_EQ(u.ranges.size(), 8u) << "seq " << u.seq;
+}
+
+// Every variant, printed for the record (docs and the issue quote these lines).
+TEST(LiasStatic, Variants) {
+  for (int dims : {2, 3}) {
+    ReplayConfig before = node_config(dims, TagOffset::kNone);
+    before.options.systematic_sigma_m = 0.0;
+    const std::string d = std::to_string(dims) + "-D ";
+    std::printf("[lias] %s\n", describe(d + "before (stddev only)   ", replay(lias(), before), dims).c_str());
+    std::printf("[lias] %s\n", describe(d + "systematic floor      ", replay(lias(), node_config(dims, TagOffset::kNone)), dims).c_str());
+    std::printf("[lias] %s\n", describe(d + "+ offset per update   ", replay(lias(), node_config(dims, TagOffset::kPerUpdate)), dims).c_str());
+    std::printf("[lias] %s\n", describe(d + "+ offset tracked      ", replay(lias(), node_config(dims, TagOffset::kTracked)), dims).c_str());
+  }
+}
+
+void expect_honest(const Score& s, int dimensions) {
+  EXPECT_EQ(s.fixed, s.updates);
+  for (int k = 0; k < dimensions; ++k) EXPECT_GE(s.coverage[k], 0.95) << "axis " << k;
+}
+
+// Issue #16's target, 0.08 m, is met to the millimetre: what is left is the anchors' own offsets
+// (spread ~0.06 m), which only a map with range offsets removes.
+TEST(LiasStatic, TwoDimensionalWithTheTrackedTagOffset) {
+  const Score s = replay(lias(), node_config(2, TagOffset::kTracked));
+  std::printf("[lias] %s\n", describe("2-D node", s, 2).c_str());
+  expect_honest(s, 2);
+  EXPECT_LE(s.mean_horizontal_m, 0.083);
+  EXPECT_LE(s.p95_horizontal_m, 0.135);
+  EXPECT_LE(s.left_out, 10);  // biased ranges are kept (1191 of 3000 updates left one out before)
+  EXPECT_GT(s.mean_offset_m, 0.15);  // the +0.18 m the ranges read long, less what x, y absorb
+}
+
+// 3-D misses the 0.08 m target (0.112 m): the anchors lie in one plane 7 cm above the tags, where
+// a height dz off that plane lengthens range i by ~dz^2 / (2 r_i), nearly a common offset, so the
+// fit trades the tag offset (prior N(0, 0.15^2)) against |dz| ~ 1 m and the horizontal position
+// follows. z's sigma says so (~0.4 m); the horizontal error is still below plain 3-D least
+// squares (0.117 m). Only knowledge of the height (2-D, or a height prior) brings it to 0.08 m.
+TEST(LiasStatic, ThreeDimensionalWithTheTrackedTagOffset) {
+  const Score s = replay(lias(), node_config(3, TagOffset::kTracked));
+  std::printf("[lias] %s\n", describe("3-D node", s, 3).c_str());
+  expect_honest(s, 3);
+  EXPECT_LE(s.mean_horizontal_m, 0.115);
+  EXPECT_LE(s.p95_horizontal_m, 0.162);
+}
+
+}  // namespace
+}  // namespace uwb::real_data
