@@ -1,5 +1,6 @@
 #include "uwb/localizer_node/localizer_node.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <set>
@@ -36,6 +37,9 @@ std::string map_problem(const msg::AnchorMap& m) {
       return "anchor " + std::to_string(a.id()) + " has a non-finite position";
     for (double v : a.covariance())
       if (!std::isfinite(v)) return "anchor " + std::to_string(a.id()) + " has a non-finite covariance";
+    if (!std::isfinite(a.range_offset()) || !std::isfinite(a.range_offset_variance()) ||
+        a.range_offset_variance() < 0.0)
+      return "anchor " + std::to_string(a.id()) + " has a non-finite range offset or a negative variance";
   }
   return {};
 }
@@ -54,6 +58,19 @@ localization::Options solver_options(const config::Deployment& deployment) {
   // as well (a near-planar map used in 3-D), publish the better one with a covariance widened to
   // cover both rather than nothing. Exactly unobservable geometry still gives no fix.
   o.refuse_ambiguous = false;
+  // Real ranges err by a per-pair systematic error on top of their sample noise (range_model);
+  // NLOS only lengthens a range, so only a long one is left out as an outlier.
+  o.systematic_sigma_m = deployment.range_model.systematic_sigma_m;
+  o.outliers_long_only = true;
+  return o;
+}
+
+localization::TagOffsetOptions tag_offset_options(const config::Deployment& deployment) {
+  localization::TagOffsetOptions o;
+  // A tag's offset spreads about 2.5 device offsets (its own delay and the anchors' part not in
+  // the map; 0.15 m with offset_sigma_m = 0.06). offset_sigma_m = 0 turns the estimate off.
+  o.initial_sigma_m = 2.5 * deployment.range_model.offset_sigma_m;
+  o.floor_sigma_m = std::min(o.floor_sigma_m, o.initial_sigma_m);
   return o;
 }
 
@@ -61,6 +78,7 @@ LocalizerNode::LocalizerNode(dds::Participant& participant, const config::Deploy
     : participant_(participant),
       network_(deployment.network),
       solver_(solver_options(deployment)),
+      offsets_(tag_offset_options(deployment)),
       fix_writer_(participant, dds::kTags),
       map_reader_(participant, dds::kAnchors, [this](const msg::AnchorMap& m) { on_map(m, false); }),
       range_reader_(participant, dds::kRanges, [this](const msg::RangeArray& r) { on_ranges(r); }) {
@@ -94,6 +112,8 @@ void LocalizerNode::on_map(const msg::AnchorMap& m, bool propagated) {
     ref.anchor_id = a.id();
     ref.anchor_position = dds::to_vector(a.position());
     ref.anchor_covariance = dds::from_row_major(a.covariance());
+    ref.range_offset_m = a.range_offset();
+    ref.range_offset_variance_m2 = a.range_offset_variance();
     map->anchors[a.id()] = ref;
   }
   std::lock_guard<std::mutex> lock(mutex_);
@@ -192,7 +212,7 @@ void LocalizerNode::on_ranges(const msg::RangeArray& r) {
     }
     localization::Fix fix;
     const bool enough = input.size() >= 3;
-    if (enough) fix = solver_.solve(input);
+    if (enough) fix = solve_with_offset(tag, dds::to_seconds(stamp), input);
     {
       std::lock_guard<std::mutex> lock(mutex_);
       stats_.unknown_anchor_ranges += unknown;
@@ -207,6 +227,28 @@ void LocalizerNode::on_ranges(const msg::RangeArray& r) {
     }
     publish_fix(tag, stamp, fix, map->calibration_id);
   }
+}
+
+localization::Fix LocalizerNode::solve_with_offset(uint16_t tag, double stamp_s,
+                                                 const std::vector<localization::AnchorRange>& input) {
+  if (!(offsets_.options().initial_sigma_m > 0.0)) return solver_.solve(input);
+  localization::OffsetPrior prior;
+  {
+    std::lock_guard<std::mutex> lock(offset_mutex_);
+    prior = offsets_.prior(tag, stamp_s);
+  }
+  const localization::Fix fix = solver_.solve(input, prior);
+  std::lock_guard<std::mutex> lock(offset_mutex_);
+  if (!offsets_.update(tag, stamp_s, fix, solver_.options().dimensions)) return fix;
+  // Now and then per tag: what the tracker has learnt (the metres this tag's ranges read long).
+  double& logged = offset_logged_s_[tag];
+  if (stamp_s - logged >= kOffsetLogPeriodS || stamp_s < logged) {
+    logged = stamp_s;
+    const auto state = offsets_.state(tag);
+    spdlog::info("tag {:04x}: range offset {:+.3f} m (sd {:.3f}) from {} updates", tag, state->mean_m,
+                 std::sqrt(state->variance_m2), state->updates);
+  }
+  return fix;
 }
 
 void LocalizerNode::publish_fix(uint16_t tag, const builtin_interfaces::msg::Time& stamp,

@@ -27,6 +27,7 @@
 #include "uwb/dds/reader.hpp"
 #include "uwb/dds/writer.hpp"
 #include "uwb/localization/localizer.hpp"
+#include "uwb/localization/tag_offset_tracker.hpp"
 
 namespace uwb::localizer_node {
 
@@ -62,12 +63,19 @@ class LocalizerNode {
   struct Map;
   void on_map(const uwb_msgs::msg::AnchorMap& msg, bool propagated);
   void on_ranges(const uwb_msgs::msg::RangeArray& msg);
+  // Solves with the tag's offset prior from offsets_ and feeds the fix back to it.
+  localization::Fix solve_with_offset(uint16_t tag, double stamp_s,
+                                      const std::vector<localization::AnchorRange>& input);
   void publish_fix(uint16_t tag, const builtin_interfaces::msg::Time& stamp, const localization::Fix& fix,
                    uint32_t calibration_id);
 
   dds::Participant& participant_;
   const std::string network_;
   const localization::Localizer solver_;
+  static constexpr double kOffsetLogPeriodS = 30.0;  // log each tag's offset estimate this often
+  std::mutex offset_mutex_;                          // guards offsets_ and offset_logged_s_
+  localization::TagOffsetTracker offsets_;           // per tag: the metres its ranges read long
+  std::map<uint16_t, double> offset_logged_s_;       // stamp of each tag's last offset log line
 
   mutable std::mutex mutex_;  // guards map_, stats_ and pose_writers_
   std::shared_ptr<const Map> map_;
@@ -87,7 +95,9 @@ class LocalizerNode {
   std::unique_ptr<dds::Reader<uwb_msgs::msg::AnchorMapPubSubType>> propagated_reader_;
 };
 
-// Options for the solver from the deployment's localizer: section.
+// Options for the solver from the deployment's localizer: and range_model: sections.
 localization::Options solver_options(const config::Deployment& deployment);
+// The tag offset tracker's options from range_model: (offset_sigma_m = 0: no tag offset).
+localization::TagOffsetOptions tag_offset_options(const config::Deployment& deployment);
 
 }  // namespace uwb::localizer_node
