@@ -32,6 +32,7 @@ Crlb crlb_in(const Eigen::Vector3d& tag, const detail::RangeSet& set) noexcept {
   // An unknown tag offset b ~ N(., P): the position's share of the joint (p, b) information is
   // the Schur complement F - h h^T / (sum w + 1/P).
   fim.noalias() -= detail::offset_gain(set, sum_w) * coupling * coupling.transpose();
+  if constexpr (D == 3) fim(2, 2) += set.height_prior_weight;  // Options::height_prior_sigma_m
   MatD inverse;
   if (!detail::spd_inverse(fim, inverse)) return out;
   out.ok = true;

@@ -53,7 +53,8 @@ inline double chi2_at(const RangeSet& set, int skip, const Eigen::Vector3d& p) n
     sum_w += w;
     sum_we += w * e;
   }
-  return chi2 - offset_gain(set, sum_w) * sum_we * sum_we;
+  const double dz = p.z() - set.height_prior_mean;
+  return chi2 - offset_gain(set, sum_w) * sum_we * sum_we + set.height_prior_weight * dz * dz;
 }
 
 // Profiles b' out of the plain sums (see the top of this file).
@@ -128,6 +129,11 @@ void evaluate(const RangeSet& set, int skip, const Eigen::Vector3d& p,
   out.chi2 = chi2;
   out.sum_sq = sum_sq;
   if constexpr (D == 3) {
+    // The height prior: one more squared residual, (z - mean)^2 * weight.
+    const double wz = set.height_prior_weight, dz = pz - set.height_prior_mean;
+    out.chi2 += wz * dz * dz;
+    h22 += wz;
+    g2 += wz * dz;
     out.information << h00, h10, h20, h10, h11, h21, h20, h21, h22;
     out.gradient << g0, g1, g2;
     out.offset_coupling << c0, c1, c2;

@@ -59,6 +59,25 @@ MirrorResult mirror_test(const RangeSet& set, int skip, const detail::AnchorGeom
   return MirrorResult::kAmbiguous;
 }
 
+// The mirror step of a fix: false when the mirror image fits as well and the options refuse
+// that; else `s` is the better of the two and, when both fit, `ambiguous` is set and
+// `ambiguous_covariance` covers them (and any outlier rivals already in it).
+template <int D>
+bool resolve_mirror(const RangeSet& set, int skip, const detail::AnchorGeometry& g,
+                    const Options& o, double threshold, Solution<D>& s, bool& ambiguous,
+                    Eigen::Matrix<double, D, D>& ambiguous_covariance) noexcept {
+  Eigen::Matrix<double, D, D> mixture;
+  if (mirror_test<D>(set, skip, g, o, threshold, s, mixture) != MirrorResult::kAmbiguous) {
+    return true;
+  }
+  if (o.refuse_ambiguous) return false;
+  ambiguous_covariance =
+      ambiguous ? Eigen::Matrix<double, D, D>(ambiguous_covariance + mixture - s.covariance)
+                : mixture;
+  ambiguous = true;
+  return true;
+}
+
 // Marginal variance of b' at the solution: Var(b' | p) + (db'/dp) Cov(p) (db'/dp)^T, with
 // b' = -k sum w_i e_i and db'/dp = -k h (see gauss_newton.hpp).
 template <int D>
@@ -120,8 +139,10 @@ Fix solve_in(const RangeSet& set, const AnchorRange* input, const Options& o,
   if (set.count < 3) {
     return failure(FixStatus::kTooFewAnchors, "fewer than 3 usable anchors", dropped);
   }
+  // A 3-D height prior makes coplanar anchors usable (z from the prior).
+  const bool height_known = D == 3 && detail::pseudo_measurements(set) > 0;
   const detail::AnchorGeometry geometry = detail::anchor_geometry<D>(set, -1);
-  if (geometry.degenerate) {
+  if (geometry.degenerate && !height_known) {
     return failure(FixStatus::kUnobservable,
                    D == 3 ? "anchors coplanar (or fewer than 4): z is unobservable in 3-D; use "
                             "dimensions 2 with a known tag_height"
@@ -138,7 +159,7 @@ Fix solve_in(const RangeSet& set, const AnchorRange* input, const Options& o,
   int skip = -1;
   RangeSet reduced;
   detail::OutlierDecision<D> outlier;
-  int dof = set.count - D;
+  int dof = set.count - D + detail::pseudo_measurements(set);
   // Set when other solutions fit too and the caller wants a fix anyway (!refuse_ambiguous).
   bool ambiguous = false;
   Eigen::Matrix<double, D, D> ambiguous_covariance;
@@ -170,32 +191,25 @@ Fix solve_in(const RangeSet& set, const AnchorRange* input, const Options& o,
     } else if (outlier.kind == Kind::kSeveral) {
       s = without;
       final_set = &reduced;
-      dof = reduced.count - D;
+      dof = reduced.count - D + detail::pseudo_measurements(set);
     }
   }
   if (o.check_mirror) {
     const bool same_set = final_set == &set && skip < 0;
     const detail::AnchorGeometry g =
         same_set ? geometry : detail::anchor_geometry<D>(*final_set, skip);
-    if (g.degenerate) {
+    if (g.degenerate && !height_known) {
       return failure(FixStatus::kUnobservable,
                      "the anchors left after outlier rejection are coplanar / collinear", dropped);
     }
-    Eigen::Matrix<double, D, D> mixture;
-    if (mirror_test<D>(*final_set, skip, g, o, threshold[dof], s, mixture) ==
-        MirrorResult::kAmbiguous) {
-      if (o.refuse_ambiguous) {
-        return failure(FixStatus::kAmbiguous,
-                       D == 3 ? "anchors nearly coplanar: the mirror image across their plane "
-                                "fits the ranges as well"
-                              : "anchors nearly collinear: the mirror image across their line "
-                                "fits the ranges as well",
-                       dropped);
-      }
-      ambiguous_covariance =
-          ambiguous ? Eigen::Matrix<double, D, D>(ambiguous_covariance + mixture - s.covariance)
-                    : mixture;
-      ambiguous = true;
+    if (!g.degenerate && !resolve_mirror<D>(*final_set, skip, g, o, threshold[dof], s, ambiguous,
+                                            ambiguous_covariance)) {
+      return failure(FixStatus::kAmbiguous,
+                     D == 3 ? "anchors nearly coplanar: the mirror image across their plane "
+                              "fits the ranges as well"
+                            : "anchors nearly collinear: the mirror image across their line "
+                              "fits the ranges as well",
+                     dropped);
     }
   }
   if (!s.converged && s.last_step2 > 1.0) {

@@ -33,6 +33,9 @@ const char* validate_options(const Options& o) noexcept {
   if (!(std::isfinite(o.systematic_sigma_m) && o.systematic_sigma_m >= 0.0)) {
     return "systematic_sigma_m must be finite and >= 0";
   }
+  if (!(std::isfinite(o.height_prior_sigma_m) && o.height_prior_sigma_m >= 0.0)) {
+    return "height_prior_sigma_m must be finite and >= 0";
+  }
   if (o.outlier_min_anchors < o.dimensions + 2 || o.outlier_min_anchors > kMaxAnchors) {
     return "outlier_min_anchors must be at least dimensions + 2 and at most kMaxAnchors";
   }

@@ -24,7 +24,13 @@ inline constexpr double kRivalDistinct2 = 25.0;
 template <int D>
 bool solve_subset(const RangeSet& set, int skip, const Options& o, Solution<D>& out) noexcept {
   Eigen::Vector3d start;
-  if (!linear_fix<D>(set, skip, o.tag_height, start)) return false;
+  // With a height prior in 3-D, start at the prior's height from the planar linear fix (the
+  // 3-D one is singular when the anchors are coplanar, which the prior allows).
+  const bool planar_start = D == 3 && set.height_prior_weight > 0.0;
+  if (!(planar_start ? linear_fix<2>(set, skip, set.height_prior_mean, start)
+                     : linear_fix<D>(set, skip, o.tag_height, start))) {
+    return false;
+  }
   out = gauss_newton<D>(set, skip, start, o.max_iterations);
   return out.observable;
 }
@@ -82,7 +88,7 @@ OutlierDecision<D> search_outlier(const RangeSet& set, const Options& o, const S
                                   const std::array<double, kMaxAnchors + 1>& threshold) noexcept {
   using Kind = typename OutlierDecision<D>::Kind;
   OutlierDecision<D> decision;
-  const int dof_subset = set.count - 1 - D;
+  const int dof_subset = set.count - 1 - D + pseudo_measurements(set);
   std::array<Solution<D>, kMaxAnchors> candidate;
   std::array<bool, kMaxAnchors> solved{};
   int best = -1;

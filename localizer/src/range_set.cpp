@@ -10,6 +10,9 @@ LoadResult load_ranges(const AnchorRange* ranges, std::size_t count, const Optio
   LoadResult result;
   out.count = 0;
   out.offset_prior_variance = prior.variance_m2;
+  const double height_sigma = options.dimensions == 3 ? options.height_prior_sigma_m : 0.0;
+  out.height_prior_mean = options.tag_height;
+  out.height_prior_weight = height_sigma > 0.0 ? 1.0 / (height_sigma * height_sigma) : 0.0;
   if (ranges == nullptr) return result;
   const double default_variance = options.default_range_stddev_m * options.default_range_stddev_m;
   const double systematic_variance = options.systematic_sigma_m * options.systematic_sigma_m;

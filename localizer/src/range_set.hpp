@@ -22,7 +22,16 @@ struct RangeSet {
   // Prior variance of b' (mean 0): 0 = no offset is estimated. Solvers profile b' out of the
   // cost (see gauss_newton.hpp), so the position is still solved over D coordinates only.
   double offset_prior_variance = 0.0;
+  // 3-D height prior z ~ N(height_prior_mean, 1 / height_prior_weight); weight 0 = none.
+  double height_prior_mean = 0.0;
+  double height_prior_weight = 0.0;
 };
+
+// Priors that count as measurements in the chi-square test's degrees of freedom (the offset's
+// prior does not: it comes with its own unknown).
+inline int pseudo_measurements(const RangeSet& set) noexcept {
+  return set.height_prior_weight > 0.0 ? 1 : 0;
+}
 
 struct LoadResult {
   int dropped = 0;        // invalid inputs left out
@@ -72,6 +81,8 @@ inline void copy_without(const RangeSet& set, const int* removed, int removed_co
     out.input_index[n] = set.input_index[i];
   }
   out.offset_prior_variance = set.offset_prior_variance;
+  out.height_prior_mean = set.height_prior_mean;
+  out.height_prior_weight = set.height_prior_weight;
 }
 
 }  // namespace uwb::localization::detail

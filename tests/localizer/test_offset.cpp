@@ -121,5 +121,29 @@ TEST(TagOffset, BadPriorIsRefusedAndTwoAnchorsStillGiveNoFix) {
   EXPECT_EQ(localizer.solve(two, OffsetPrior{0.0, 0.0225}).status, FixStatus::kTooFewAnchors);
 }
 
+TEST(HeightPrior, CoplanarAnchorsIn3DGiveAFixWithTheBound) {
+  // Anchors in one plane: without a prior z is unobservable; with z ~ N(1.0, 0.3^2) the fix is
+  // the truth for exact ranges, its covariance the bound, and z's sigma below the prior's.
+  std::vector<Eigen::Vector3d> anchors;
+  for (const auto& a : test::anchor_layout(8, 2)) anchors.emplace_back(a.x(), a.y(), 2.0);
+  const Eigen::Vector3d tag(3.0, 6.0, 1.0);
+  auto ranges = test::exact_ranges(anchors, tag, 0.05);
+  Options o;
+  o.dimensions = 3;
+  EXPECT_EQ(Localizer(o).solve(ranges).status, FixStatus::kUnobservable);
+  o.tag_height = 1.0;
+  o.height_prior_sigma_m = 0.3;
+  const Fix fix = Localizer(o).solve(ranges, OffsetPrior{0.0, 0.15 * 0.15});
+  ASSERT_TRUE(fix.ok) << fix.reason;
+  EXPECT_LT((fix.position - tag).norm(), 1e-6);
+  EXPECT_EQ(fix.dof, 8 - 3 + 1);  // the prior counts as a measurement
+  EXPECT_LT(fix.covariance(2, 2), 0.3 * 0.3);
+  const Crlb bound = crlb(tag, ranges, o, 0.15 * 0.15);
+  ASSERT_TRUE(bound.ok);
+  EXPECT_LT((fix.covariance - bound.covariance).norm(), 1e-4 * bound.trace);
+  o.height_prior_sigma_m = -1.0;
+  EXPECT_NE(validate_options(o), nullptr);
+}
+
 }  // namespace
 }  // namespace uwb::localization

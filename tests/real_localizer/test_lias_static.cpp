@@ -47,6 +47,15 @@ TEST(LiasStatic, Variants) {
     std::printf("[lias] %s\n", describe(d + "+ offset per update   ", replay(lias(), node_config(dims, TagOffset::kPerUpdate)), dims).c_str());
     std::printf("[lias] %s\n", describe(d + "+ offset tracked      ", replay(lias(), node_config(dims, TagOffset::kTracked)), dims).c_str());
   }
+  // 3-D with a height prior N(tag_height, 0.3^2), also with tag_height 0.2 m off the truth.
+  for (double height : {0.971, 0.771, 1.171}) {
+    ReplayConfig c = node_config(3, TagOffset::kTracked);
+    c.options.height_prior_sigma_m = 0.3;
+    c.options.tag_height = height;
+    char label[64];
+    std::snprintf(label, sizeof label, "3-D tracked, z ~ N(%.3f, 0.3^2)", height);
+    std::printf("[lias] %s\n", describe(label, replay(lias(), c), 3).c_str());
+  }
 }
 
 void expect_honest(const Score& s, int dimensions) {
@@ -70,13 +79,25 @@ TEST(LiasStatic, TwoDimensionalWithTheTrackedTagOffset) {
 // a height dz off that plane lengthens range i by ~dz^2 / (2 r_i), nearly a common offset, so the
 // fit trades the tag offset (prior N(0, 0.15^2)) against |dz| ~ 1 m and the horizontal position
 // follows. z's sigma says so (~0.4 m); the horizontal error is still below plain 3-D least
-// squares (0.117 m). Only knowledge of the height (2-D, or a height prior) brings it to 0.08 m.
+// squares (0.117 m). Knowledge of the height (2-D, or the height prior below) brings it to 0.08 m.
 TEST(LiasStatic, ThreeDimensionalWithTheTrackedTagOffset) {
   const Score s = replay(lias(), node_config(3, TagOffset::kTracked));
   std::printf("[lias] %s\n", describe("3-D node", s, 3).c_str());
   expect_honest(s, 3);
   EXPECT_LE(s.mean_horizontal_m, 0.115);
   EXPECT_LE(s.p95_horizontal_m, 0.162);
+}
+
+// With a height prior N(tag_height, 0.3^2) (localizer.height_prior_sigma_m) 3-D is as good as
+// 2-D; Variants shows the same with tag_height 0.2 m off the truth either way.
+TEST(LiasStatic, ThreeDimensionalWithAHeightPrior) {
+  ReplayConfig c = node_config(3, TagOffset::kTracked);
+  c.options.height_prior_sigma_m = 0.3;
+  const Score s = replay(lias(), c);
+  std::printf("[lias] %s\n", describe("3-D node, height prior 0.3 m", s, 3).c_str());
+  expect_honest(s, 3);
+  EXPECT_LE(s.mean_horizontal_m, 0.083);
+  EXPECT_LE(s.p95_horizontal_m, 0.135);
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <set>
+#include <stdexcept>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -48,6 +49,25 @@ double wall_now_s() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
 
+// localizer.height_prior_sigma_m (metres; 3-D: a prior N(tag_height, sigma^2) on the tag's height,
+// for anchors nearly in one plane). Not a field of config::LocalizerConfig yet, so read from the
+// document here; 0 (the default) = no prior.
+double height_prior_sigma(const config::Deployment& deployment) {
+  const YAML::Node& root = deployment.root;
+  if (!root || !root.IsMap() || !root["localizer"] || !root["localizer"].IsMap()) return 0.0;
+  const YAML::Node value = root["localizer"]["height_prior_sigma_m"];
+  if (!value) return 0.0;
+  double sigma = -1.0;
+  try {
+    sigma = value.as<double>();
+  } catch (const YAML::Exception&) {
+  }
+  if (!(std::isfinite(sigma) && sigma >= 0.0))
+    throw std::invalid_argument(deployment.file.string() +
+                                ": localizer.height_prior_sigma_m must be a number >= 0");
+  return sigma;
+}
+
 }  // namespace
 
 localization::Options solver_options(const config::Deployment& deployment) {
@@ -62,6 +82,7 @@ localization::Options solver_options(const config::Deployment& deployment) {
   // NLOS only lengthens a range, so only a long one is left out as an outlier.
   o.systematic_sigma_m = deployment.range_model.systematic_sigma_m;
   o.outliers_long_only = true;
+  o.height_prior_sigma_m = height_prior_sigma(deployment);
   return o;
 }
 

@@ -12,7 +12,8 @@ int main(int argc, char** argv) {
       "uwb_localizer: multilaterates tags against the newest anchor map.\n"
       "Subscribes /uwb/anchors and /uwb/ranges; publishes /uwb/tags (uwb_msgs/msg/TagFix) and\n"
       "/uwb/tags/tag_<hex4>/pose (geometry_msgs/msg/PoseWithCovarianceStamped).\n"
-      "Reads domain_id, network, qos_profiles and localizer: {dimensions, tag_height} from --config.";
+      "Reads domain_id, network, qos_profiles, localizer: {dimensions, tag_height,\n"
+      "height_prior_sigma_m} and range_model: from --config.";
   spec.make_node = [&](uwb::dds::Participant& p, const uwb::config::Deployment& d) {
     auto owned = std::make_shared<uwb::localizer_node::LocalizerNode>(p, d);
     node = owned.get();

@@ -49,6 +49,11 @@ struct Options {
   // chi-square test then tolerates ranges biased by a few systematic sigmas and still leaves out
   // NLOS ranges metres long. 0 = ranges err only by their stated stddev.
   double systematic_sigma_m = 0.0;
+  // 3-D only: a prior z ~ N(tag_height, height_prior_sigma_m^2) on the tag's height, for anchors
+  // nearly in one plane, where a height off that plane lengthens every range by about the same
+  // amount and so trades against the tag's range offset (and the horizontal position with it).
+  // It counts as one more measurement in the chi-square test. 0 = no prior (z from ranges only).
+  double height_prior_sigma_m = 0.0;
   // Outlier test: chi-square test of the normalised residuals at this false-alarm probability;
   // with at least outlier_min_anchors usable ranges, a failing fix is re-solved leaving each
   // anchor out in turn; the best subset is kept when it passes the test or lowers chi-square by
