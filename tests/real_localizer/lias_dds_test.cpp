@@ -1,0 +1,146 @@
+// The LIAS static run (tests/data/real/lias_static_pos4) through the real uwb_localizer process
+// over loopback DDS: the surveyed map on /uwb/anchors, every tag update on /uwb/ranges with its
+// recorded time; the TagFix coming back are scored against the truth like the library replay
+// (test_lias_static): every update fixed, mean horizontal error <= 0.083 m in 2-D, 3-sigma
+// coverage >= 95 % per axis, and the node logs each tag's offset estimate.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <mutex>
+#include <thread>
+#include <tuple>
+
+#include <uwb_msgs/msg/AnchorMapPubSubTypes.h>
+#include <uwb_msgs/msg/RangeArrayPubSubTypes.h>
+#include <uwb_msgs/msg/TagFixPubSubTypes.h>
+
+#include "process.hpp"
+#include "real_data.hpp"
+#include "uwb/dds/convert.hpp"
+#include "uwb/dds/reader.hpp"
+#include "uwb/dds/stamp.hpp"
+#include "uwb/dds/topics.hpp"
+#include "uwb/dds/writer.hpp"
+
+namespace uwb::real_data {
+namespace {
+
+using namespace std::chrono_literals;
+namespace msg = uwb_msgs::msg;
+
+// Not in tests/support/domains.hpp (owned elsewhere): the localizer's integration range 110-119.
+constexpr int kDomain = 113;
+constexpr double kStampBaseS = 1000.0;  // recorded times start at 0; a zero stamp means "none"
+
+using Key = std::tuple<std::uint16_t, std::int32_t, std::uint32_t>;  // tag, sec, nanosec
+
+builtin_interfaces::msg::Time stamp_of(double t_s) {
+  const long long us = std::llround((kStampBaseS + t_s) * 1e6);
+  builtin_interfaces::msg::Time t;
+  t.sec(static_cast<std::int32_t>(us / 1000000));
+  t.nanosec(static_cast<std::uint32_t>(us % 1000000) * 1000u);
+  return t;
+}
+
+msg::AnchorMap map_of(const Run& run) {
+  msg::AnchorMap m;
+  m.header(dds::make_header("lias"));
+  m.calibration_id(1);
+  for (const auto& [id, p] : run.anchors) {
+    msg::Anchor a;
+    a.id(id);
+    a.position(dds::to_point(p));
+    a.is_fixed(true);
+    m.anchors().push_back(a);
+  }
+  return m;
+}
+
+msg::RangeArray ranges_of(const TagUpdate& u) {
+  msg::RangeArray ra;
+  ra.header(dds::make_header("lias", stamp_of(u.stamp_s)));
+  for (const localization::AnchorRange& r : u.ranges) {
+    msg::Range out;
+    out.stamp(ra.header().stamp());
+    out.initiator(u.tag);
+    out.responder(r.anchor_id);
+    out.kind(msg::Range_Constants::KIND_ANCHOR_TAG);
+    out.distance(static_cast<float>(r.distance_m));
+    out.stddev(static_cast<float>(r.stddev_m));
+    out.samples(1);
+    ra.ranges().push_back(out);
+  }
+  return ra;
+}
+
+std::string deployment() {
+  std::string d = "domain_id: " + std::to_string(kDomain) + "\nnetwork: lias\nanchors:\n";
+  for (int id = 1; id <= 8; ++id) d += "  - {id: " + std::to_string(id) + "}\n";
+  return d + "localizer: {dimensions: 2, tag_height: 0.971}\n";
+}
+
+TEST(LiasOverDds, EveryUpdateFixedAsInTheLibraryReplay) {
+  const real_data::Run run = load_run(std::string(UWB_REAL_DATA_DIR) + "/lias_static_pos4");
+  test::TempDir dir("lias_dds");
+  const std::string cfg = dir.write("deploy.yaml", deployment());
+  dds::ParticipantOptions po;
+  po.domain_id = kDomain;
+  po.name = "lias_dds_test";
+  dds::Participant participant(po);
+  dds::Writer<msg::AnchorMapPubSubType> maps(participant, dds::kAnchors);
+  dds::Writer<msg::RangeArrayPubSubType> ranges(participant, dds::kRanges);
+  ASSERT_TRUE(maps.publish(map_of(run)));
+  std::mutex mutex;
+  std::map<Key, msg::TagFix> fixes;
+  dds::Reader<msg::TagFixPubSubType> reader(participant, dds::kTags, [&](const msg::TagFix& f) {
+    std::lock_guard<std::mutex> lock(mutex);
+    fixes[Key{f.tag(), f.header().stamp().sec(), f.header().stamp().nanosec()}] = f;
+  });
+  test::Process localizer("uwb_localizer", {"--config", cfg}, dir.file("localizer.log"),
+                          {{"ROS_DOMAIN_ID", std::to_string(kDomain)}});
+  ASSERT_TRUE(test::eventually(
+      [&] { return ranges.matched_readers() > 0 && reader.matched_writers() > 0; }, 10s))
+      << localizer.output();
+  // The map comes from transient local history; wait for it before the run starts.
+  ASSERT_TRUE(test::eventually([&] { return localizer.output().find("anchor map 1") != std::string::npos; }, 10s))
+      << localizer.output();
+  for (const TagUpdate& u : run.updates) {
+    ASSERT_TRUE(ranges.publish(ranges_of(u)));
+    std::this_thread::sleep_for(300us);
+  }
+  const auto count = [&] {
+    std::lock_guard<std::mutex> lock(mutex);
+    return fixes.size();
+  };
+  EXPECT_TRUE(test::eventually([&] { return count() >= run.updates.size(); }, 20s))
+      << count() << " fixes of " << run.updates.size();
+  EXPECT_EQ(localizer.stop(), 0);
+
+  std::lock_guard<std::mutex> lock(mutex);
+  double sum = 0.0;
+  int covered[2] = {0, 0}, matched = 0;
+  for (const TagUpdate& u : run.updates) {
+    const builtin_interfaces::msg::Time t = stamp_of(u.stamp_s);
+    const auto it = fixes.find(Key{u.tag, t.sec(), t.nanosec()});
+    if (it == fixes.end()) continue;
+    ++matched;
+    const Eigen::Vector3d error = dds::to_vector(it->second.position()) - u.truth;
+    const Eigen::Matrix3d cov = dds::from_row_major(it->second.covariance());
+    sum += error.head<2>().norm();
+    for (int k = 0; k < 2; ++k) covered[k] += std::fabs(error[k]) <= 3.0 * std::sqrt(cov(k, k));
+  }
+  const double n = std::max(1, matched);
+  std::printf("[lias dds] 2-D uwb_localizer: %d of %zu updates fixed, horizontal mean %.4f m, "
+              "3-sigma coverage x %.1f %% y %.1f %%\n",
+              matched, run.updates.size(), sum / n, 100.0 * covered[0] / n, 100.0 * covered[1] / n);
+  EXPECT_EQ(matched, static_cast<int>(run.updates.size()));
+  EXPECT_LE(sum / n, 0.083);
+  EXPECT_GE(covered[0], 0.95 * n);
+  EXPECT_GE(covered[1], 0.95 * n);
+  EXPECT_NE(localizer.output().find("range offset"), std::string::npos) << localizer.output();
+}
+
+}  // namespace
+}  // namespace uwb::real_data
