@@ -188,6 +188,13 @@ Fix solve_in(const RangeSet& set, const AnchorRange* input, const Options& o,
       s = outlier.single;
       skip = outlier.indices[0];
       dof -= 1;
+      if (ambiguous) {
+        // Which range is the outlier cannot be told: the mixture's mean (the minimum-mean-square
+        // estimate) rather than its likeliest member, with the covariance about that mean.
+        const Eigen::Matrix<double, D, 1> shift = outlier.mixture_shift;
+        s.position.template head<D>() += shift;
+        ambiguous_covariance -= shift * shift.transpose();
+      }
     } else if (outlier.kind == Kind::kSeveral) {
       s = without;
       final_set = &reduced;

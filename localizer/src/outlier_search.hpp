@@ -49,6 +49,7 @@ struct MixtureCovariance {
   double best_chi2;
   double total_weight = 0.0;
   Eigen::Matrix<double, D, D> sum = Eigen::Matrix<double, D, D>::Zero();
+  Eigen::Matrix<double, D, 1> sum_shift = Eigen::Matrix<double, D, 1>::Zero();  // sum w_j d_j
 
   explicit MixtureCovariance(const Solution<D>& best)
       : chosen(best.position), best_chi2(best.at.chi2) {
@@ -58,9 +59,13 @@ struct MixtureCovariance {
     const double w = std::exp(-0.5 * (s.at.chi2 - best_chi2));
     const Eigen::Matrix<double, D, 1> d = (s.position - chosen).template head<D>();
     sum += w * (s.covariance + d * d.transpose());
+    sum_shift += w * d;
     total_weight += w;
   }
   Eigen::Matrix<double, D, D> covariance() const noexcept { return sum / total_weight; }
+  // The mixture's mean less `chosen`: its minimum-mean-square-error estimate is chosen + shift,
+  // about which its covariance is covariance() - shift shift^T.
+  Eigen::Matrix<double, D, 1> shift() const noexcept { return sum_shift / total_weight; }
 };
 
 template <int D>
@@ -72,6 +77,7 @@ struct OutlierDecision {
   Solution<D> single;  // the solution without indices[0] (kSingle, kUnnameable)
   // About `single`, covering every rival (kSeveral, kUnnameable)
   Eigen::Matrix<double, D, D> mixture_covariance;
+  Eigen::Matrix<double, D, 1> mixture_shift;  // the mixture's mean less single.position
 };
 
 // Range j reads longer than the fix without it predicts (with that fix's tag offset b'). NLOS
@@ -115,6 +121,7 @@ OutlierDecision<D> search_outlier(const RangeSet& set, const Options& o, const S
     if (decision.count < kMaxRejected) decision.indices[decision.count++] = j;
   }
   decision.mixture_covariance = mixture.covariance();
+  decision.mixture_shift = mixture.shift();
   if (rivals == 0) {
     decision.kind = Kind::kSingle;
   } else if (rivals + 1 <= kMaxRejected && set.count - decision.count >= D + 1) {

@@ -2,13 +2,14 @@
 // (stated stddev 0.02, systematic floor 0.07) and all ranges of one update share the tag's
 // offset b ~ N(0, 0.15^2), which the localizer estimates with the prior N(0, 0.15^2). Clean
 // ranges: RMSE <= 1.05 sqrt(CRLB with b unknown). One range of six made +1..+3 m long (NLOS, 3-D),
-// 1600 updates, no fix from fewer than 4 anchors. The goal of issue #16 (RMSE <= 1.5 sqrt(CRLB of
-// the five good ranges) with >= 99 % fixed) is not met: refusing what cannot be named (the
-// library's default) gives ~1.3 with ~95 % fixed; the node's lenient setting fixes every update
-// but ~1 % of them take the wrong range out (leave-one-out with 5 ranges and 4 unknowns, tags
-// outside the hull), ~3 m off, and ~2 % keep an NLOS range the chi-square test cannot see, which
-// takes the ratio to ~1.75. Without the tag offset (b known) the ratios are the same: the limit
-// is the geometry, not the offset. The thresholds below are what is achieved, with a margin.
+// 1600 updates, no fix from fewer than 4 anchors, options as the node sets them (1 % false alarm,
+// only long ranges left out). Issue #16's goal is RMSE <= 1.5 sqrt(CRLB of the five good ranges)
+// with >= 99 % fixed. As the node runs it (every update fixed) this seed gives 1.50; seeds 1..5
+// give 1.45..1.56: at the goal, not safely below it. What remains: ~1 % of updates whose outlier
+// cannot be named (leave-one-out leaves 5 ranges for 4 unknowns; tags outside the hull), now the
+// mixture's mean, and ~1 % whose NLOS range the chi-square test cannot see. Refusing the
+// unnameable (the library's default) gives ~1.19 with ~96 % fixed. Without the tag offset the
+// ratios are the same: the limit is the geometry, not the offset. Thresholds: achieved + margin.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -33,6 +34,7 @@ Options model_options(int dimensions) {
   o.systematic_sigma_m = kSystematic;
   o.refuse_ambiguous = false;  // as the localizer node runs it: a fix, widened, where rivals fit
   o.outliers_long_only = true;  // as the node runs it: NLOS only lengthens a range
+  o.outlier_false_alarm = 0.01;  // as the node runs it
   return o;
 }
 
@@ -159,18 +161,18 @@ TEST(OffsetNlos, SixAnchorsIn3DOneRangeLongRefusingTheUnnameable) {
   options.refuse_ambiguous = true;
   const NlosResult r = run_nlos(options);
   print_nlos("refuse ambiguous", r);
-  EXPECT_LE(r.ratio, 1.4);
-  EXPECT_GE(r.fixed, 0.93 * r.trials);
+  EXPECT_LE(r.ratio, 1.25);
+  EXPECT_GE(r.fixed, 0.95 * r.trials);
   EXPECT_GE(r.fewest, 4);
 }
 
 TEST(OffsetNlos, SixAnchorsIn3DOneRangeLongAsTheNodeRunsIt) {
   const NlosResult r = run_nlos(model_options(3));
   print_nlos("node (lenient)", r);
-  EXPECT_LE(r.ratio, 1.9);
+  EXPECT_LE(r.ratio, 1.55);
   EXPECT_EQ(r.fixed, r.trials);
   EXPECT_GE(r.fewest, 4);
-  EXPECT_GE(r.left_out, 0.96 * r.trials);
+  EXPECT_GE(r.left_out, 0.97 * r.trials);
 }
 
 }  // namespace

@@ -26,6 +26,8 @@ ReplayConfig node_config(int dimensions, TagOffset offset) {
   c.options.tag_height = 0.971;  // deploy.yaml: localizer.tag_height
   c.options.systematic_sigma_m = 0.07;
   c.options.refuse_ambiguous = false;
+  c.options.outliers_long_only = true;
+  c.options.outlier_false_alarm = 0.01;
   c.offset = offset;
   return c;
 }
@@ -40,7 +42,9 @@ TEST(LiasStatic, LoadsTheWholeRun) {
 TEST(LiasStatic, Variants) {
   for (int dims : {2, 3}) {
     ReplayConfig before = node_config(dims, TagOffset::kNone);
-    before.options.systematic_sigma_m = 0.0;
+    before.options.systematic_sigma_m = 0.0;  // and the outlier test as it was
+    before.options.outliers_long_only = false;
+    before.options.outlier_false_alarm = 1e-3;
     const std::string d = std::to_string(dims) + "-D ";
     std::printf("[lias] %s\n", describe(d + "before (stddev only)   ", replay(lias(), before), dims).c_str());
     std::printf("[lias] %s\n", describe(d + "systematic floor      ", replay(lias(), node_config(dims, TagOffset::kNone)), dims).c_str());

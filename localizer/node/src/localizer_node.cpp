@@ -82,6 +82,10 @@ localization::Options solver_options(const config::Deployment& deployment) {
   // NLOS only lengthens a range, so only a long one is left out as an outlier.
   o.systematic_sigma_m = deployment.range_model.systematic_sigma_m;
   o.outliers_long_only = true;
+  // A missed NLOS range costs metres, a good range left out a few percent of accuracy: test at a
+  // 1 % false alarm (the library's default is 0.1 %). On the LIAS run 5 of 3000 updates then
+  // leave a range out; 3-D, 6 anchors, one range +1..+3 m: RMSE 1.50 instead of 1.60 x the bound.
+  o.outlier_false_alarm = 0.01;
   o.height_prior_sigma_m = height_prior_sigma(deployment);
   return o;
 }

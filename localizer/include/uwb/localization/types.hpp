@@ -73,8 +73,10 @@ struct Options {
   // to that plane / line); a distinct consistent minimum there makes the fix ambiguous.
   bool check_mirror = true;
   // What to do when the data admit distinct solutions (mirror image, or an outlier that cannot be
-  // named): true = no fix (FixStatus::kAmbiguous); false = the better solution with a covariance
-  // widened to cover the others (a likelihood-weighted mixture), and Fix::ambiguous set.
+  // named): true = no fix (FixStatus::kAmbiguous); false = a fix with a covariance widened to
+  // cover the others (a likelihood-weighted mixture), and Fix::ambiguous set: for a mirror image
+  // the better solution, for an unnameable outlier the mixture's mean (its minimum-mean-square
+  // estimate; the likeliest member alone is metres off when it is the wrong one).
   bool refuse_ambiguous = true;
 };
 
