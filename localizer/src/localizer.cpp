@@ -87,50 +87,102 @@ double offset_variance(const Solution<D>& s, const Eigen::Matrix<double, D, D>& 
   return k + k * k * h.dot(detail::times<D>(covariance, h));
 }
 
-// The published fix from the final solution `s` over `final_set` less `skip`.
+// A fix as the steps of solve_in leave it: solution `s` over `*set` less `skip` (-1 = none).
 template <int D>
-Fix assemble_fix(const RangeSet& final_set, int skip, const RangeSet& set, const AnchorRange* input,
-                 const Solution<D>& s, const detail::OutlierDecision<D>& outlier, int dof,
-                 double threshold, bool ambiguous,
-                 const Eigen::Matrix<double, D, D>& ambiguous_covariance, int dropped,
-                 double prior_mean) noexcept {
+struct FinalFit {
+  Solution<D> s;
+  const RangeSet* set = nullptr;
+  int skip = -1;
+  int dof = 0;
+  detail::OutlierDecision<D> outlier;
+  bool ambiguous = false;  // other solutions fit too and the caller wants a fix anyway
+  Eigen::Matrix<double, D, D> ambiguous_covariance;
+};
+
+// The published fix from `f` (`set`: all usable ranges, for the rejected indices).
+template <int D>
+Fix assemble_fix(const FinalFit<D>& f, const RangeSet& set, const AnchorRange* input,
+                 double threshold, int dropped, double prior_mean) noexcept {
+  const Solution<D>& s = f.s;
   const bool consistent = s.at.chi2 <= threshold;
-  Eigen::Matrix<double, D, D> covariance = ambiguous ? ambiguous_covariance : s.covariance;
-  if (!consistent) covariance *= s.at.chi2 / dof;
+  Eigen::Matrix<double, D, D> covariance = f.ambiguous ? f.ambiguous_covariance : s.covariance;
+  if (!consistent) covariance *= s.at.chi2 / f.dof;
 
   Fix fix;
   fix.ok = true;
   fix.status = FixStatus::kOk;
-  fix.reason = ambiguous ? "other solutions fit as well; the covariance is widened to cover them"
+  fix.reason = f.ambiguous ? "other solutions fit as well; the covariance is widened to cover them"
                : !consistent ? "residuals too large for the stated noise; covariance scaled by "
                                "chi2/dof"
-               : outlier.count > 1  ? "an outlier could not be named: all candidate ranges left out"
-               : outlier.count == 1 ? "one range rejected as an outlier"
-                                    : "";
+               : f.outlier.count > 1 ? "an outlier could not be named: all candidate ranges left out"
+               : f.outlier.count == 1 ? "one range rejected as an outlier"
+                                      : "";
   fix.position = s.position;
   fix.covariance.setZero();
   fix.covariance.template topLeftCorner<D, D>() = covariance;
-  fix.anchors_used = final_set.count - (skip >= 0 ? 1 : 0);
+  fix.anchors_used = f.set->count - (f.skip >= 0 ? 1 : 0);
   fix.ranges_dropped = dropped;
   fix.residual_rms = std::sqrt(s.at.sum_sq / fix.anchors_used);
   fix.chi2 = s.at.chi2;
-  fix.dof = dof;
+  fix.dof = f.dof;
   fix.consistent = consistent;
-  fix.ambiguous = ambiguous;
+  fix.ambiguous = f.ambiguous;
   fix.iterations = s.iterations;
   fix.offset_m = prior_mean + s.at.offset;
   fix.offset_variance_m2 = offset_variance<D>(s, covariance);
-  fix.rejected_count = outlier.count;
-  for (int k = 0; k < outlier.count; ++k) {
-    const std::size_t index = set.input_index[outlier.indices[k]];
+  fix.rejected_count = f.outlier.count;
+  for (int k = 0; k < f.outlier.count; ++k) {
+    const std::size_t index = set.input_index[f.outlier.indices[k]];
     fix.rejected_indices[k] = index;
     fix.rejected_anchor_ids[k] = input[index].anchor_id;
   }
-  if (outlier.count > 0) {
+  if (f.outlier.count > 0) {
     fix.rejected_index = fix.rejected_indices[0];
     fix.rejected_anchor_id = fix.rejected_anchor_ids[0];
   }
   return fix;
+}
+
+// The outlier step, for a fix over all of `set` that failed the chi-square test: leaves out what
+// search_outlier names (several: `reduced` holds the rest). False when the outlier cannot be
+// named and the options refuse that.
+template <int D>
+bool leave_out_outliers(const RangeSet& set, const Options& o, const Thresholds& threshold,
+                        RangeSet& reduced, FinalFit<D>& f) noexcept {
+  using Kind = typename detail::OutlierDecision<D>::Kind;
+  detail::OutlierDecision<D>& outlier = f.outlier;
+  outlier = detail::search_outlier<D>(set, o, f.s, threshold);
+  Solution<D> without;
+  if (outlier.kind == Kind::kSeveral) {
+    // Leave out every candidate; when the rest cannot be solved (e.g. collinear), it is
+    // unnameable after all.
+    detail::copy_without(set, outlier.indices.data(), outlier.count, reduced);
+    if (!detail::solve_subset<D>(reduced, -1, o, without)) {
+      outlier.kind = Kind::kUnnameable;
+      outlier.count = 1;
+    }
+  }
+  if (outlier.kind == Kind::kUnnameable) {
+    if (o.refuse_ambiguous) return false;
+    f.ambiguous = true;
+    // Which range is the outlier cannot be told: the mixture's mean (the minimum-mean-square
+    // estimate) rather than its likeliest member, with the covariance about that mean.
+    const Eigen::Matrix<double, D, 1> shift = outlier.mixture_shift;
+    f.s = outlier.single;
+    f.s.position.template head<D>() += shift;
+    f.ambiguous_covariance = outlier.mixture_covariance - shift * shift.transpose();
+    f.skip = outlier.indices[0];
+    f.dof -= 1;
+  } else if (outlier.kind == Kind::kSingle) {
+    f.s = outlier.single;
+    f.skip = outlier.indices[0];
+    f.dof -= 1;
+  } else if (outlier.kind == Kind::kSeveral) {
+    f.s = without;
+    f.set = &reduced;
+    f.dof = reduced.count - D + detail::pseudo_measurements(set);
+  }
+  return true;
 }
 
 template <int D>
@@ -149,68 +201,28 @@ Fix solve_in(const RangeSet& set, const AnchorRange* input, const Options& o,
                           : "anchors collinear in the xy-plane: the 2-D fix is unobservable",
                    dropped);
   }
-  Solution<D> s;
-  if (!detail::solve_subset<D>(set, -1, o, s)) {
+  FinalFit<D> f;
+  f.set = &set;
+  f.dof = set.count - D + detail::pseudo_measurements(set);
+  if (!detail::solve_subset<D>(set, -1, o, f.s)) {
     return failure(FixStatus::kUnobservable, "information matrix singular at the fix", dropped);
   }
-
-  // The ranges of the final solve: `*final_set` less `skip` (-1 = none).
-  const RangeSet* final_set = &set;
-  int skip = -1;
   RangeSet reduced;
-  detail::OutlierDecision<D> outlier;
-  int dof = set.count - D + detail::pseudo_measurements(set);
-  // Set when other solutions fit too and the caller wants a fix anyway (!refuse_ambiguous).
-  bool ambiguous = false;
-  Eigen::Matrix<double, D, D> ambiguous_covariance;
-  if (s.at.chi2 > threshold[dof] && o.reject_outliers && set.count >= o.outlier_min_anchors) {
-    using Kind = typename detail::OutlierDecision<D>::Kind;
-    outlier = detail::search_outlier<D>(set, o, s, threshold);
-    Solution<D> without;
-    if (outlier.kind == Kind::kSeveral) {
-      // Leave out every candidate; when the rest cannot be solved (e.g. collinear), it is
-      // unnameable after all.
-      detail::copy_without(set, outlier.indices.data(), outlier.count, reduced);
-      if (!detail::solve_subset<D>(reduced, -1, o, without)) {
-        outlier.kind = Kind::kUnnameable;
-        outlier.count = 1;
-      }
-    }
-    if (outlier.kind == Kind::kUnnameable) {
-      if (o.refuse_ambiguous) {
-        return failure(FixStatus::kAmbiguous,
-                       "a range is an outlier but this geometry cannot tell which one", dropped);
-      }
-      ambiguous = true;
-      ambiguous_covariance = outlier.mixture_covariance;
-    }
-    if (outlier.kind == Kind::kSingle || outlier.kind == Kind::kUnnameable) {
-      s = outlier.single;
-      skip = outlier.indices[0];
-      dof -= 1;
-      if (ambiguous) {
-        // Which range is the outlier cannot be told: the mixture's mean (the minimum-mean-square
-        // estimate) rather than its likeliest member, with the covariance about that mean.
-        const Eigen::Matrix<double, D, 1> shift = outlier.mixture_shift;
-        s.position.template head<D>() += shift;
-        ambiguous_covariance -= shift * shift.transpose();
-      }
-    } else if (outlier.kind == Kind::kSeveral) {
-      s = without;
-      final_set = &reduced;
-      dof = reduced.count - D + detail::pseudo_measurements(set);
-    }
+  if (f.s.at.chi2 > threshold[f.dof] && o.reject_outliers && set.count >= o.outlier_min_anchors &&
+      !leave_out_outliers<D>(set, o, threshold, reduced, f)) {
+    return failure(FixStatus::kAmbiguous,
+                   "a range is an outlier but this geometry cannot tell which one", dropped);
   }
   if (o.check_mirror) {
-    const bool same_set = final_set == &set && skip < 0;
+    const bool same_set = f.set == &set && f.skip < 0;
     const detail::AnchorGeometry g =
-        same_set ? geometry : detail::anchor_geometry<D>(*final_set, skip);
+        same_set ? geometry : detail::anchor_geometry<D>(*f.set, f.skip);
     if (g.degenerate && !height_known) {
       return failure(FixStatus::kUnobservable,
                      "the anchors left after outlier rejection are coplanar / collinear", dropped);
     }
-    if (!g.degenerate && !resolve_mirror<D>(*final_set, skip, g, o, threshold[dof], s, ambiguous,
-                                            ambiguous_covariance)) {
+    if (!g.degenerate && !resolve_mirror<D>(*f.set, f.skip, g, o, threshold[f.dof], f.s,
+                                            f.ambiguous, f.ambiguous_covariance)) {
       return failure(FixStatus::kAmbiguous,
                      D == 3 ? "anchors nearly coplanar: the mirror image across their plane "
                               "fits the ranges as well"
@@ -219,12 +231,11 @@ Fix solve_in(const RangeSet& set, const AnchorRange* input, const Options& o,
                      dropped);
     }
   }
-  if (!s.converged && s.last_step2 > 1.0) {
+  if (!f.s.converged && f.s.last_step2 > 1.0) {
     return failure(FixStatus::kNotConverged,
                    "Gauss-Newton still moving by more than one standard deviation", dropped);
   }
-  return assemble_fix<D>(*final_set, skip, set, input, s, outlier, dof, threshold[dof], ambiguous,
-                         ambiguous_covariance, dropped, prior_mean);
+  return assemble_fix<D>(f, set, input, threshold[f.dof], dropped, prior_mean);
 }
 
 }  // namespace

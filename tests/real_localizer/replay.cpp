@@ -35,7 +35,7 @@ Score replay(const Run& run, const ReplayConfig& config) {
   localization::TagOffsetTracker tracker(config.tracker);
   const int dims = config.options.dimensions;
   Score score;
-  std::vector<double> horizontal;
+  std::vector<double> horizontal, sigma_z;
   int covered[3] = {0, 0, 0};
   double offset_sum = 0.0;
   for (const TagUpdate& u : run.updates) {
@@ -48,6 +48,7 @@ Score replay(const Run& run, const ReplayConfig& config) {
     offset_sum += fix.offset_m;
     const Eigen::Vector3d error = fix.position - u.truth;
     horizontal.push_back(error.head<2>().norm());
+    sigma_z.push_back(std::sqrt(fix.covariance(2, 2)));
     for (int k = 0; k < dims; ++k) {
       covered[k] += std::fabs(error[k]) <= 3.0 * std::sqrt(fix.covariance(k, k)) ? 1 : 0;
     }
@@ -58,6 +59,7 @@ Score replay(const Run& run, const ReplayConfig& config) {
   score.p95_horizontal_m = quantile(horizontal, 0.95);
   for (int k = 0; k < 3; ++k) score.coverage[k] = covered[k] / n;
   score.mean_offset_m = offset_sum / n;
+  score.median_sigma_z_m = quantile(sigma_z, 0.5);
   return score;
 }
 
@@ -65,12 +67,13 @@ std::string describe(const std::string& label, const Score& s, int dimensions) {
   char line[320];
   std::snprintf(line, sizeof line,
                 "%s: horizontal mean %.4f median %.4f p95 %.4f m, fixed %d/%d, left a range out %d, "
-                "3-sigma coverage x %.1f %% y %.1f %% z %s, mean offset %+.3f m",
+                "3-sigma coverage x %.1f %% y %.1f %% z %s (median sigma z %.3f m), mean offset "
+                "%+.3f m",
                 label.c_str(), s.mean_horizontal_m, s.median_horizontal_m, s.p95_horizontal_m,
                 s.fixed, s.updates, s.left_out, 100.0 * s.coverage[0], 100.0 * s.coverage[1],
                 dimensions == 3 ? (std::to_string(100.0 * s.coverage[2]).substr(0, 5) + " %").c_str()
                                 : "-",
-                s.mean_offset_m);
+                s.median_sigma_z_m, s.mean_offset_m);
   return line;
 }
 

@@ -30,6 +30,7 @@ struct Score {
   double p95_horizontal_m = 0.0;
   double coverage[3] = {0.0, 0.0, 0.0};  // share of fixes with |error| <= 3 sigma, per axis
   double mean_offset_m = 0.0;            // mean Fix::offset_m
+  double median_sigma_z_m = 0.0;         // 3-D: median of z's standard deviation
 };
 
 Score replay(const Run& run, const ReplayConfig& config);

@@ -82,7 +82,8 @@ TEST(LiasStatic, TwoDimensionalWithTheTrackedTagOffset) {
 // 3-D misses the 0.08 m target (0.112 m): the anchors lie in one plane 7 cm above the tags, where
 // a height dz off that plane lengthens range i by ~dz^2 / (2 r_i), nearly a common offset, so the
 // fit trades the tag offset (prior N(0, 0.15^2)) against |dz| ~ 1 m and the horizontal position
-// follows. z's sigma says so (~0.4 m); the horizontal error is still below plain 3-D least
+// follows. z's sigma says so (median 1.5 m: the mirror image across the anchors' plane fits as
+// well and the covariance covers both); the horizontal error is still below plain 3-D least
 // squares (0.117 m). Knowledge of the height (2-D, or the height prior below) brings it to 0.08 m.
 TEST(LiasStatic, ThreeDimensionalWithTheTrackedTagOffset) {
   const Score s = replay(lias(), node_config(3, TagOffset::kTracked));
