@@ -12,6 +12,7 @@ inline constexpr int kCalibratorEndToEnd = 120;
 inline constexpr int kCalibratorStart = 121;
 inline constexpr int kCalibratorStateFile = 122;
 inline constexpr int kCalibratorRefusal = 123;
+inline constexpr int kCalibratorRealRound = 124;  // tests/integration/calibrator_real_round_test.cpp
 inline constexpr int kBridgeTiers = 130;
 inline constexpr int kBridgePansShell = 131;
 inline constexpr int kBridgePansTlv = 132;
