@@ -192,6 +192,11 @@ LocalizerConfig read_localizer(const Reader& r, const YAML::Node& n) {
   r.require_map(n, "localizer");
   if (n["dimensions"]) l.dimensions = static_cast<int>(r.integer(n["dimensions"], "localizer.dimensions", 2, 3));
   if (n["tag_height"]) l.tag_height = r.number(n["tag_height"], "localizer.tag_height");
+  if (n["tag_height"] && l.dimensions == 3) l.height_prior_sigma_m = 0.3;
+  if (n["height_prior_sigma_m"]) {
+    l.height_prior_sigma_m = r.number(n["height_prior_sigma_m"], "localizer.height_prior_sigma_m");
+    if (!(l.height_prior_sigma_m >= 0.0)) r.fail("localizer.height_prior_sigma_m", "must be >= 0 (0 = no prior)");
+  }
   if (n["use_propagated_map"])
     l.use_propagated_map = r.boolean(n["use_propagated_map"], "localizer.use_propagated_map");
   return l;

@@ -102,6 +102,29 @@ TEST(Deployment, DefaultsWhenSectionsAreAbsent) {
   EXPECT_TRUE(d.devices.empty());
 }
 
+TEST(Deployment, RangeModelAndRealRangeDefaults) {
+  const Deployment d = parse(kAnchors);
+  EXPECT_DOUBLE_EQ(d.range_model.systematic_sigma_m, 0.07);  // fitted: docs/real_ranges.md
+  EXPECT_DOUBLE_EQ(d.range_model.offset_sigma_m, 0.06);
+  EXPECT_TRUE(d.calibrator.estimate_bias);
+  EXPECT_FALSE(d.calibrator.refuse_ambiguous_outliers);
+  EXPECT_DOUBLE_EQ(d.localizer.height_prior_sigma_m, 0.0);  // no tag_height given
+  const Deployment given = parse(std::string(kAnchors) +
+                                 "range_model: {systematic_sigma_m: 0.1, offset_sigma_m: 0}\n"
+                                 "calibrator: {refuse_ambiguous_outliers: true}\n"
+                                 "localizer: {dimensions: 3, tag_height: 1.2}\n");
+  EXPECT_DOUBLE_EQ(given.range_model.systematic_sigma_m, 0.1);
+  EXPECT_DOUBLE_EQ(given.range_model.offset_sigma_m, 0.0);
+  EXPECT_TRUE(given.calibrator.refuse_ambiguous_outliers);
+  EXPECT_DOUBLE_EQ(given.localizer.height_prior_sigma_m, 0.3);  // 3-D with tag_height: a soft prior
+  EXPECT_DOUBLE_EQ(parse(std::string(kAnchors) + "localizer: {dimensions: 3, tag_height: 1.2, height_prior_sigma_m: 0}\n")
+                       .localizer.height_prior_sigma_m,
+                   0.0);
+  EXPECT_EQ(error_of(std::string(kAnchors) + "range_model: {systematic_sigma_m: -1}\n"),
+            "site.yaml: range_model.systematic_sigma_m: must be in 0..10 metres");
+  EXPECT_EQ(error_of(std::string(kAnchors) + "range_model: 3\n"), "site.yaml: range_model: expected a mapping of keys");
+}
+
 TEST(Deployment, MissingFile) {
   try {
     uwb::config::load_deployment("/nonexistent/deploy.yaml");

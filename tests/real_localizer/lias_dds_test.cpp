@@ -22,6 +22,7 @@
 #include "uwb/dds/reader.hpp"
 #include "uwb/dds/stamp.hpp"
 #include "uwb/dds/topics.hpp"
+#include "domains.hpp"
 #include "uwb/dds/writer.hpp"
 
 namespace uwb::real_data {
@@ -30,8 +31,7 @@ namespace {
 using namespace std::chrono_literals;
 namespace msg = uwb_msgs::msg;
 
-// Not in tests/support/domains.hpp (owned elsewhere): the localizer's integration range 110-119.
-constexpr int kDomain = 113;
+constexpr int kDomain = uwb::test::domain::kLocalizerRealRun;
 constexpr double kStampBaseS = 1000.0;  // recorded times start at 0; a zero stamp means "none"
 
 using Key = std::tuple<std::uint16_t, std::int32_t, std::uint32_t>;  // tag, sec, nanosec
@@ -75,18 +75,23 @@ msg::RangeArray ranges_of(const TagUpdate& u) {
   return ra;
 }
 
-std::string deployment() {
-  std::string d = "domain_id: " + std::to_string(kDomain) + "\nnetwork: lias\nanchors:\n";
+// The data set's localizer settings (3-D: tag_height also gives the default height prior).
+std::string deployment(int dims, int domain) {
+  std::string d = "domain_id: " + std::to_string(domain) + "\nnetwork: lias\nanchors:\n";
   for (int id = 1; id <= 8; ++id) d += "  - {id: " + std::to_string(id) + "}\n";
-  return d + "localizer: {dimensions: 2, tag_height: 0.971}\n";
+  return d + "localizer: {dimensions: " + std::to_string(dims) + ", tag_height: 0.971}\n";
 }
 
-TEST(LiasOverDds, EveryUpdateFixedAsInTheLibraryReplay) {
+class LiasOverDds : public ::testing::TestWithParam<int> {};
+
+TEST_P(LiasOverDds, EveryUpdateFixedAsInTheLibraryReplay) {
+  const int dims = GetParam();
+  const int domain = dims == 3 ? uwb::test::domain::kLocalizerRealRun3d : kDomain;
   const real_data::Run run = load_run(std::string(UWB_REAL_DATA_DIR) + "/lias_static_pos4");
   test::TempDir dir("lias_dds");
-  const std::string cfg = dir.write("deploy.yaml", deployment());
+  const std::string cfg = dir.write("deploy.yaml", deployment(dims, domain));
   dds::ParticipantOptions po;
-  po.domain_id = kDomain;
+  po.domain_id = domain;
   po.name = "lias_dds_test";
   dds::Participant participant(po);
   dds::Writer<msg::AnchorMapPubSubType> maps(participant, dds::kAnchors);
@@ -99,7 +104,7 @@ TEST(LiasOverDds, EveryUpdateFixedAsInTheLibraryReplay) {
     fixes[Key{f.tag(), f.header().stamp().sec(), f.header().stamp().nanosec()}] = f;
   });
   test::Process localizer("uwb_localizer", {"--config", cfg}, dir.file("localizer.log"),
-                          {{"ROS_DOMAIN_ID", std::to_string(kDomain)}});
+                          {{"ROS_DOMAIN_ID", std::to_string(domain)}});
   ASSERT_TRUE(test::eventually(
       [&] { return ranges.matched_readers() > 0 && reader.matched_writers() > 0; }, 10s))
       << localizer.output();
@@ -120,7 +125,7 @@ TEST(LiasOverDds, EveryUpdateFixedAsInTheLibraryReplay) {
 
   std::lock_guard<std::mutex> lock(mutex);
   double sum = 0.0;
-  int covered[2] = {0, 0}, matched = 0;
+  int covered[3] = {0, 0, 0}, matched = 0;
   for (const TagUpdate& u : run.updates) {
     const builtin_interfaces::msg::Time t = stamp_of(u.stamp_s);
     const auto it = fixes.find(Key{u.tag, t.sec(), t.nanosec()});
@@ -129,18 +134,20 @@ TEST(LiasOverDds, EveryUpdateFixedAsInTheLibraryReplay) {
     const Eigen::Vector3d error = dds::to_vector(it->second.position()) - u.truth;
     const Eigen::Matrix3d cov = dds::from_row_major(it->second.covariance());
     sum += error.head<2>().norm();
-    for (int k = 0; k < 2; ++k) covered[k] += std::fabs(error[k]) <= 3.0 * std::sqrt(cov(k, k));
+    for (int k = 0; k < dims; ++k) covered[k] += std::fabs(error[k]) <= 3.0 * std::sqrt(cov(k, k));
   }
   const double n = std::max(1, matched);
-  std::printf("[lias dds] 2-D uwb_localizer: %d of %zu updates fixed, horizontal mean %.4f m, "
-              "3-sigma coverage x %.1f %% y %.1f %%\n",
-              matched, run.updates.size(), sum / n, 100.0 * covered[0] / n, 100.0 * covered[1] / n);
+  std::printf("[lias dds] %d-D uwb_localizer: %d of %zu updates fixed, horizontal mean %.4f m, "
+              "3-sigma coverage x %.1f %% y %.1f %% z %.1f %%\n",
+              dims, matched, run.updates.size(), sum / n, 100.0 * covered[0] / n, 100.0 * covered[1] / n,
+              dims == 3 ? 100.0 * covered[2] / n : 0.0);
   EXPECT_EQ(matched, static_cast<int>(run.updates.size()));
   EXPECT_LE(sum / n, 0.083);
-  EXPECT_GE(covered[0], 0.95 * n);
-  EXPECT_GE(covered[1], 0.95 * n);
+  for (int k = 0; k < dims; ++k) EXPECT_GE(covered[k], 0.95 * n) << "axis " << k;
   EXPECT_NE(localizer.output().find("range offset"), std::string::npos) << localizer.output();
 }
+
+INSTANTIATE_TEST_SUITE_P(Dimensions, LiasOverDds, ::testing::Values(2, 3));
 
 }  // namespace
 }  // namespace uwb::real_data

@@ -49,25 +49,6 @@ double wall_now_s() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
 
-// localizer.height_prior_sigma_m (metres; 3-D: a prior N(tag_height, sigma^2) on the tag's height,
-// for anchors nearly in one plane). Not a field of config::LocalizerConfig yet, so read from the
-// document here; 0 (the default) = no prior.
-double height_prior_sigma(const config::Deployment& deployment) {
-  const YAML::Node& root = deployment.root;
-  if (!root || !root.IsMap() || !root["localizer"] || !root["localizer"].IsMap()) return 0.0;
-  const YAML::Node value = root["localizer"]["height_prior_sigma_m"];
-  if (!value) return 0.0;
-  double sigma = -1.0;
-  try {
-    sigma = value.as<double>();
-  } catch (const YAML::Exception&) {
-  }
-  if (!(std::isfinite(sigma) && sigma >= 0.0))
-    throw std::invalid_argument(deployment.file.string() +
-                                ": localizer.height_prior_sigma_m must be a number >= 0");
-  return sigma;
-}
-
 }  // namespace
 
 localization::Options solver_options(const config::Deployment& deployment) {
@@ -86,7 +67,7 @@ localization::Options solver_options(const config::Deployment& deployment) {
   // 1 % false alarm (the library's default is 0.1 %). On the LIAS run 5 of 3000 updates then
   // leave a range out; 3-D, 6 anchors, one range +1..+3 m: RMSE 1.50 instead of 1.60 x the bound.
   o.outlier_false_alarm = 0.01;
-  o.height_prior_sigma_m = height_prior_sigma(deployment);
+  o.height_prior_sigma_m = deployment.localizer.height_prior_sigma_m;
   return o;
 }
 

@@ -89,6 +89,10 @@ struct CalibratorConfig {
 struct LocalizerConfig {
   int dimensions = 3;
   double tag_height = 0.0;
+  // 3-D: a prior N(tag_height, height_prior_sigma_m^2) on a tag's height, for anchors (nearly) in
+  // one plane, where ranges barely see the height and trade it for the tag's range offset. By
+  // default 0.3 m when tag_height is given in 3-D, else none (0); the key overrides.
+  double height_prior_sigma_m = 0.0;
   bool use_propagated_map = true;  // also take /uwb/anchors/propagated (odometry between calibrations)
 };
 
