@@ -4,6 +4,8 @@
 add_library(uwb_sim_world
   src/motion.cpp
   src/ranging.cpp
+  src/dwm1001.cpp
+  src/pair_errors.cpp
   src/world.cpp
   src/ground_truth.cpp)
 add_library(uwb::sim_world ALIAS uwb_sim_world)

@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "uwb/sim/dwm1001.hpp"
 #include "yaml_section.hpp"
 
 namespace uwb::sim {
@@ -21,12 +22,44 @@ std::string hex_id(uint16_t id) {
   return buf;
 }
 
+// `model: dwm1001` starts from the fitted preset of the link (anchors: the TIERS firmware's raw
+// rounds; tags: PANS; see dwm1001.hpp), `model: simple` (the default) from `m`; the other keys
+// then override single parameters.
+RangingModel ranging_preset(const YamlReader& r, const YAML::Node& n, const std::string& key,
+                            bool anchors, RangingModel m) {
+  if (!n["model"]) return m;
+  const std::string name = r.string(n["model"], key + ".model");
+  if (name == "simple") return m;
+  if (name == "dwm1001") return anchors ? dwm1001_tiers_model() : dwm1001_pans_model();
+  r.fail(key + ".model", "unknown ranging model '" + name + "' (expected simple or dwm1001)");
+}
+
+void read_pair_keys(const YamlReader& r, const YAML::Node& n, const std::string& key, RangingModel& m) {
+  auto num = [&](const char* k, double& v, double lo, double hi) {
+    if (n[k]) v = r.number_in(n[k], key + "." + k, lo, hi);
+  };
+  num("device_offset_mean", m.device_offset_mean, -10.0, 10.0);
+  num("device_offset_sd", m.device_offset_sd, 0.0, 10.0);
+  num("pair_sigma", m.pair_sigma, 0.0, 10.0);
+  num("pair_correlation_m", m.pair_correlation_m, 1e-6, 1e6);
+  num("pair_nlos_fraction", m.pair_nlos_fraction, 0.0, 1.0);
+  num("pair_nlos_min", m.pair_nlos_min, 1e-6, 100.0);
+  num("pair_nlos_max", m.pair_nlos_max, 1e-6, 100.0);
+  num("pair_far_nlos_fraction", m.pair_far_nlos_fraction, 0.0, 1.0);
+  num("pair_far_nlos_min", m.pair_far_nlos_min, 1e-6, 100.0);
+  num("pair_far_nlos_max", m.pair_far_nlos_max, 1e-6, 100.0);
+}
+
 RangingModel read_ranging(const YamlReader& r, const YAML::Node& n, const std::string& key,
-                          RangingModel m) {
+                          bool anchors, RangingModel m) {
   if (!n) return m;
   r.require_map(n, key);
-  r.only_keys(n, key, {"sigma", "sigma_per_m", "offset", "bias_per_m", "quantum", "nlos_probability",
-                       "nlos_min", "nlos_max", "dropout_probability", "max_range"});
+  r.only_keys(n, key, {"model", "sigma", "sigma_per_m", "offset", "bias_per_m", "quantum", "nlos_probability",
+                       "nlos_min", "nlos_max", "dropout_probability", "max_range", "device_offset_mean",
+                       "device_offset_sd", "pair_sigma", "pair_correlation_m", "pair_nlos_fraction",
+                       "pair_nlos_min", "pair_nlos_max", "pair_far_nlos_fraction", "pair_far_nlos_min",
+                       "pair_far_nlos_max"});
+  m = ranging_preset(r, n, key, anchors, m);
   if (n["sigma"]) m.sigma = r.number_in(n["sigma"], key + ".sigma", 0.0, 10.0);
   if (n["sigma_per_m"]) m.sigma_per_m = r.number_in(n["sigma_per_m"], key + ".sigma_per_m", 0.0, 1.0);
   if (n["offset"]) m.offset = r.number_in(n["offset"], key + ".offset", -10.0, 10.0);
@@ -37,6 +70,7 @@ RangingModel read_ranging(const YamlReader& r, const YAML::Node& n, const std::s
   if (n["nlos_max"]) m.nlos_max = r.number_in(n["nlos_max"], key + ".nlos_max", 1e-6, 100.0);
   if (n["dropout_probability"]) m.dropout_probability = r.number_in(n["dropout_probability"], key + ".dropout_probability", 0.0, 1.0);
   if (n["max_range"]) m.max_range = r.number_in(n["max_range"], key + ".max_range", 0.0, 10000.0);
+  read_pair_keys(r, n, key, m);
   if (const std::string why = validate(m); !why.empty()) r.fail(key, why);
   return m;
 }
@@ -213,8 +247,8 @@ Scenario scenario_from_deployment(config::Deployment deployment) {
   if (const YAML::Node ranging = key("ranging")) {
     r.require_map(ranging, "sim.ranging");
     r.only_keys(ranging, "sim.ranging", {"anchors", "tags"});
-    w.anchor_ranging = read_ranging(r, ranging["anchors"], "sim.ranging.anchors", w.anchor_ranging);
-    w.tag_ranging = read_ranging(r, ranging["tags"], "sim.ranging.tags", w.tag_ranging);
+    w.anchor_ranging = read_ranging(r, ranging["anchors"], "sim.ranging.anchors", true, w.anchor_ranging);
+    w.tag_ranging = read_ranging(r, ranging["tags"], "sim.ranging.tags", false, w.tag_ranging);
   }
 
   s.tiers.measurements_per_pair = d.calibrator.measurements_per_pair;

@@ -1,5 +1,6 @@
 #include "uwb/sim/world.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 #include <stdexcept>
@@ -41,9 +42,22 @@ void check_entities(const std::vector<EntityConfig>& list, EntityKind kind, cons
   }
 }
 
+// Standard scores, anchors first (adding tags never changes the anchors' offsets).
+std::vector<double> draw_scores(std::size_t count, std::mt19937_64& rng) {
+  std::normal_distribution<double> z(0.0, 1.0);
+  std::vector<double> out(count);
+  for (double& v : out) v = z(rng);
+  return out;
+}
+
 }  // namespace
 
-World::World(WorldConfig config) : config_(std::move(config)) {
+World::World(WorldConfig config)
+    : config_(std::move(config)),
+      anchor_pairs_(config_.anchor_ranging, config_.anchors.size() * config_.anchors.size(),
+                    derive_seed(config_.seed, 4)),
+      tag_pairs_(config_.tag_ranging, config_.anchors.size() * config_.tags.size(),
+                 derive_seed(config_.seed, 5)) {
   if (!(config_.step_s > 0.0) || !std::isfinite(config_.step_s)) fail("step_s must be > 0");
   if (!config_.area.min.allFinite() || !config_.area.max.allFinite() ||
       (config_.area.max - config_.area.min).minCoeff() < 0.0) {
@@ -68,6 +82,9 @@ World::World(WorldConfig config) : config_(std::move(config)) {
   motion_rng_.seed(derive_seed(config_.seed, 0));
   round_rng_.seed(derive_seed(config_.seed, 1));
   tag_rng_.seed(derive_seed(config_.seed, 2));
+  std::mt19937_64 offset_rng(derive_seed(config_.seed, 3));
+  anchor_z_ = draw_scores(anchors_.size(), offset_rng);
+  tag_z_ = draw_scores(tags_.size(), offset_rng);
 }
 
 void World::step() {
@@ -104,6 +121,34 @@ double World::true_tag_distance(std::size_t tag, std::size_t anchor) const {
   return (tags_.at(tag).position - anchors_.at(anchor).position).norm();
 }
 
+double World::anchor_device_offset(std::size_t i) const {
+  return device_offset(config_.anchor_ranging, anchor_z_.at(i));
+}
+
+double World::anchor_device_offset_in_tag_ranging(std::size_t i) const {
+  return device_offset(config_.tag_ranging, anchor_z_.at(i));
+}
+
+double World::tag_device_offset(std::size_t tag) const {
+  return device_offset(config_.tag_ranging, tag_z_.at(tag));
+}
+
+std::size_t World::anchor_pair(std::size_t i, std::size_t j) const {
+  return std::min(i, j) * anchors_.size() + std::max(i, j);
+}
+
+double World::anchor_pair_error(std::size_t i, std::size_t j) const {
+  const std::size_t k = anchor_pair(i, j);
+  return anchor_pairs_.core(k) + anchor_pairs_.nlos_excess(k);
+}
+
+double World::anchor_link_error(std::size_t i, std::size_t j) {
+  const std::size_t lo = std::min(i, j), hi = std::max(i, j);
+  const Eigen::Vector3d relative = anchors_.at(hi).position - anchors_.at(lo).position;
+  return anchor_device_offset(i) + anchor_device_offset(j) +
+         anchor_pairs_.measure(anchor_pair(i, j), relative);
+}
+
 RangingRound World::anchor_round(int measurements_per_pair) {
   if (measurements_per_pair < 1) throw std::invalid_argument("measurements_per_pair must be >= 1");
   RangingRound r;
@@ -116,14 +161,15 @@ RangingRound World::anchor_round(int measurements_per_pair) {
     for (std::size_t j = 0; j < n; ++j) {
       if (i == j) continue;
       r.pairs[i * n + j] = measure_pair(config_.anchor_ranging, true_anchor_distance(i, j),
-                                        measurements_per_pair, round_rng_);
+                                        measurements_per_pair, round_rng_, anchor_link_error(i, j));
     }
   }
   return r;
 }
 
 std::optional<double> World::anchor_range(std::size_t i, std::size_t j) {
-  return sample_range(config_.anchor_ranging, true_anchor_distance(i, j), round_rng_);
+  return sample_range(config_.anchor_ranging, true_anchor_distance(i, j), round_rng_,
+                      anchor_link_error(i, j));
 }
 
 std::vector<TagRange> World::tag_ranges(std::size_t tag) {
@@ -133,7 +179,10 @@ std::vector<TagRange> World::tag_ranges(std::size_t tag) {
     TagRange r;
     r.anchor_index = a;
     r.anchor_id = config_.anchors[a].id;
-    if (const auto d = sample_range(config_.tag_ranging, true_tag_distance(tag, a), tag_rng_)) {
+    const Eigen::Vector3d relative = anchors_[a].position - tags_.at(tag).position;
+    const double link = tag_device_offset(tag) + anchor_device_offset_in_tag_ranging(a) +
+                        tag_pairs_.measure(tag * anchors_.size() + a, relative);
+    if (const auto d = sample_range(config_.tag_ranging, true_tag_distance(tag, a), tag_rng_, link)) {
       r.valid = true;
       r.distance = *d;
     }

@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 
 #include "uwb/sim/motion.hpp"
+#include "uwb/sim/pair_errors.hpp"
 #include "uwb/sim/ranging.hpp"
 
 namespace uwb::sim {
@@ -85,12 +86,29 @@ class World {
   // One update of a tag: a measurement to every anchor, in anchor order.
   std::vector<TagRange> tag_ranges(std::size_t tag);
 
+  // The true per-device offsets of this run (the dwm1001 model; 0 in the simple model): what
+  // anchor i adds to every inter-anchor range (anchor ranging model), and what anchor i and tag k
+  // add to every tag range (tag ranging model). The site-wide `offset` is not included.
+  double anchor_device_offset(std::size_t i) const;
+  double anchor_device_offset_in_tag_ranging(std::size_t i) const;
+  double tag_device_offset(std::size_t tag) const;
+  // The anchor pair's current systematic error and NLOS excess (PairErrors; 0 before its first
+  // measurement).
+  double anchor_pair_error(std::size_t i, std::size_t j) const;
+
  private:
   WorldConfig config_;
   std::vector<MotionState> anchors_;
   std::vector<MotionState> tags_;
   std::vector<Eigen::Vector3d> anchor_positions_;
   uint64_t step_ = 0;
+  std::size_t anchor_pair(std::size_t i, std::size_t j) const;  // unordered pair slot
+  double anchor_link_error(std::size_t i, std::size_t j);       // offsets + pair error now
+  // Standard scores of the devices' offsets (one per device and run; see dwm1001.hpp).
+  std::vector<double> anchor_z_;
+  std::vector<double> tag_z_;
+  PairErrors anchor_pairs_;
+  PairErrors tag_pairs_;  // slot tag * anchor_count() + anchor
   // Separate streams, so that e.g. how often tags are ranged does not change the trajectories.
   std::mt19937_64 motion_rng_;
   std::mt19937_64 round_rng_;
