@@ -1,6 +1,7 @@
 # Tests of the simulated world and the DWM1001 emulator.
 add_executable(uwb_sim_world_test
   test_ranging.cpp
+  test_dwm1001.cpp
   test_motion.cpp
   test_world.cpp
   test_ground_truth.cpp)

@@ -1,9 +1,11 @@
 // The sim: section: what it builds, and one-line errors naming the key.
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
 #include <gtest/gtest.h>
 
+#include "uwb/sim/dwm1001.hpp"
 #include "uwb/sim/fault.hpp"
 #include "uwb/sim/scenario.hpp"
 
@@ -131,6 +133,44 @@ TEST(Scenario, ErrorsAreOneLineNamingTheKey) {
   }
 }
 
+TEST(Scenario, TheDwm1001ModelIsAPresetTheKeysOverride) {
+  const Scenario s = parse(edit("anchors: {sigma: 0.03, offset: 0.3574, nlos_probability: 0.05}",
+                                "anchors: {model: dwm1001, pair_sigma: 0.05, device_offset_mean: 0.2}\n"
+                                "    tags: {model: dwm1001, pair_correlation_m: 2, pair_far_nlos_fraction: 0}"));
+  const RangingModel preset = dwm1001_tiers_model();
+  const RangingModel& a = s.world.anchor_ranging;
+  EXPECT_DOUBLE_EQ(a.pair_sigma, 0.05);
+  EXPECT_DOUBLE_EQ(a.device_offset_mean, 0.2);
+  EXPECT_DOUBLE_EQ(a.device_offset_sd, preset.device_offset_sd);
+  EXPECT_DOUBLE_EQ(a.pair_nlos_fraction, preset.pair_nlos_fraction);
+  EXPECT_DOUBLE_EQ(a.sigma, preset.sigma);
+  EXPECT_DOUBLE_EQ(a.quantum, 0.01);
+  const RangingModel& t = s.world.tag_ranging;
+  EXPECT_DOUBLE_EQ(t.device_offset_mean, dwm1001_pans_model().device_offset_mean);
+  EXPECT_DOUBLE_EQ(t.pair_correlation_m, 2.0);
+  EXPECT_DOUBLE_EQ(t.pair_far_nlos_fraction, 0.0);
+  EXPECT_DOUBLE_EQ(t.quantum, 0.001);
+  // The new keys work without the preset; the simple model keeps them at 0.
+  const Scenario plain = parse(kBase);
+  EXPECT_FALSE(plain.world.anchor_ranging.has_pair_errors());
+  EXPECT_DOUBLE_EQ(plain.world.anchor_ranging.device_offset_sd, 0.0);
+  struct Case {
+    std::string from, to, expect;
+  };
+  const Case bad[] = {
+      {"nlos_probability: 0.05}", "model: dwm1000}", "/base/test.yaml: sim.ranging.anchors.model: unknown ranging model 'dwm1000'"},
+      {"nlos_probability: 0.05}", "pair_sigmaa: 0.1}", "/base/test.yaml: sim.ranging.anchors.pair_sigmaa: unknown key"},
+      {"nlos_probability: 0.05}", "pair_sigma: -0.1}", "/base/test.yaml: sim.ranging.anchors.pair_sigma: must be in"},
+      {"nlos_probability: 0.05}", "pair_nlos_fraction: 0.7, pair_far_nlos_fraction: 0.5}",
+       "/base/test.yaml: sim.ranging.anchors: pair_nlos_fraction + pair_far_nlos_fraction must be <= 1"},
+      {"nlos_probability: 0.05}", "pair_nlos_min: 0.8}", "/base/test.yaml: sim.ranging.anchors: pair_nlos_max must be >= pair_nlos_min"},
+  };
+  for (const Case& c : bad) {
+    const std::string e = error_of(edit(c.from, c.to));
+    EXPECT_EQ(e.rfind(c.expect, 0), 0u) << "got: " << e << "\nwanted: " << c.expect;
+  }
+}
+
 TEST(Scenario, WithoutASimSectionNeedsKnownPositions) {
   const std::string no_sim = "anchors:\n  - {id: 1, position: [0,0,0]}\n  - {id: 2, position: [5,0,0]}\n  - {id: 3, position: [0,5,0]}\n";
   const Scenario s = parse(no_sim);
@@ -153,15 +193,22 @@ TEST(Scenario, TheDemoDeploymentLoads) {
     EXPECT_LE(a.motion.max_step, 0.1);
     EXPECT_EQ(a.motion.kind, MotionKind::Paper);
   }
-  // The tiers devices remove the simulated raw antenna delay.
+  // Real DWM1001 ranges (the dwm1001 model): the tiers devices' constant correction removes the
+  // raw antenna delays but for a common remainder of a few cm a pair and the devices' spread.
+  const RangingModel& ar = s.world.anchor_ranging;
   for (const auto& d : s.deployment.devices) {
     if (d.protocol == config::Protocol::TiersAutocal) {
-      EXPECT_NEAR(d.range_offset, -s.world.anchor_ranging.offset, 1e-9);
+      EXPECT_LT(std::abs(d.range_offset + ar.offset + 2.0 * ar.device_offset_mean), 0.05);
     }
     EXPECT_EQ(d.port.rfind("/tmp/uwb-demo/", 0), 0u);
   }
-  EXPECT_GE(s.world.anchor_ranging.sigma, 0.03);
-  EXPECT_LE(s.world.anchor_ranging.sigma, 0.05);
+  EXPECT_NEAR(ar.device_offset_sd, 0.055, 0.01);
+  EXPECT_NEAR(ar.pair_sigma, 0.07, 0.01);
+  EXPECT_GT(ar.pair_nlos_fraction, 0.0);
+  EXPECT_GE(ar.sigma, 0.02);
+  EXPECT_LE(ar.sigma, 0.03);
+  EXPECT_DOUBLE_EQ(ar.quantum, 0.01);
+  EXPECT_GT(s.world.tag_ranging.pair_sigma, 0.0);
   // A round fits well inside a recalibration period.
   EXPECT_LT(s.tiers.round_seconds(4), 1.5);
   // Everything moves: anchors drift by at most 0.1 m per step, tags follow inside the hull.
