@@ -96,3 +96,39 @@ TEST(NlosFourAnchors, AnOutlierThatCannotBeLocatedIsRefusedNotSolvedWrong) {
 
 }  // namespace
 }  // namespace uwb::calibration
+
+namespace uwb::calibration {
+namespace {
+
+TEST(NlosSixAnchors, EveryRoundIsAnswered) {
+  // What real teams deploy: 6 anchors in 2-D, 2 of the 15 pairs NLOS (+0.3..+3 m), sigma 5 cm,
+  // published as the deployment does (refuse_ambiguous_outliers: false). Measured (seeds below):
+  // square 100 of 100 answered at 1.21 x the outlier-free bound; random layouts 100 of 100 at
+  // 2.3 x, where the refusing library answers 71 at 1.06 x. Of the 29 rounds it refuses, 28 are
+  // solved as well as an oracle that knows the NLOS pairs; one (two NLOS pairs on one anchor,
+  // excesses partly absorbed) names the wrong pair and is 0.69 m off, and that one round sets
+  // the RMSE. The goal (every round answered at <= 1.5 x) is not met on random layouts.
+  struct Expect {
+    sim::Layout layout;
+    double max_ratio;
+  };
+  for (const Expect e : {Expect{sim::Layout::Square, 1.3}, Expect{sim::Layout::Random, 2.5}}) {
+    sim::Case c;
+    c.anchors = 6;
+    c.layout = e.layout;
+    c.trials = 100;
+    c.noise.nlos_fraction = 2.0 / 15.0;
+    c.noise.nlos_exact = true;
+    c.seed = 2006u + (e.layout == sim::Layout::Random ? 7u : 0u);
+    Options o;
+    o.refuse_ambiguous_outliers = false;  // the deployment's default
+    const sim::Outcome robust = sim::run_case(c, o);
+    sim::print_outcome("Robust, 2 NLOS pairs of 15", c, robust);
+    EXPECT_EQ(robust.solved, c.trials) << robust.first_refusal;
+    EXPECT_LE(robust.ratio(), e.max_ratio);
+    EXPECT_GE(robust.nlos_flagged, robust.nlos_pairs * 95 / 100);
+  }
+}
+
+}  // namespace
+}  // namespace uwb::calibration
