@@ -1,0 +1,111 @@
+#include "dwm1001_monte_carlo.hpp"
+
+#include <uwb/calibration/calibrator.hpp>
+#include <uwb/sim/dwm1001.hpp>
+#include <uwb/sim/world.hpp>
+
+#include <Eigen/Dense>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+namespace uwb::study::testing {
+
+namespace cal = uwb::calibration;
+
+namespace {
+
+// N anchors around an ellipse with jitter (3..7 m from the centre), 0.3 m high, standing still:
+// the corrected dwm1001 model (as the bridge's range_offset leaves the TIERS rounds).
+sim::WorldConfig network(int anchors, std::uint64_t seed) {
+  std::mt19937_64 rng(sim::derive_seed(seed, 0x1A7));
+  std::uniform_real_distribution<double> jitter(-0.25, 0.25), radius(3.0, 7.0);
+  sim::WorldConfig w;
+  w.seed = seed;
+  w.area.min = Eigen::Vector3d(-20, -20, 0);
+  w.area.max = Eigen::Vector3d(20, 20, 2);
+  for (int k = 0; k < anchors; ++k) {
+    const double a = 2.0 * M_PI * k / anchors + jitter(rng), r = radius(rng);
+    sim::EntityConfig e;
+    e.id = static_cast<std::uint16_t>(k + 1);
+    e.position = Eigen::Vector3d(r * std::cos(a), 0.8 * r * std::sin(a), 0.3);
+    w.anchors.push_back(e);
+  }
+  w.anchor_ranging = sim::dwm1001_tiers_corrected_model();
+  return w;
+}
+
+// The round as the calibrator takes it; `oracle`: minus the devices' true offsets.
+std::vector<cal::PairRange> ranges_of(const sim::World& world, const sim::RangingRound& round, bool oracle) {
+  std::vector<cal::PairRange> out;
+  for (std::size_t i = 0; i < round.size(); ++i)
+    for (std::size_t j = 0; j < round.size(); ++j) {
+      const sim::PairStats& s = round.at(i, j);
+      if (i == j || !s.valid) continue;
+      const double known = oracle ? world.anchor_device_offset(i) + world.anchor_device_offset(j) : 0.0;
+      out.push_back({round.anchor_ids[i], round.anchor_ids[j], s.mean - known, s.sd, s.samples});
+    }
+  return out;
+}
+
+// Mean distance after the best rigid (or mirrored) 2-D alignment of `map` onto `truth`.
+double aligned_error(const std::vector<Eigen::Vector2d>& map, const std::vector<Eigen::Vector2d>& truth) {
+  const double n = static_cast<double>(map.size());
+  Eigen::Vector2d cm = Eigen::Vector2d::Zero(), ct = Eigen::Vector2d::Zero();
+  for (std::size_t i = 0; i < map.size(); ++i) cm += map[i] / n, ct += truth[i] / n;
+  Eigen::Matrix2d h = Eigen::Matrix2d::Zero();
+  for (std::size_t i = 0; i < map.size(); ++i) h += (map[i] - cm) * (truth[i] - ct).transpose();
+  const Eigen::JacobiSVD<Eigen::Matrix2d> svd(h, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const Eigen::Matrix2d rot = svd.matrixV() * svd.matrixU().transpose();  // orthogonal, det +-1
+  double sum = 0.0;
+  for (std::size_t i = 0; i < map.size(); ++i) sum += (rot * (map[i] - cm) + ct - truth[i]).norm();
+  return sum / n;
+}
+
+cal::Options options(bool estimate_bias, double offset_sigma_m) {
+  cal::Options o;
+  o.dimensions = 2;
+  o.estimate_bias = estimate_bias;
+  o.systematic_sigma_m = 0.07;
+  o.offset_sigma_m = offset_sigma_m;
+  o.refuse_ambiguous_outliers = false;
+  return o;
+}
+
+void solve(Way& way, const std::vector<cal::AnchorSpec>& specs, const std::vector<cal::PairRange>& ranges,
+           const cal::Options& o, const std::vector<Eigen::Vector2d>& truth) {
+  ++way.rounds;
+  const cal::Result r = cal::calibrate(specs, ranges, o);
+  if (!r.ok) return;
+  std::vector<Eigen::Vector2d> map;
+  for (const cal::AnchorEstimate& a : r.anchors) map.push_back(a.position.head<2>());
+  way.mean_error_m += aligned_error(map, truth);
+  ++way.answered;
+}
+
+}  // namespace
+
+MonteCarlo dwm1001_monte_carlo(int anchors, int runs, int samples, std::uint64_t seed) {
+  MonteCarlo mc;
+  for (int run = 0; run < runs; ++run) {
+    sim::World world(network(anchors, sim::derive_seed(seed, static_cast<std::uint64_t>(run))));
+    std::vector<cal::AnchorSpec> specs;
+    std::vector<Eigen::Vector2d> truth;
+    for (std::size_t i = 0; i < world.anchor_count(); ++i) {
+      specs.push_back({world.anchor_id(i), 0.3, std::nullopt, false});
+      truth.push_back(world.anchor_position(i).head<2>());
+    }
+    const sim::RangingRound round = world.anchor_round(samples);
+    const std::vector<cal::PairRange> measured = ranges_of(world, round, false);
+    solve(mc.estimated, specs, measured, options(true, 0.06), truth);
+    solve(mc.oracle, specs, ranges_of(world, round, true), options(false, 0.0), truth);
+    solve(mc.common, specs, measured, options(true, 0.0), truth);
+    solve(mc.no_offsets, specs, measured, options(false, 0.0), truth);
+  }
+  for (Way* w : {&mc.estimated, &mc.oracle, &mc.common, &mc.no_offsets})
+    if (w->answered) w->mean_error_m /= static_cast<double>(w->answered);
+  return mc;
+}
+
+}  // namespace uwb::study::testing
