@@ -32,17 +32,34 @@
 #                                                                      # the anchors; z stays
 #   ranging:                # what a measurement of true distance d looks like
 #     anchors:              # anchor <-> anchor (the TIERS rounds); defaults shown
-#       sigma: 0.04         #   noise stddev sigma + sigma_per_m * d, metres
+#       model: simple       #   simple: the keys below from these defaults | dwm1001: real DWM1001
+#                           #   ranges, fitted to the TIERS/LIAS data (docs/real_ranges.md,
+#                           #   sim/include/uwb/sim/dwm1001.hpp), the keys below then override it
+#       sigma: 0.04         #   noise stddev sigma + sigma_per_m * d, metres (dwm1001: 0.025)
 #       sigma_per_m: 0.0
 #       offset: 0.0         #   site-wide constant offset (antenna delay); bias = offset + bias_per_m * d
 #       bias_per_m: 0.0
 #       quantum: 0.01       #   values truncated to this (the firmware's (int)(m*100)); 0 = none
 #       nlos_probability: 0 #   chance a link is NLOS for a measurement: + uniform [nlos_min, nlos_max]
-#       nlos_min: 0.3
+#       nlos_min: 0.3       #   (dwm1001: 0; its NLOS belongs to the pair's geometry, below)
 #       nlos_max: 3.0
 #       dropout_probability: 0   # chance a measurement (a whole pair in a round) is missing
 #       max_range: 0        #   nothing beyond this true distance (0 = no limit)
+#       device_offset_mean: 0    # each device adds mean + sd * z to every range it takes part in,
+#       device_offset_sd: 0      #   z ~ N(0,1) once per device and run (one z per device for both
+#                                #   links; dwm1001 anchors: 0.19 / 0.055 raw, tags: 0.088 / 0.06)
+#       pair_sigma: 0            # a pair's systematic error, the same for all its samples, fixed
+#                                #   while the pair stands (dwm1001: anchors 0.07, tags 0.053) ...
+#       pair_correlation_m: 0.5  #   ... an AR(1) in the pair's relative-position change:
+#                                #   rho = exp(-|change| / this) between two measurements
+#       pair_nlos_fraction: 0    # share of pairs whose geometry adds a NLOS excess uniform in
+#       pair_nlos_min: 0.15      #   [pair_nlos_min, pair_nlos_max] (dwm1001: anchors 0.08,
+#       pair_nlos_max: 0.7       #   tags 0.04), re-drawn with probability 1 - rho
+#       pair_far_nlos_fraction: 0  # ... and a rarer share with a large one (dwm1001: 0.01, 0.005)
+#       pair_far_nlos_min: 0.5
+#       pair_far_nlos_max: 3.0
 #     tags: {...}           # tag <-> anchor (PANS); same keys; defaults sigma 0.05, quantum 0.001
+#                           #   (dwm1001: sigma 0.02, quantum 0.001, the LIAS fit)
 #   tiers:                  # timing of a round: N(N-1) pairs x (pair_timeout_s + M x interval)
 #     measurements_per_pair: M   # default calibrator.measurements_per_pair
 #     pair_timeout_s: 0.065
@@ -136,23 +153,11 @@ sim:
     - {id: 0x1A02, position: [5.5, 4.0, 1.0], motion: {model: in_hull, noise: 0.01}}
     - {id: 0x1A03, position: [4.0, 3.0, 1.0], motion: {model: in_hull, noise: 0.01}}
   ranging:
-    anchors:                 # the TIERS firmware's raw ranges: +35.74 cm antenna delay, which the
-      sigma: 0.035           # devices' range_offset removes, and DWM1001-like noise
-      sigma_per_m: 0.001
-      offset: 0.3574
-      quantum: 0.01
-      nlos_probability: 0.02
-      nlos_min: 0.3
-      nlos_max: 2.0
-      dropout_probability: 0.01
-    tags:
-      sigma: 0.04
-      sigma_per_m: 0.001
-      offset: 0.0
-      quantum: 0.001
-      nlos_probability: 0.02
-      nlos_min: 0.3
-      nlos_max: 2.0
+    anchors:                 # the TIERS firmware's raw ranges, as real DWM1001s give them: every
+      model: dwm1001         # device +0.19 +- 0.055 m (the devices' range_offset -0.3574 leaves
+      dropout_probability: 0.01  # +0.02 m a pair and the spread), pair errors of 0.07 m, NLOS pairs
+    tags:                    # PANS: +0.088 +- 0.06 m per device (the localizer tracks each tag's
+      model: dwm1001         # offset), pair errors of 0.053 m
       dropout_probability: 0.02
   pans:
     max_anchors: 4

@@ -85,23 +85,11 @@ sim:
     - {id: 0x1A02, position: [5.5, 4.0, 1.0], motion: {model: in_hull, noise: 0.01}}
     - {id: 0x1A03, position: [4.0, 3.0, 1.0], motion: {model: in_hull, noise: 0.01}}
   ranging:
-    anchors:                 # the TIERS firmware's raw ranges: +35.74 cm antenna delay, which the
-      sigma: 0.035           # devices' range_offset removes, and DWM1001-like noise
-      sigma_per_m: 0.001
-      offset: 0.3574
-      quantum: 0.01
-      nlos_probability: 0.02
-      nlos_min: 0.3
-      nlos_max: 2.0
-      dropout_probability: 0.01
-    tags:
-      sigma: 0.04
-      sigma_per_m: 0.001
-      offset: 0.0
-      quantum: 0.001
-      nlos_probability: 0.02
-      nlos_min: 0.3
-      nlos_max: 2.0
+    anchors:                 # the TIERS firmware's raw ranges, as real DWM1001s give them: every
+      model: dwm1001         # device +0.19 +- 0.055 m (the devices' range_offset -0.3574 leaves
+      dropout_probability: 0.01  # +0.02 m a pair and the spread), pair errors of 0.07 m, NLOS pairs
+    tags:                    # PANS: +0.088 +- 0.06 m per device (the localizer tracks each tag's
+      model: dwm1001         # offset), pair errors of 0.053 m
       dropout_probability: 0.02
   pans:
     max_anchors: 4
