@@ -1,6 +1,7 @@
 # uwb::localization — DDS-free tag multilateration (linear fix, Gauss-Newton, outlier rejection,
 # the tag's range offset and its tracker).
 add_library(uwb_localization STATIC
+  src/anchor_offset_learner.cpp
   src/chi_square.cpp
   src/crlb.cpp
   src/localizer.cpp

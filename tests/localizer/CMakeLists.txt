@@ -2,6 +2,7 @@
 # degenerate-input tests.
 add_executable(test_localizer
   test_accuracy.cpp
+  test_anchor_offset_learner.cpp
   test_ambiguity.cpp
   test_chi_square.cpp
   test_concurrency.cpp

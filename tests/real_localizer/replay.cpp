@@ -28,20 +28,40 @@ double quantile(std::vector<double> values, double q) {
   return values[static_cast<std::size_t>(q * (values.size() - 1) + 0.5)];
 }
 
+std::vector<localization::AnchorOffsetLearner::MapAnchor> map_of(const Run& run) {
+  std::vector<localization::AnchorOffsetLearner::MapAnchor> map;
+  for (const auto& [id, p] : run.anchors) map.push_back({id, 0.0, 0.0});
+  return map;
+}
+
 }  // namespace
 
 Score replay(const Run& run, const ReplayConfig& config) {
   const localization::Localizer localizer(config.options);
   localization::TagOffsetTracker tracker(config.tracker);
+  localization::AnchorOffsetLearner learner(config.learner);
+  learner.set_map(map_of(run));
   const int dims = config.options.dimensions;
   Score score;
   std::vector<double> horizontal, sigma_z;
   int covered[3] = {0, 0, 0};
   double offset_sum = 0.0;
-  for (const TagUpdate& u : run.updates) {
-    ++score.updates;
-    const localization::Fix fix = localizer.solve(u.ranges, prior_for(config, tracker, u));
+  std::vector<localization::AnchorRange> ranges;
+  for (std::size_t index = 0; index < run.updates.size(); ++index) {
+    const TagUpdate& u = run.updates[index];
+    ranges = u.ranges;
+    for (auto& r : ranges) {
+      const auto it = config.known_anchor_offsets.find(r.anchor_id);
+      if (it != config.known_anchor_offsets.end()) r.range_offset_m += it->second;
+    }
+    if (config.learn_anchor_offsets) learner.apply(ranges, u.stamp_s);
+    const localization::Fix fix = localizer.solve(ranges, prior_for(config, tracker, u));
     if (config.offset == TagOffset::kTracked) tracker.update(u.tag, u.stamp_s, fix, dims);
+    if (config.learn_anchor_offsets && (!config.learn_from || config.learn_from(index, u))) {
+      learner.learn(u.tag, u.stamp_s, ranges, fix, config.options);
+    }
+    if (config.score && !config.score(index, u)) continue;
+    ++score.updates;
     if (!fix.ok) continue;
     ++score.fixed;
     score.left_out += fix.rejected_count > 0 ? 1 : 0;
@@ -60,6 +80,11 @@ Score replay(const Run& run, const ReplayConfig& config) {
   for (int k = 0; k < 3; ++k) score.coverage[k] = covered[k] / n;
   score.mean_offset_m = offset_sum / n;
   score.median_sigma_z_m = quantile(sigma_z, 0.5);
+  if (config.learn_anchor_offsets) {
+    for (const auto& [id, p] : run.anchors) {
+      if (const auto e = learner.estimate(id, run.updates.back().stamp_s)) score.learnt[id] = *e;
+    }
+  }
   return score;
 }
 

@@ -2,9 +2,11 @@
 // the fixes against the truth: horizontal error, share fixed, 3-sigma coverage per axis.
 #pragma once
 
+#include <functional>
 #include <string>
 
 #include "real_data.hpp"
+#include "uwb/localization/anchor_offset_learner.hpp"
 #include "uwb/localization/tag_offset_tracker.hpp"
 
 namespace uwb::real_data {
@@ -19,6 +21,15 @@ struct ReplayConfig {
   localization::Options options;
   TagOffset offset = TagOffset::kTracked;
   localization::TagOffsetOptions tracker;
+  // The anchors' offsets learnt from the fixes (AnchorOffsetLearner), as the node runs it.
+  bool learn_anchor_offsets = false;
+  localization::AnchorOffsetOptions learner;
+  // Which updates the learner learns from and which are scored (index into Run::updates);
+  // empty = all. For held-out evaluations: learn on some, score the others.
+  std::function<bool(std::size_t, const TagUpdate&)> learn_from;
+  std::function<bool(std::size_t, const TagUpdate&)> score;
+  // Instead of learning: the anchors' offsets known (an oracle), added to every range's offset.
+  std::map<std::uint16_t, double> known_anchor_offsets;
 };
 
 struct Score {
@@ -31,6 +42,7 @@ struct Score {
   double coverage[3] = {0.0, 0.0, 0.0};  // share of fixes with |error| <= 3 sigma, per axis
   double mean_offset_m = 0.0;            // mean Fix::offset_m
   double median_sigma_z_m = 0.0;         // 3-D: median of z's standard deviation
+  std::map<std::uint16_t, localization::AnchorOffsetLearner::Estimate> learnt;  // at the end
 };
 
 Score replay(const Run& run, const ReplayConfig& config);

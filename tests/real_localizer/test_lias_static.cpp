@@ -6,7 +6,9 @@
 // here. Thresholds are what this run achieves, with a small margin.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
+#include <map>
 
 #include "replay.hpp"
 
@@ -59,6 +61,70 @@ TEST(LiasStatic, Variants) {
     char label[64];
     std::snprintf(label, sizeof label, "3-D tracked, z ~ N(%.3f, 0.3^2)", height);
     std::printf("[lias] %s\n", describe(label, replay(lias(), c), 3).c_str());
+  }
+}
+
+// The anchors' offsets from the truth (an oracle no deployment has): each pair's mean error
+// d - |truth - a| split into a per-tag and a per-anchor part (two-way additive fit), the anchors'
+// part about its mean.
+std::map<std::uint16_t, double> oracle_anchor_offsets(const Run& run) {
+  std::map<std::pair<std::uint16_t, std::uint16_t>, std::pair<double, int>> pair;  // (tag, anchor)
+  for (const TagUpdate& u : run.updates) {
+    for (const auto& r : u.ranges) {
+      auto& p = pair[{u.tag, r.anchor_id}];
+      p.first += r.distance_m - (u.truth - r.anchor_position).norm();
+      ++p.second;
+    }
+  }
+  std::map<std::uint16_t, double> tag_mean, anchor;
+  std::map<std::uint16_t, int> tag_n;
+  for (const auto& [key, p] : pair) {
+    tag_mean[key.first] += p.first / p.second;
+    ++tag_n[key.first];
+  }
+  for (auto& [tag, m] : tag_mean) m /= tag_n[tag];
+  for (const auto& [key, p] : pair) anchor[key.second] += (p.first / p.second - tag_mean[key.first]) / tag_n.size();
+  return anchor;
+}
+
+ReplayConfig with_learner(ReplayConfig c) {
+  c.learn_anchor_offsets = true;
+  c.learner.systematic_sigma_m = c.options.systematic_sigma_m;
+  return c;
+}
+
+TEST(LiasStatic, AnchorOffsetVariants) {
+  const auto oracle = oracle_anchor_offsets(lias());
+  for (const auto& [id, o] : oracle) std::printf("[lias] oracle anchor %u offset %+.3f m\n", id, o);
+  const std::size_t half = lias().updates.size() / 2;
+  for (int dims : {2, 3}) {
+    ReplayConfig base = node_config(dims, TagOffset::kTracked);
+    if (dims == 3) base.options.height_prior_sigma_m = 0.3;
+    const std::string d = std::to_string(dims) + "-D ";
+    std::printf("[lias] %s\n", describe(d + "no learner            ", replay(lias(), base), dims).c_str());
+    ReplayConfig o = base;
+    o.known_anchor_offsets = oracle;
+    std::printf("[lias] %s\n", describe(d + "oracle anchor offsets ", replay(lias(), o), dims).c_str());
+    const ReplayConfig all = with_learner(base);
+    const Score s = replay(lias(), all);
+    std::printf("[lias] %s\n", describe(d + "learner, all updates  ", s, dims).c_str());
+    for (const auto& [id, e] : s.learnt) std::printf("[lias]   anchor %u learnt %+.3f sd %.3f (oracle %+.3f)\n", id, e.offset_m, std::sqrt(e.variance_m2), oracle.at(id));
+    ReplayConfig split = with_learner(base);
+    split.learn_from = [half](std::size_t i, const TagUpdate&) { return i < half; };
+    split.score = [half](std::size_t i, const TagUpdate&) { return i >= half; };
+    std::printf("[lias] %s\n", describe(d + "learn 1st half, score 2nd", replay(lias(), split), dims).c_str());
+    ReplayConfig second = base;
+    second.score = split.score;
+    std::printf("[lias] %s\n", describe(d + "no learner, 2nd half  ", replay(lias(), second), dims).c_str());
+    for (std::uint16_t held : {100, 101, 102}) {
+      ReplayConfig loto = with_learner(base);
+      loto.learn_from = [held](std::size_t, const TagUpdate& u) { return u.tag != held; };
+      loto.score = [held](std::size_t, const TagUpdate& u) { return u.tag == held; };
+      ReplayConfig none = base;
+      none.score = loto.score;
+      std::printf("[lias] %s\n", describe(d + "tag " + std::to_string(held) + " held out, learner", replay(lias(), loto), dims).c_str());
+      std::printf("[lias] %s\n", describe(d + "tag " + std::to_string(held) + " no learner     ", replay(lias(), none), dims).c_str());
+    }
   }
 }
 
