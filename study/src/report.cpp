@@ -94,7 +94,7 @@ std::vector<MethodResult> run_study(const StudyOptions& options) {
 std::string markdown_tables(const std::vector<MethodResult>& results, const StudyOptions& options) {
   std::ostringstream md;
   for (Case c : {Case::Clean, Case::Realistic}) {
-    md << "### " << (c == Case::Clean ? "Clean line of sight" : "Realistic DWM1001 errors (site offset, NLOS, dropouts)")
+    md << "### " << (c == Case::Clean ? "Clean line of sight" : "Realistic DWM1001 ranges (the dwm1001 model: device offsets, pair errors, NLOS pairs, dropouts)")
        << "\n\n"
        << "| method | anchor mean | anchor p50 | anchor p95 | anchor RMS / CRLB | tag mean | tag p50 | tag p95 | "
           "tag RMS / CRLB | fixes | calibrations/min | refused |\n"

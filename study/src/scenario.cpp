@@ -1,7 +1,8 @@
 #include "scenario.hpp"
 
+#include <uwb/sim/dwm1001.hpp>
+
 #include <cmath>
-#include <random>
 #include <vector>
 
 namespace uwb::study {
@@ -47,13 +48,7 @@ sim::WorldConfig make_world(Case c, std::uint64_t seed) {
   if (c == Case::Clean) {
     r.sigma = 0.04;
   } else {
-    std::mt19937_64 rng(sim::derive_seed(seed, 0x5173));
-    r.sigma = 0.035;
-    r.sigma_per_m = 0.001;
-    r.offset = std::uniform_real_distribution<double>(-0.30, 0.05)(rng);
-    r.nlos_probability = 0.05;
-    r.nlos_min = 0.5;
-    r.nlos_max = 2.0;
+    r = sim::dwm1001_tiers_corrected_model();  // the devices' offsets are drawn by the world
     r.dropout_probability = 0.01;
   }
   w.tag_ranging.sigma = kTagSigma;
@@ -62,7 +57,9 @@ sim::WorldConfig make_world(Case c, std::uint64_t seed) {
 }
 
 double pair_mean_sigma(const sim::WorldConfig& world, double distance_m) {
-  return world.anchor_ranging.stddev_at(distance_m) / std::sqrt(static_cast<double>(kMeasurementsPerPair));
+  const double sample = world.anchor_ranging.stddev_at(distance_m);
+  const double pair = world.anchor_ranging.pair_sigma;
+  return std::sqrt(sample * sample / static_cast<double>(kMeasurementsPerPair) + pair * pair);
 }
 
 }  // namespace uwb::study
