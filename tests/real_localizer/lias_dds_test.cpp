@@ -1,16 +1,20 @@
 // The LIAS static run (tests/data/real/lias_static_pos4) through the real uwb_localizer process
 // over loopback DDS: the surveyed map on /uwb/anchors, every tag update on /uwb/ranges with its
 // recorded time; the TagFix coming back are scored against the truth like the library replay
-// (test_lias_static): every update fixed, mean horizontal error <= 0.083 m in 2-D, 3-sigma
-// coverage >= 95 % per axis, and the node logs each tag's offset estimate.
+// (test_lias_static): every update fixed, mean horizontal error <= 0.083 m, p95 <= 0.135 m,
+// 3-sigma coverage >= 95 % per axis, and the node logs each tag's offset estimate and the anchor
+// offsets it learns (AnchorOffsetLearner: on this static run they do not move the fixes, see
+// test_lias_static's AnchorOffsetVariants).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
 #include <mutex>
 #include <thread>
 #include <tuple>
+#include <vector>
 
 #include <uwb_msgs/msg/AnchorMapPubSubTypes.h>
 #include <uwb_msgs/msg/RangeArrayPubSubTypes.h>
@@ -125,6 +129,7 @@ TEST_P(LiasOverDds, EveryUpdateFixedAsInTheLibraryReplay) {
 
   std::lock_guard<std::mutex> lock(mutex);
   double sum = 0.0;
+  std::vector<double> horizontal;
   int covered[3] = {0, 0, 0}, matched = 0;
   for (const TagUpdate& u : run.updates) {
     const builtin_interfaces::msg::Time t = stamp_of(u.stamp_s);
@@ -134,17 +139,24 @@ TEST_P(LiasOverDds, EveryUpdateFixedAsInTheLibraryReplay) {
     const Eigen::Vector3d error = dds::to_vector(it->second.position()) - u.truth;
     const Eigen::Matrix3d cov = dds::from_row_major(it->second.covariance());
     sum += error.head<2>().norm();
+    horizontal.push_back(error.head<2>().norm());
     for (int k = 0; k < dims; ++k) covered[k] += std::fabs(error[k]) <= 3.0 * std::sqrt(cov(k, k));
   }
   const double n = std::max(1, matched);
-  std::printf("[lias dds] %d-D uwb_localizer: %d of %zu updates fixed, horizontal mean %.4f m, "
-              "3-sigma coverage x %.1f %% y %.1f %% z %.1f %%\n",
-              dims, matched, run.updates.size(), sum / n, 100.0 * covered[0] / n, 100.0 * covered[1] / n,
-              dims == 3 ? 100.0 * covered[2] / n : 0.0);
+  std::sort(horizontal.begin(), horizontal.end());
+  const auto quantile = [&](double q) {
+    return horizontal.empty() ? NAN : horizontal[static_cast<std::size_t>(q * (horizontal.size() - 1) + 0.5)];
+  };
+  std::printf("[lias dds] %d-D uwb_localizer: %d of %zu updates fixed, horizontal mean %.4f median "
+              "%.4f p95 %.4f m, 3-sigma coverage x %.1f %% y %.1f %% z %.1f %%\n",
+              dims, matched, run.updates.size(), sum / n, quantile(0.5), quantile(0.95),
+              100.0 * covered[0] / n, 100.0 * covered[1] / n, dims == 3 ? 100.0 * covered[2] / n : 0.0);
   EXPECT_EQ(matched, static_cast<int>(run.updates.size()));
   EXPECT_LE(sum / n, 0.083);
+  EXPECT_LE(quantile(0.95), 0.135);
   for (int k = 0; k < dims; ++k) EXPECT_GE(covered[k], 0.95 * n) << "axis " << k;
   EXPECT_NE(localizer.output().find("range offset"), std::string::npos) << localizer.output();
+  EXPECT_NE(localizer.output().find("learnt anchor range offsets"), std::string::npos) << localizer.output();
 }
 
 INSTANTIATE_TEST_SUITE_P(Dimensions, LiasOverDds, ::testing::Values(2, 3));

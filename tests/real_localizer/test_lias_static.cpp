@@ -2,8 +2,8 @@
 // under 8 surveyed anchors at ~1.04 m, 1000 updates each, every range long by the anchors' and
 // the tag's antenna delays (+0.18 m on average). Replayed through uwb::localization with the
 // shared range model (range_model defaults: systematic 0.07 m) and the tag offset tracker, as the
-// localizer node runs it. The map carries no range offsets (0/0), so "map offsets" change nothing
-// here. Thresholds are what this run achieves, with a small margin.
+// localizer node runs it (with the anchor offset learner). The map carries no range offsets (0/0),
+// so "map offsets" change nothing here. Thresholds are what this run achieves, with a small margin.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -64,6 +64,11 @@ TEST(LiasStatic, Variants) {
   }
 }
 
+void expect_honest(const Score& s, int dimensions) {
+  EXPECT_EQ(s.fixed, s.updates);
+  for (int k = 0; k < dimensions; ++k) EXPECT_GE(s.coverage[k], 0.95) << "axis " << k;
+}
+
 // The anchors' offsets from the truth (an oracle no deployment has): each pair's mean error
 // d - |truth - a| split into a per-tag and a per-anchor part (two-way additive fit), the anchors'
 // part about its mean.
@@ -93,50 +98,91 @@ ReplayConfig with_learner(ReplayConfig c) {
   return c;
 }
 
-TEST(LiasStatic, AnchorOffsetVariants) {
-  const auto oracle = oracle_anchor_offsets(lias());
-  for (const auto& [id, o] : oracle) std::printf("[lias] oracle anchor %u offset %+.3f m\n", id, o);
+struct LearnerVariants {
+  Score none, oracle, learnt;
+  Score split, split_none;                  // learn on the first half (then frozen), score the second
+  Score held_out[3], held_out_none[3];      // per tag: learn from the other two, score it
+};
+
+void print(const std::string& label, const Score& s, int dims) {
+  std::printf("[lias] %s\n", describe(label, s, dims).c_str());
+}
+
+// The anchor offset learner on this run: everything learnt from everything, and the two fair
+// splits, each beside the same updates without the learner and with the truth's anchor offsets.
+LearnerVariants learner_variants(int dims) {
   const std::size_t half = lias().updates.size() / 2;
+  ReplayConfig base = node_config(dims, TagOffset::kTracked);
+  if (dims == 3) base.options.height_prior_sigma_m = 0.3;
+  LearnerVariants v;
+  v.none = replay(lias(), base);
+  ReplayConfig oracle = base;
+  oracle.known_anchor_offsets = oracle_anchor_offsets(lias());
+  v.oracle = replay(lias(), oracle);
+  v.learnt = replay(lias(), with_learner(base));
+  ReplayConfig split = with_learner(base);
+  split.learn_from = [half](std::size_t i, const TagUpdate&) { return i < half; };
+  split.score = [half](std::size_t i, const TagUpdate&) { return i >= half; };
+  v.split = replay(lias(), split);
+  ReplayConfig split_none = base;
+  split_none.score = split.score;
+  v.split_none = replay(lias(), split_none);
+  for (int k = 0; k < 3; ++k) {
+    const std::uint16_t held = static_cast<std::uint16_t>(100 + k);
+    ReplayConfig loto = with_learner(base);
+    loto.learn_from = [held](std::size_t, const TagUpdate& u) { return u.tag != held; };
+    loto.score = [held](std::size_t, const TagUpdate& u) { return u.tag == held; };
+    v.held_out[k] = replay(lias(), loto);
+    ReplayConfig none = base;
+    none.score = loto.score;
+    v.held_out_none[k] = replay(lias(), none);
+  }
+  const std::string d = std::to_string(dims) + "-D" + (dims == 3 ? " z prior 0.3 " : " ");
+  print(d + "no learner                 ", v.none, dims);
+  print(d + "oracle anchor offsets      ", v.oracle, dims);
+  print(d + "learner, all updates       ", v.learnt, dims);
+  const auto truth = oracle_anchor_offsets(lias());
+  for (const auto& [id, e] : v.learnt.learnt) {
+    std::printf("[lias]   anchor %u learnt %+.3f m (sd %.3f), truth %+.3f m\n", id, e.offset_m,
+                std::sqrt(e.variance_m2), truth.at(id));
+  }
+  print(d + "2nd half, learnt on 1st    ", v.split, dims);
+  print(d + "2nd half, no learner       ", v.split_none, dims);
+  for (int k = 0; k < 3; ++k) {
+    print(d + "tag " + std::to_string(100 + k) + ", learnt on others ", v.held_out[k], dims);
+    print(d + "tag " + std::to_string(100 + k) + ", no learner       ", v.held_out_none[k], dims);
+  }
+  return v;
+}
+
+// What the learner can and cannot do here. The tags stand still within 0.3 m of each other, 2-5 m
+// from the anchors: the offset pattern that moves a fix is the one that mimics a move of the
+// tag, and three nearly equal geometries cannot tell the two apart (the truth's offsets would
+// give 0.0525 m). The learner, counting a standing tag's pair errors as one draw, learns only the
+// part of the offsets its residuals show, which moves no fix: on every held-out part it is
+// within a few mm of no learner, better or worse. Trusting the 1000 updates per pair as
+// independent (systematic 0) fits the pair errors into tag moves: 0.27 m. Where tags move
+// (test_anchor_offset_learner) the same learner comes within a few % of the oracle.
+TEST(LiasStatic, AnchorOffsetLearner) {
   for (int dims : {2, 3}) {
-    ReplayConfig base = node_config(dims, TagOffset::kTracked);
-    if (dims == 3) base.options.height_prior_sigma_m = 0.3;
-    const std::string d = std::to_string(dims) + "-D ";
-    std::printf("[lias] %s\n", describe(d + "no learner            ", replay(lias(), base), dims).c_str());
-    ReplayConfig o = base;
-    o.known_anchor_offsets = oracle;
-    std::printf("[lias] %s\n", describe(d + "oracle anchor offsets ", replay(lias(), o), dims).c_str());
-    const ReplayConfig all = with_learner(base);
-    const Score s = replay(lias(), all);
-    std::printf("[lias] %s\n", describe(d + "learner, all updates  ", s, dims).c_str());
-    for (const auto& [id, e] : s.learnt) std::printf("[lias]   anchor %u learnt %+.3f sd %.3f (oracle %+.3f)\n", id, e.offset_m, std::sqrt(e.variance_m2), oracle.at(id));
-    ReplayConfig split = with_learner(base);
-    split.learn_from = [half](std::size_t i, const TagUpdate&) { return i < half; };
-    split.score = [half](std::size_t i, const TagUpdate&) { return i >= half; };
-    std::printf("[lias] %s\n", describe(d + "learn 1st half, score 2nd", replay(lias(), split), dims).c_str());
-    ReplayConfig second = base;
-    second.score = split.score;
-    std::printf("[lias] %s\n", describe(d + "no learner, 2nd half  ", replay(lias(), second), dims).c_str());
-    for (std::uint16_t held : {100, 101, 102}) {
-      ReplayConfig loto = with_learner(base);
-      loto.learn_from = [held](std::size_t, const TagUpdate& u) { return u.tag != held; };
-      loto.score = [held](std::size_t, const TagUpdate& u) { return u.tag == held; };
-      ReplayConfig none = base;
-      none.score = loto.score;
-      std::printf("[lias] %s\n", describe(d + "tag " + std::to_string(held) + " held out, learner", replay(lias(), loto), dims).c_str());
-      std::printf("[lias] %s\n", describe(d + "tag " + std::to_string(held) + " no learner     ", replay(lias(), none), dims).c_str());
+    const LearnerVariants v = learner_variants(dims);
+    EXPECT_LE(v.oracle.mean_horizontal_m, 0.055);
+    for (const Score* s : {&v.learnt, &v.split}) expect_honest(*s, dims);
+    EXPECT_LE(v.learnt.mean_horizontal_m, v.none.mean_horizontal_m + 0.002);
+    EXPECT_LE(v.split.mean_horizontal_m, v.split_none.mean_horizontal_m + 0.002);
+    for (int k = 0; k < 3; ++k) {
+      expect_honest(v.held_out[k], dims);
+      EXPECT_LE(v.held_out[k].mean_horizontal_m, v.held_out_none[k].mean_horizontal_m + 0.002);
     }
   }
 }
 
-void expect_honest(const Score& s, int dimensions) {
-  EXPECT_EQ(s.fixed, s.updates);
-  for (int k = 0; k < dimensions; ++k) EXPECT_GE(s.coverage[k], 0.95) << "axis " << k;
-}
 
-// Issue #16's target, 0.08 m, is met to the millimetre: what is left is the anchors' own offsets
-// (spread ~0.06 m), which only a map with range offsets removes.
+// Issue #16's target, 0.08 m, is missed by a millimetre (0.0807 m; 0.0803 m without the anchor
+// offset learner): what is left is the anchors' own offsets (spread ~0.06 m; known, 0.0525 m),
+// which on this static run only a map with range offsets removes (see AnchorOffsetLearner).
 TEST(LiasStatic, TwoDimensionalWithTheTrackedTagOffset) {
-  const Score s = replay(lias(), node_config(2, TagOffset::kTracked));
+  const Score s = replay(lias(), with_learner(node_config(2, TagOffset::kTracked)));
   std::printf("[lias] %s\n", describe("2-D node", s, 2).c_str());
   expect_honest(s, 2);
   EXPECT_LE(s.mean_horizontal_m, 0.083);
@@ -152,7 +198,7 @@ TEST(LiasStatic, TwoDimensionalWithTheTrackedTagOffset) {
 // well and the covariance covers both); the horizontal error is still below plain 3-D least
 // squares (0.117 m). Knowledge of the height (2-D, or the height prior below) brings it to 0.08 m.
 TEST(LiasStatic, ThreeDimensionalWithTheTrackedTagOffset) {
-  const Score s = replay(lias(), node_config(3, TagOffset::kTracked));
+  const Score s = replay(lias(), with_learner(node_config(3, TagOffset::kTracked)));
   std::printf("[lias] %s\n", describe("3-D node", s, 3).c_str());
   expect_honest(s, 3);
   EXPECT_LE(s.mean_horizontal_m, 0.115);
@@ -162,7 +208,7 @@ TEST(LiasStatic, ThreeDimensionalWithTheTrackedTagOffset) {
 // With a height prior N(tag_height, 0.3^2) (localizer.height_prior_sigma_m) 3-D is as good as
 // 2-D; Variants shows the same with tag_height 0.2 m off the truth either way.
 TEST(LiasStatic, ThreeDimensionalWithAHeightPrior) {
-  ReplayConfig c = node_config(3, TagOffset::kTracked);
+  ReplayConfig c = with_learner(node_config(3, TagOffset::kTracked));
   c.options.height_prior_sigma_m = 0.3;
   const Score s = replay(lias(), c);
   std::printf("[lias] %s\n", describe("3-D node, height prior 0.3 m", s, 3).c_str());

@@ -9,6 +9,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 #include "uwb/dds/convert.hpp"
@@ -80,16 +81,30 @@ localization::TagOffsetOptions tag_offset_options(const config::Deployment& depl
   return o;
 }
 
+localization::AnchorOffsetOptions anchor_offset_options(const config::Deployment& deployment) {
+  localization::AnchorOffsetOptions o;
+  // The anchors' offsets about their common value spread offset_sigma_m; the pair error that a
+  // standing tag cannot average away is the systematic floor.
+  o.prior_sigma_m = deployment.range_model.offset_sigma_m;
+  o.systematic_sigma_m = deployment.range_model.systematic_sigma_m;
+  return o;
+}
+
 LocalizerNode::LocalizerNode(dds::Participant& participant, const config::Deployment& deployment)
     : participant_(participant),
       network_(deployment.network),
       solver_(solver_options(deployment)),
       offsets_(tag_offset_options(deployment)),
+      learn_anchor_offsets_(deployment.range_model.offset_sigma_m > 0.0),
+      anchor_offsets_(learn_anchor_offsets_ ? anchor_offset_options(deployment)
+                                            : localization::AnchorOffsetOptions{}),
       fix_writer_(participant, dds::kTags),
       map_reader_(participant, dds::kAnchors, [this](const msg::AnchorMap& m) { on_map(m, false); }),
       range_reader_(participant, dds::kRanges, [this](const msg::RangeArray& r) { on_ranges(r); }) {
   if (const char* why = localization::validate_options(solver_.options()))
     throw std::invalid_argument(std::string("localizer options: ") + why);
+  if (const char* why = localization::validate_anchor_offset_options(anchor_offsets_.options()))
+    throw std::invalid_argument(std::string("anchor offset learner options: ") + why);
   if (deployment.localizer.use_propagated_map)
     propagated_reader_ = std::make_unique<dds::Reader<msg::AnchorMapPubSubType>>(
         participant, dds::kAnchorsPropagated, [this](const msg::AnchorMap& m) { on_map(m, true); });
@@ -99,7 +114,34 @@ LocalizerNode::~LocalizerNode() = default;
 
 Stats LocalizerNode::stats() const {
   std::lock_guard<std::mutex> lock(mutex_);
-  return stats_;
+  Stats s = stats_;
+  s.anchor_offset_fixes = anchor_offset_fixes_.load();
+  return s;
+}
+
+void LocalizerNode::set_learner_map(
+    const std::vector<localization::AnchorOffsetLearner::MapAnchor>& anchors, uint32_t calibration_id) {
+  if (!learn_anchor_offsets_) return;
+  std::lock_guard<std::mutex> lock(offset_mutex_);
+  const uint64_t learnt = anchor_offsets_.fixes_learnt();
+  if (!anchor_offsets_.set_map(anchors)) return;
+  map_anchor_ids_.clear();
+  for (const auto& a : anchors) map_anchor_ids_.push_back(a.id);
+  anchor_offset_fixes_ = 0;
+  spdlog::info("anchor map {}: anchors or their range offsets changed; the anchor offsets learnt "
+               "from {} fixes are dropped",
+               calibration_id, learnt);
+}
+
+void LocalizerNode::log_anchor_offsets(double stamp_s) {
+  if (stamp_s - anchor_offsets_logged_s_ < kOffsetLogPeriodS && stamp_s >= anchor_offsets_logged_s_) return;
+  anchor_offsets_logged_s_ = stamp_s;
+  std::string line;
+  for (uint16_t id : map_anchor_ids_) {
+    if (const auto e = anchor_offsets_.estimate(id, stamp_s))
+      line += fmt::format(" {}: {:+.3f} (sd {:.3f})", id, e->offset_m, std::sqrt(e->variance_m2));
+  }
+  spdlog::info("learnt anchor range offsets from {} fixes, m:{}", anchor_offsets_.fixes_learnt(), line);
 }
 
 void LocalizerNode::on_map(const msg::AnchorMap& m, bool propagated) {
@@ -113,6 +155,7 @@ void LocalizerNode::on_map(const msg::AnchorMap& m, bool propagated) {
   }
   auto map = std::make_shared<Map>();
   map->calibration_id = m.calibration_id();
+  std::vector<localization::AnchorOffsetLearner::MapAnchor> offsets;
   for (const msg::Anchor& a : m.anchors()) {
     localization::AnchorRange ref;
     ref.anchor_id = a.id();
@@ -121,6 +164,7 @@ void LocalizerNode::on_map(const msg::AnchorMap& m, bool propagated) {
     ref.range_offset_m = a.range_offset();
     ref.range_offset_variance_m2 = a.range_offset_variance();
     map->anchors[a.id()] = ref;
+    offsets.push_back({a.id(), a.range_offset(), a.range_offset_variance()});
   }
   std::lock_guard<std::mutex> lock(mutex_);
   if (propagated) {
@@ -130,6 +174,7 @@ void LocalizerNode::on_map(const msg::AnchorMap& m, bool propagated) {
       ++stats_.stale_propagated_maps;
       return;
     }
+    set_learner_map(offsets, m.calibration_id());
     map_ = std::move(map);
     ++stats_.propagated_maps;
     spdlog::debug("propagated anchor map of calibration {}", m.calibration_id());
@@ -139,6 +184,7 @@ void LocalizerNode::on_map(const msg::AnchorMap& m, bool propagated) {
     spdlog::warn("anchor map {} is older than map {} in use; using it as the newest received "
                  "(a calibrator restarted without its state file?)",
                  m.calibration_id(), map_->calibration_id);
+  set_learner_map(offsets, m.calibration_id());
   map_ = std::move(map);
   ++stats_.maps;
   stats_.calibration_id = m.calibration_id();
@@ -239,12 +285,19 @@ localization::Fix LocalizerNode::solve_with_offset(uint16_t tag, double stamp_s,
                                                  const std::vector<localization::AnchorRange>& input) {
   if (!(offsets_.options().initial_sigma_m > 0.0)) return solver_.solve(input);
   localization::OffsetPrior prior;
+  std::vector<localization::AnchorRange> ranges = input;
   {
     std::lock_guard<std::mutex> lock(offset_mutex_);
     prior = offsets_.prior(tag, stamp_s);
+    // The learnt anchor offsets go onto the map's (with their variance) for this solve.
+    if (learn_anchor_offsets_) anchor_offsets_.apply(ranges, stamp_s);
   }
-  const localization::Fix fix = solver_.solve(input, prior);
+  const localization::Fix fix = solver_.solve(ranges, prior);
   std::lock_guard<std::mutex> lock(offset_mutex_);
+  if (learn_anchor_offsets_ && anchor_offsets_.learn(tag, stamp_s, ranges, fix, solver_.options())) {
+    anchor_offset_fixes_ = anchor_offsets_.fixes_learnt();
+    log_anchor_offsets(stamp_s);
+  }
   if (!offsets_.update(tag, stamp_s, fix, solver_.options().dimensions)) return fix;
   // Now and then per tag: what the tracker has learnt (the metres this tag's ranges read long).
   double& logged = offset_logged_s_[tag];

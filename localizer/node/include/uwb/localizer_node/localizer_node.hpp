@@ -26,6 +26,7 @@
 #include "uwb/config/deployment.hpp"
 #include "uwb/dds/reader.hpp"
 #include "uwb/dds/writer.hpp"
+#include "uwb/localization/anchor_offset_learner.hpp"
 #include "uwb/localization/localizer.hpp"
 #include "uwb/localization/tag_offset_tracker.hpp"
 
@@ -47,6 +48,7 @@ struct Stats {
   uint64_t duplicate_ranges = 0;       // a second range to the same anchor in one update (dropped)
   uint64_t stale_updates = 0;          // tag updates older than the tag's last one, or repeated (dropped)
   uint64_t maps_refused = 0;           // anchor maps with non-finite or repeated anchors (last map kept)
+  uint64_t anchor_offset_fixes = 0;    // fixes the anchor offset learner learnt from (since its last reset)
   uint32_t calibration_id = 0;         // the map in use
 };
 
@@ -63,9 +65,16 @@ class LocalizerNode {
   struct Map;
   void on_map(const uwb_msgs::msg::AnchorMap& msg, bool propagated);
   void on_ranges(const uwb_msgs::msg::RangeArray& msg);
-  // Solves with the tag's offset prior from offsets_ and feeds the fix back to it.
+  // Solves with the tag's offset prior from offsets_ and the anchors' learnt offsets from
+  // anchor_offsets_, and feeds the fix back to both.
   localization::Fix solve_with_offset(uint16_t tag, double stamp_s,
                                       const std::vector<localization::AnchorRange>& input);
+  // Gives the anchor offset learner the map in use (it resets when the anchors or their offsets
+  // changed). Called with mutex_ held; takes offset_mutex_ (always in that order).
+  void set_learner_map(const std::vector<localization::AnchorOffsetLearner::MapAnchor>& anchors,
+                       uint32_t calibration_id);
+  // Now and then: the learnt anchor offsets in the log. offset_mutex_ held.
+  void log_anchor_offsets(double stamp_s);
   void publish_fix(uint16_t tag, const builtin_interfaces::msg::Time& stamp, const localization::Fix& fix,
                    uint32_t calibration_id);
 
@@ -73,9 +82,15 @@ class LocalizerNode {
   const std::string network_;
   const localization::Localizer solver_;
   static constexpr double kOffsetLogPeriodS = 30.0;  // log each tag's offset estimate this often
-  std::mutex offset_mutex_;                          // guards offsets_ and offset_logged_s_
+  std::mutex offset_mutex_;  // guards offsets_, anchor_offsets_ and the log stamps
   localization::TagOffsetTracker offsets_;           // per tag: the metres its ranges read long
   std::map<uint16_t, double> offset_logged_s_;       // stamp of each tag's last offset log line
+  // Per anchor: what its ranges read long beyond the map's offset, learnt from the fixes.
+  const bool learn_anchor_offsets_;
+  localization::AnchorOffsetLearner anchor_offsets_;
+  double anchor_offsets_logged_s_ = -1e300;          // stamp of the last learnt-offsets log line
+  std::vector<uint16_t> map_anchor_ids_;             // of the learner's map, for the log
+  std::atomic<uint64_t> anchor_offset_fixes_{0};     // Stats::anchor_offset_fixes
 
   mutable std::mutex mutex_;  // guards map_, stats_ and pose_writers_
   std::shared_ptr<const Map> map_;
@@ -99,5 +114,7 @@ class LocalizerNode {
 localization::Options solver_options(const config::Deployment& deployment);
 // The tag offset tracker's options from range_model: (offset_sigma_m = 0: no tag offset).
 localization::TagOffsetOptions tag_offset_options(const config::Deployment& deployment);
+// The anchor offset learner's options from range_model: (offset_sigma_m = 0: not learnt).
+localization::AnchorOffsetOptions anchor_offset_options(const config::Deployment& deployment);
 
 }  // namespace uwb::localizer_node
