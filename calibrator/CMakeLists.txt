@@ -1,5 +1,6 @@
 # uwb::calibration: anchor self-calibration from inter-anchor ranges (DDS-free).
 add_library(uwb_calibration STATIC
+  src/ambiguity.cpp
   src/calibrator.cpp
   src/consensus_configuration.cpp
   src/crlb.cpp
@@ -8,11 +9,14 @@ add_library(uwb_calibration STATIC
   src/geometry_checks.cpp
   src/graph_checks.cpp
   src/map_frame.cpp
+  src/map_summary.cpp
   src/mds_configuration.cpp
   src/measurements.cpp
   src/paper_configuration.cpp
   src/paper_solver.cpp
   src/relocalization.cpp
+  src/robust_search.cpp
+  src/round_preparation.cpp
 )
 add_library(uwb::calibration ALIAS uwb_calibration)
 target_include_directories(uwb_calibration
