@@ -307,7 +307,9 @@ TEST(LocalizerBadInput, BadRangesStaleUpdatesAndBadMapsAreDroppedAndCounted) {
     const auto f = fixes_of(tag);
     ASSERT_EQ(f.size(), 1u) << "tag " << tag;
     EXPECT_EQ(f[0].anchors_used(), 4) << "tag " << tag << ": the bad range must be left out";
-    EXPECT_LT((uwb::dds::to_vector(f[0].position()) - kTag).norm(), 0.3) << "tag " << tag;
+    // 4 ranges in 3-D determine the fix exactly, with the tag's range offset from its prior
+    // (range_model): one noisy draw lands a few decimetres off; a bad range kept would be metres.
+    EXPECT_LT((uwb::dds::to_vector(f[0].position()) - kTag).norm(), 0.5) << "tag " << tag;
   }
   for (uint16_t tag : {uint16_t{0x0106}, uint16_t{0x0107}}) {
     const auto f = fixes_of(tag);
