@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!--
-  uwb-autocal Fast DDS 2.9 XML profiles (CONTRACT.md section 4).
+  uwb-autocal Fast DDS 2.9 XML profiles (docs/interfaces.md, DDS topics).
 
   Every participant creates its entities from these profiles by name, so QoS can be changed
   without a rebuild: copy this file, edit it, and name the copy in the deployment file's

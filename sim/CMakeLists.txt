@@ -1,5 +1,6 @@
 # The simulated world (DDS-free, cheap: used by the offline study and integration tests) and the
-# DWM1001 emulator uwb_sim (pseudo-terminals speaking the firmware protocols of CONTRACT.md §3).
+# DWM1001 emulator uwb_sim (pseudo-terminals speaking the firmware protocols of docs/interfaces.md,
+# Serial protocols).
 
 add_library(uwb_sim_world
   src/motion.cpp

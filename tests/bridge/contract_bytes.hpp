@@ -1,4 +1,4 @@
-// Test-side writers of the byte formats of CONTRACT.md §3, written from the contract's text (not
+// Test-side writers of the byte formats of docs/interfaces.md (Serial protocols), written from that text (not
 // from the parsers), so the parser tests check the parsers against the contract.
 #pragma once
 

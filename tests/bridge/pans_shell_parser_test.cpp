@@ -13,7 +13,7 @@ namespace {
 using test::bytes;
 using Kind = ShellEvent::Kind;
 
-// The line of NOTES.md, as the firmware prints it.
+// The example line of docs/devices.md, as the firmware prints it.
 const std::string kNotesLine =
     "DIST,4,AN0,022E,7.94,8.03,0.00,3.44,AN1,9280,7.95,0.00,0.00,5.68,AN2,DCAE,0.00,8.03,0.00,7.76,"
     "AN3,5431,0.00,0.00,0.00,8.73,POS,6.95,5.37,-1.97,52\r\n";

@@ -17,7 +17,8 @@ std::vector<RangeSigma> one_range_per_pair(const std::vector<AnchorSpec>& a, dou
 }
 
 TEST(Crlb, TenMetreSquareMatchesFieldNotes) {
-  // NOTES.md: 4 anchors on a 10 m square, sigma 5 cm: about 0.064 m per anchor in the paper's gauge.
+  // The reference figure, worked out outside this code: 4 anchors on a 10 m square, sigma 5 cm:
+  // about 0.064 m per anchor in the paper's gauge.
   const auto anchors = sim::anchor_specs(4);
   const auto truth = sim::square_layout(4, 10.0);
   const CrlbResult c = crlb(anchors, truth, one_range_per_pair(anchors, 0.05), 2);

@@ -1,4 +1,4 @@
-// Map frames with fixed anchors (CONTRACT.md section 4), known heights, and full 3-D.
+// Map frames with fixed anchors (docs/interfaces.md, The map frame), known heights, and full 3-D.
 #include "monte_carlo.hpp"
 
 #include <Eigen/Geometry>

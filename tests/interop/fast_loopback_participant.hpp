@@ -6,7 +6,7 @@
 // 192.0.2.2 on eth0); a loopback-only Cyclone participant cannot reach those and drops the
 // participant ("no unicast address" in its discovery trace). Everything else is ours: the
 // DomainParticipant starts from the project's default participant QoS, and uwb::dds::Participant
-// attaches to it the way an application that owns its participant does (CONTRACT.md section 1).
+// attaches to it the way an application that owns its participant does (docs/interfaces.md, Library).
 #pragma once
 
 #include <atomic>

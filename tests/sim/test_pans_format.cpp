@@ -8,7 +8,7 @@ namespace uwb::sim {
 namespace {
 
 std::vector<PansAnchorRange> notes_example() {
-  // The four anchors of the lec example in NOTES.md.
+  // The four anchors of the lec example in docs/devices.md.
   return {{0x022E, {7.94, 8.03, 0.00}, 3.44},
           {0x9280, {7.95, 0.00, 0.00}, 5.68},
           {0xDCAE, {0.00, 8.03, 0.00}, 7.76},

@@ -1,4 +1,5 @@
-// uwb_bridge: the serial devices of the deployment, on DDS (CONTRACT.md sections 2-4).
+// uwb_bridge: the serial devices of the deployment, on DDS (docs/interfaces.md: deployment file,
+// serial protocols, topics).
 #include <fmt/format.h>
 
 #include "uwb/bridge_node/bridge_node.hpp"

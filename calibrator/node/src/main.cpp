@@ -1,4 +1,4 @@
-// uwb_calibrator: inter-anchor ranges in, anchor maps out (CONTRACT.md section 4).
+// uwb_calibrator: inter-anchor ranges in, anchor maps out (docs/interfaces.md, Calibration behaviour).
 #include <fmt/format.h>
 
 #include "uwb/calibrator_node/calibrator_node.hpp"

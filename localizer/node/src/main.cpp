@@ -1,4 +1,4 @@
-// uwb_localizer: anchor maps plus tag ranges in, tag fixes out (CONTRACT.md section 4).
+// uwb_localizer: anchor maps plus tag ranges in, tag fixes out (docs/interfaces.md, Localization behaviour).
 #include <fmt/format.h>
 
 #include "uwb/dds/node_main.hpp"

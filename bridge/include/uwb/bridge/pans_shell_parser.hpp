@@ -1,9 +1,9 @@
-// Parser for the Decawave PANS UART shell (CONTRACT.md §3, NOTES.md): the prompt `dwm> `, the
-// TLV-mode reply `@\x01\x01` (40 01 01), info lines `[000044.950 INF] ...`, echoed commands, and
-// the `lec` CSV stream
+// Parser for the Decawave PANS UART shell (docs/interfaces.md, Serial protocols; docs/devices.md):
+// the prompt `dwm> `, the TLV-mode reply `@\x01\x01` (40 01 01), info lines `[000044.950 INF] ...`,
+// echoed commands, and the `lec` CSV stream
 //   DIST,<n>,AN0,<id4hex>,<x>,<y>,<z>,<dist>,...,AN<n-1>,...[,POS,<x>,<y>,<z>,<qf>]
 // in metres. A DIST line is accepted only when it holds exactly n anchors, each tagged AN0..AN<n-1>
-// in order, and nothing but an optional POS group after them: interleaved lines (NOTES.md) and
+// in order, and nothing but an optional POS group after them: interleaved lines (docs/devices.md) and
 // truncated ones are dropped and counted, never split by position.
 //
 // Incremental and pure: bytes are processed one at a time, so any chunking gives the same events.

@@ -1,4 +1,5 @@
-// Parser and request encoder for the Decawave PANS generic TLV API (CONTRACT.md §3, NOTES.md):
+// Parser and request encoder for the Decawave PANS generic TLV API (docs/interfaces.md, Serial
+// protocols; docs/devices.md):
 // dwm_loc_get (`0C 00`) is answered `40 01 <err>`, then (err = 0) `41 0D <x,y,z int32 mm LE><qf>`,
 // then on a tag `49 <len> <cnt>` + cnt × (addr u16, dist u32 mm, qf u8, x,y,z int32 mm, qf u8),
 // on an anchor `48 <len> <cnt>` + cnt × (addr u64, dist u32 mm, qf u8). All little-endian.
@@ -53,7 +54,7 @@ const char* tlv_error_text(uint8_t error);
 
 class PansTlvParser {
  public:
-  static constexpr std::size_t kMaxReply = 512;  // NOTES.md: frames <= 255 bytes; leave room
+  static constexpr std::size_t kMaxReply = 512;  // docs/devices.md: frames <= 255 bytes; leave room
   static constexpr uint8_t kMaxErrorCode = 5;
 
   // Consumes bytes; returns the replies they completed.

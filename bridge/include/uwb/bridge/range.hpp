@@ -1,5 +1,5 @@
 // What the bridge hands to the DDS node: plain structs close to the contract's Range / RangeArray
-// messages (CONTRACT.md §4), plus the per-device range correction of the deployment file.
+// messages (docs/interfaces.md, Messages), plus the per-device range correction of the deployment file.
 #pragma once
 
 #include <cstdint>

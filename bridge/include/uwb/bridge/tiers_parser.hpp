@@ -1,7 +1,7 @@
-// Parser for the tiers-autocal firmware's output (CONTRACT.md §3): the N×N measurement matrix
-// printed after a calibration round. N lines, line i holding N groups of four decimal bytes
-// `mean_msb , mean_lsb , sd_msb , sd_lsb` for the pair (anchor i → anchor j), every value followed
-// by " , ", every line ending "\r\n ", then one more "\r\n ". Centimetres = msb*256 + lsb;
+// Parser for the tiers-autocal firmware's output (docs/interfaces.md, Serial protocols): the N×N
+// measurement matrix printed after a calibration round. N lines, line i holding N groups of four
+// decimal bytes `mean_msb , mean_lsb , sd_msb , sd_lsb` for the pair (anchor i → anchor j), every
+// value followed by " , ", every line ending "\r\n ", then one more "\r\n ". Centimetres = msb*256 + lsb;
 // `255 , 255` = no measurement. The firmware's other lines are ignored.
 //
 // Incremental and pure: feed() any chunking of the bytes and get the same rounds. A matrix with

@@ -1,4 +1,4 @@
-// Expressing positions in the map frame of CONTRACT.md section 4.
+// Expressing positions in the map frame of docs/interfaces.md (The map frame).
 #pragma once
 
 #include "uwb/calibration/types.hpp"

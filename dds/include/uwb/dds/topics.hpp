@@ -1,4 +1,4 @@
-// The contract's topics (CONTRACT.md section 4), in one place. ROS 2 names are what users type
+// The public topics (docs/interfaces.md, DDS topics), in one place. ROS 2 names are what users type
 // (`ros2 topic echo /uwb/anchors`); the wire name is the ROS 2 name with "rt" prefixed. Type names on
 // the wire come from fastddsgen's -typeros2 (uwb_msgs::msg::dds_::AnchorMap_).
 #pragma once

@@ -1,5 +1,5 @@
 // The map frame of the calibrator, computed from true anchor positions, so truth can be compared
-// with what the calibrator publishes (CONTRACT.md section 4, "The map frame"): the first anchor at
+// with what the calibrator publishes (docs/interfaces.md, "The map frame"): the first anchor at
 // the origin, the second on +x, the third at +y (2-D: a rotation about z and a shift in x, y —
 // z stays as it is, the calibrator takes it from the mounting heights; 3-D: the third in the
 // xy-plane at +y, the fourth at +z). Mirror images are part of the gauge.

@@ -1,6 +1,6 @@
-// The deployment file (CONTRACT.md §2): one YAML file describes a deployment, and every
-// participant reads the parts it needs. load_deployment() validates it and throws ConfigError
-// with one line naming the file, the key and the problem.
+// The deployment file (docs/interfaces.md, The deployment file): one YAML file describes a
+// deployment, and every participant reads the parts it needs. load_deployment() validates it and
+// throws ConfigError with one line naming the file, the key and the problem.
 #pragma once
 
 #include <cstdint>
@@ -122,7 +122,7 @@ Deployment load_deployment(const std::filesystem::path& file);
 Deployment parse_deployment(const std::string& yaml_text, const std::string& name,
                             const std::filesystem::path& base_dir);
 
-// ROS_DOMAIN_ID in the environment overrides the file's domain_id (CONTRACT.md §2).
+// ROS_DOMAIN_ID in the environment overrides the file's domain_id (docs/interfaces.md, Environment).
 // Throws ConfigError when the variable is set but not an integer in 0..232.
 int effective_domain_id(const Deployment& d);
 

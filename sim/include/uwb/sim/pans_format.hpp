@@ -1,5 +1,5 @@
 // What the Decawave PANS firmware puts on the UART: shell stream lines (lec, les, lep) and the
-// binary TLV replies of the generic API (CONTRACT.md §3, NOTES.md).
+// binary TLV replies of the generic API (docs/interfaces.md, Serial protocols; docs/devices.md).
 #pragma once
 
 #include <cstddef>

@@ -1,4 +1,4 @@
-// The TIERS autocalibration firmware's UART output (CONTRACT.md §3, NOTES.md).
+// The TIERS autocalibration firmware's UART output (docs/interfaces.md, Serial protocols; docs/devices.md).
 #pragma once
 
 #include <string>

@@ -1,4 +1,4 @@
-// The calibrator participant: inter-anchor ranges in, anchor maps out (CONTRACT.md section 4).
+// The calibrator participant: inter-anchor ranges in, anchor maps out (docs/interfaces.md, Calibration behaviour).
 //
 // START on /uwb/calibration/command: status MEASURING (the bridge writes `S` to the origin
 // anchor's device), then the round arrives on /uwb/ranges: SOLVING, then one AnchorMap with the
