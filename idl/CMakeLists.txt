@@ -46,12 +46,18 @@ foreach(pkg builtin_interfaces std_msgs geometry_msgs nav_msgs uwb_msgs)
     list(APPEND generated_sources ${out_dir}/${name}.cxx ${out_dir}/${name}PubSubTypes.cxx)
   endforeach()
   file(GLOB every_idl ${UWB_GUARDED_IDL_DIR}/*/msg/*.idl)
+  # The generated files are replaced only when their content changes (RunFastddsgen.cmake), so
+  # their times cannot say whether fastddsgen ran since the IDL changed: a stamp does. Without it
+  # every build re-ran fastddsgen once any IDL was newer than an unchanged output.
+  set(stamp ${CMAKE_CURRENT_BINARY_DIR}/scratch/${pkg}.stamp)
   add_custom_command(
-    OUTPUT ${outputs}
+    OUTPUT ${stamp}
+    BYPRODUCTS ${outputs}
     COMMAND ${CMAKE_COMMAND} -DFASTDDSGEN=${FASTDDSGEN} -DOUT_DIR=${out_dir}
             -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/scratch/${pkg}
             "-DINCLUDES=${UWB_IDL_ROOTS}" "-DIDLS=${idls}"
             -P ${PROJECT_SOURCE_DIR}/cmake/RunFastddsgen.cmake
+    COMMAND ${CMAKE_COMMAND} -E touch ${stamp}
     DEPENDS ${every_idl} ${PROJECT_SOURCE_DIR}/cmake/RunFastddsgen.cmake
     COMMENT "fastddsgen: ${pkg}"
     VERBATIM)
