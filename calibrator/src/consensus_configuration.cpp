@@ -53,6 +53,77 @@ void add_candidates_3d(const Eigen::Vector3d& c1, double r1, const Eigen::Vector
   if (z > 0.0) out.push_back(base - z * ez);
 }
 
+// The unplaced anchor best placed next: every candidate position from pairs (2-D) or triples
+// (3-D) of its placed partners, scored by how many of its ranges to placed anchors agree within
+// tol (then by their squared error). Returns false when none can be placed.
+bool best_placement(const PairTable& t, int dims, double tol, const std::vector<char>& placed,
+                    const std::vector<Eigen::Vector3d>& pos, int& best_u, Eigen::Vector3d& best_p) {
+  const int n = t.n;
+  std::vector<Eigen::Vector3d> cand;
+  std::vector<std::pair<double, int>> partners;
+  int best_support = -1;
+  double best_ss = 0.0;
+  best_u = -1;
+  for (int u = 0; u < n; ++u) {
+    if (placed[static_cast<std::size_t>(u)]) continue;
+    partners.clear();
+    for (int v = 0; v < n; ++v)
+      if (placed[static_cast<std::size_t>(v)] && t.at(u, v) >= 0.0) partners.emplace_back(t.at(u, v), v);
+    if (static_cast<int>(partners.size()) < dims) continue;
+    std::sort(partners.begin(), partners.end());
+    const int m = std::min<int>(kMaxPartners, static_cast<int>(partners.size()));
+    cand.clear();
+    for (int i = 0; i < m; ++i)
+      for (int j = i + 1; j < m; ++j) {
+        const auto& [ri, vi] = partners[static_cast<std::size_t>(i)];
+        const auto& [rj, vj] = partners[static_cast<std::size_t>(j)];
+        if (dims == 2) {
+          add_candidates_2d(pos[static_cast<std::size_t>(vi)], ri, pos[static_cast<std::size_t>(vj)], rj, cand);
+          continue;
+        }
+        for (int k = j + 1; k < m; ++k) {
+          const auto& [rk, vk] = partners[static_cast<std::size_t>(k)];
+          add_candidates_3d(pos[static_cast<std::size_t>(vi)], ri, pos[static_cast<std::size_t>(vj)], rj,
+                            pos[static_cast<std::size_t>(vk)], rk, cand);
+        }
+      }
+    for (const auto& p : cand) {
+      int support = 0;
+      double ss = 0.0;
+      for (const auto& [r, v] : partners) {
+        const double e = (p - pos[static_cast<std::size_t>(v)]).norm() - r;
+        if (std::abs(e) <= tol) {
+          ++support;
+          ss += e * e;
+        }
+      }
+      if (support > best_support || (support == best_support && ss < best_ss)) {
+        best_support = support;
+        best_ss = ss;
+        best_u = u;
+        best_p = p;
+      }
+    }
+  }
+  return best_u >= 0;
+}
+
+// Pairs whose range agrees with the configuration within tol, and their squared error.
+int count_consistent(const PairTable& t, double tol, const std::vector<Eigen::Vector3d>& pos, double& inlier_ss) {
+  int consistent = 0;
+  inlier_ss = 0.0;
+  for (int u = 0; u < t.n; ++u)
+    for (int v = u + 1; v < t.n; ++v) {
+      if (t.at(u, v) < 0.0) continue;
+      const double e = (pos[static_cast<std::size_t>(u)] - pos[static_cast<std::size_t>(v)]).norm() - t.at(u, v);
+      if (std::abs(e) <= tol) {
+        ++consistent;
+        inlier_ss += e * e;
+      }
+    }
+  return consistent;
+}
+
 // Grows a configuration from `base`; returns the number of consistent pairs (-1 if stuck).
 int grow(const PairTable& t, int dims, double tol, const std::vector<int>& base, std::vector<Eigen::Vector3d>& pos,
          double& inlier_ss) {
@@ -77,78 +148,20 @@ int grow(const PairTable& t, int dims, double tol, const std::vector<int>& base,
     placed[static_cast<std::size_t>(e)] = 1;
     ++nplaced;
   }
-  std::vector<Eigen::Vector3d> cand;
-  std::vector<std::pair<double, int>> partners;
   while (nplaced < n) {
-    int best_u = -1, best_support = -1;
-    double best_ss = 0.0;
-    Eigen::Vector3d best_p = Eigen::Vector3d::Zero();
-    for (int u = 0; u < n; ++u) {
-      if (placed[static_cast<std::size_t>(u)]) continue;
-      partners.clear();
-      for (int v = 0; v < n; ++v)
-        if (placed[static_cast<std::size_t>(v)] && t.at(u, v) >= 0.0) partners.emplace_back(t.at(u, v), v);
-      if (static_cast<int>(partners.size()) < dims) continue;
-      std::sort(partners.begin(), partners.end());
-      const int m = std::min<int>(kMaxPartners, static_cast<int>(partners.size()));
-      cand.clear();
-      for (int i = 0; i < m; ++i)
-        for (int j = i + 1; j < m; ++j) {
-          const auto& [ri, vi] = partners[static_cast<std::size_t>(i)];
-          const auto& [rj, vj] = partners[static_cast<std::size_t>(j)];
-          if (dims == 2) {
-            add_candidates_2d(pos[static_cast<std::size_t>(vi)], ri, pos[static_cast<std::size_t>(vj)], rj, cand);
-          } else {
-            for (int k = j + 1; k < m; ++k) {
-              const auto& [rk, vk] = partners[static_cast<std::size_t>(k)];
-              add_candidates_3d(pos[static_cast<std::size_t>(vi)], ri, pos[static_cast<std::size_t>(vj)], rj,
-                                pos[static_cast<std::size_t>(vk)], rk, cand);
-            }
-          }
-        }
-      for (const auto& p : cand) {
-        int support = 0;
-        double ss = 0.0;
-        for (const auto& [r, v] : partners) {
-          const double e = (p - pos[static_cast<std::size_t>(v)]).norm() - r;
-          if (std::abs(e) <= tol) {
-            ++support;
-            ss += e * e;
-          }
-        }
-        if (support > best_support || (support == best_support && ss < best_ss)) {
-          best_support = support;
-          best_ss = ss;
-          best_u = u;
-          best_p = p;
-        }
-      }
-    }
-    if (best_u < 0) return -1;
-    pos[static_cast<std::size_t>(best_u)] = best_p;
-    placed[static_cast<std::size_t>(best_u)] = 1;
+    int u = -1;
+    Eigen::Vector3d p = Eigen::Vector3d::Zero();
+    if (!best_placement(t, dims, tol, placed, pos, u, p)) return -1;
+    pos[static_cast<std::size_t>(u)] = p;
+    placed[static_cast<std::size_t>(u)] = 1;
     ++nplaced;
   }
-  int consistent = 0;
-  inlier_ss = 0.0;
-  for (int u = 0; u < n; ++u)
-    for (int v = u + 1; v < n; ++v) {
-      if (t.at(u, v) < 0.0) continue;
-      const double e = (pos[static_cast<std::size_t>(u)] - pos[static_cast<std::size_t>(v)]).norm() - t.at(u, v);
-      if (std::abs(e) <= tol) {
-        ++consistent;
-        inlier_ss += e * e;
-      }
-    }
-  return consistent;
+  return count_consistent(t, tol, pos, inlier_ss);
 }
 
-}  // namespace
-
-bool consensus_configurations(const std::vector<AnchorSpec>& anchors, int dims, const MeasurementSet& set,
-                              double bias, double tolerance_m, int max_bases,
-                              std::vector<std::vector<Eigen::Vector3d>>& configs) {
-  configs.clear();
+// The round as a table of inverse-variance-weighted mean distances (minus the bias, in 2-D
+// projected onto the plane); -1 where a pair has no range.
+PairTable pair_table(const std::vector<AnchorSpec>& anchors, int dims, const MeasurementSet& set, double bias) {
   const int n = static_cast<int>(anchors.size());
   PairTable t;
   t.n = n;
@@ -175,58 +188,85 @@ bool consensus_configurations(const std::vector<AnchorSpec>& anchors, int dims, 
       }
       t.d[idx] = d;
     }
-  // Bases: for the best-connected anchors a, the farthest b, then the c (and e) spanning most.
-  std::vector<int> order(static_cast<std::size_t>(n));
-  for (int i = 0; i < n; ++i) order[static_cast<std::size_t>(i)] = i;
-  std::vector<int> degree(static_cast<std::size_t>(n), 0);
-  for (int a = 0; a < n; ++a)
-    for (int b = 0; b < n; ++b)
+  return t;
+}
+
+// Anchors by how many ranged partners they have, most first (stable).
+std::vector<int> by_degree(const PairTable& t) {
+  std::vector<int> order(static_cast<std::size_t>(t.n));
+  for (int i = 0; i < t.n; ++i) order[static_cast<std::size_t>(i)] = i;
+  std::vector<int> degree(static_cast<std::size_t>(t.n), 0);
+  for (int a = 0; a < t.n; ++a)
+    for (int b = 0; b < t.n; ++b)
       if (a != b && t.at(a, b) >= 0.0) ++degree[static_cast<std::size_t>(a)];
   std::stable_sort(order.begin(), order.end(), [&](int x, int y) {
     return degree[static_cast<std::size_t>(x)] > degree[static_cast<std::size_t>(y)];
   });
+  return order;
+}
+
+// 3-D: the anchor highest above the base triangle (a, b, c), or -1.
+int base_apex(const PairTable& t, int a, int b, int c) {
+  int e = -1;
+  double best_h = 0.0;
+  for (int v = 0; v < t.n; ++v) {
+    if (v == a || v == b || v == c || t.at(a, v) <= 0.0 || t.at(b, v) <= 0.0 || t.at(c, v) <= 0.0) continue;
+    std::vector<Eigen::Vector3d> cand;
+    const Eigen::Vector3d pb(t.at(a, b), 0, 0);
+    const double cx = (t.at(a, c) * t.at(a, c) - t.at(b, c) * t.at(b, c) + t.at(a, b) * t.at(a, b)) / (2.0 * t.at(a, b));
+    const Eigen::Vector3d pc(cx, std::sqrt(std::max(t.at(a, c) * t.at(a, c) - cx * cx, 0.0)), 0);
+    add_candidates_3d(Eigen::Vector3d::Zero(), t.at(a, v), pb, t.at(b, v), pc, t.at(c, v), cand);
+    if (!cand.empty() && std::abs(cand[0].z()) > best_h) {
+      best_h = std::abs(cand[0].z());
+      e = v;
+    }
+  }
+  return e;
+}
+
+// The base grown from anchor a: the farthest b, the c spanning the largest triangle (and in 3-D
+// the apex e). False when a has no such partners.
+bool base_from(const PairTable& t, int dims, int a, std::vector<int>& base) {
+  int b = -1;
+  for (int v = 0; v < t.n; ++v)
+    if (v != a && t.at(a, v) > 0.0 && (b < 0 || t.at(a, v) > t.at(a, b))) b = v;
+  if (b < 0) return false;
+  int c = -1;
+  double best_area = 0.0;
+  for (int v = 0; v < t.n; ++v) {
+    if (v == a || v == b || t.at(a, v) <= 0.0 || t.at(b, v) <= 0.0) continue;
+    const double x = t.at(a, b), y = t.at(a, v), z = t.at(b, v);
+    const double s = 0.5 * (x + y + z);
+    const double area2 = s * (s - x) * (s - y) * (s - z);
+    if (area2 > best_area) {
+      best_area = area2;
+      c = v;
+    }
+  }
+  if (c < 0) return false;
+  base = {a, b, c};
+  if (dims == 2) return true;
+  const int e = base_apex(t, a, b, c);
+  if (e < 0) return false;
+  base.push_back(e);
+  return true;
+}
+
+}  // namespace
+
+bool consensus_configurations(const std::vector<AnchorSpec>& anchors, int dims, const MeasurementSet& set,
+                              double bias, double tolerance_m, int max_bases,
+                              std::vector<std::vector<Eigen::Vector3d>>& configs) {
+  configs.clear();
+  const int n = static_cast<int>(anchors.size());
+  const PairTable t = pair_table(anchors, dims, set, bias);
+  // Bases: for the best-connected anchors a, the farthest b, then the c (and e) spanning most.
+  const std::vector<int> order = by_degree(t);
   std::vector<std::pair<std::pair<int, double>, std::size_t>> ranked;  // (score, ss), index into configs
   std::vector<Eigen::Vector3d> pos;
+  std::vector<int> base;
   for (int k = 0; k < std::min(max_bases, n); ++k) {
-    const int a = order[static_cast<std::size_t>(k)];
-    int b = -1;
-    for (int v = 0; v < n; ++v)
-      if (v != a && t.at(a, v) > 0.0 && (b < 0 || t.at(a, v) > t.at(a, b))) b = v;
-    if (b < 0) continue;
-    int c = -1;
-    double best_area = 0.0;
-    for (int v = 0; v < n; ++v) {
-      if (v == a || v == b || t.at(a, v) <= 0.0 || t.at(b, v) <= 0.0) continue;
-      const double x = t.at(a, b), y = t.at(a, v), z = t.at(b, v);
-      const double s = 0.5 * (x + y + z);
-      const double area2 = s * (s - x) * (s - y) * (s - z);
-      if (area2 > best_area) {
-        best_area = area2;
-        c = v;
-      }
-    }
-    if (c < 0) continue;
-    std::vector<int> base{a, b, c};
-    if (dims == 3) {
-      int e = -1;
-      double best_h = 0.0;
-      for (int v = 0; v < n; ++v) {
-        if (v == a || v == b || v == c || t.at(a, v) <= 0.0 || t.at(b, v) <= 0.0 || t.at(c, v) <= 0.0) continue;
-        std::vector<int> trial{a, b, c, v};
-        std::vector<Eigen::Vector3d> cand;
-        // Height above the base plane as the spread measure.
-        const Eigen::Vector3d pb(t.at(a, b), 0, 0);
-        const double cx = (t.at(a, c) * t.at(a, c) - t.at(b, c) * t.at(b, c) + t.at(a, b) * t.at(a, b)) / (2.0 * t.at(a, b));
-        const Eigen::Vector3d pc(cx, std::sqrt(std::max(t.at(a, c) * t.at(a, c) - cx * cx, 0.0)), 0);
-        add_candidates_3d(Eigen::Vector3d::Zero(), t.at(a, v), pb, t.at(b, v), pc, t.at(c, v), cand);
-        if (!cand.empty() && std::abs(cand[0].z()) > best_h) {
-          best_h = std::abs(cand[0].z());
-          e = v;
-        }
-      }
-      if (e < 0) continue;
-      base.push_back(e);
-    }
+    if (!base_from(t, dims, order[static_cast<std::size_t>(k)], base)) continue;
     double ss = 0.0;
     const int score = grow(t, dims, tolerance_m, base, pos, ss);
     if (score < 0) continue;

@@ -63,31 +63,106 @@ double planar_height(const AnchorSpec& spec) {
   return 0.0;
 }
 
+namespace {
+
+// Fixed anchors (validated) and the others, in anchors order; fixed positions flattened in 2-D.
+bool split_fixed(const std::vector<AnchorSpec>& anchors, int dims, FrameModel& frame, std::vector<int>& others,
+                 std::vector<Eigen::Vector3d>& fixed_pos, std::string& reason) {
+  for (int i = 0; i < static_cast<int>(anchors.size()); ++i) {
+    const AnchorSpec& a = anchors[static_cast<std::size_t>(i)];
+    if (!a.fixed) {
+      others.push_back(i);
+      continue;
+    }
+    if (!a.position) {
+      reason = "anchor " + std::to_string(a.id) + " is fixed but has no position";
+      return false;
+    }
+    if (!a.position->allFinite()) {
+      reason = "anchor " + std::to_string(a.id) + " is fixed at a non-finite position";
+      return false;
+    }
+    frame.fixed.push_back(i);
+    fixed_pos.push_back(dims == 2 ? flat(*a.position) : *a.position);
+  }
+  return true;
+}
+
+// No fixed anchor: the paper's gauge at the origin; one: the same gauge at the fixed anchor.
+void gauge_params(const std::vector<AnchorSpec>& anchors, FrameModel& frame) {
+  const int dims = frame.dims;
+  auto z_of = [&](int i) { return dims == 2 ? planar_height(anchors[static_cast<std::size_t>(i)]) : 0.0; };
+  auto param = [&](int i) -> AnchorParam& { return frame.params[static_cast<std::size_t>(i)]; };
+  const std::vector<int>& s = frame.order;
+  auto ssize = [&](std::size_t k) { return s.size() > k; };
+  const Eigen::Vector3d o =
+      frame.kind == FrameKind::Gauge ? Eigen::Vector3d::Zero() : *anchors[static_cast<std::size_t>(s[0])].position;
+  frame.pin_point = o;
+  const Eigen::Vector3d o2(o.x(), o.y(), 0.0);
+  if (frame.kind == FrameKind::Gauge) param(s[0]).origin = dims == 2 ? Eigen::Vector3d(0, 0, z_of(s[0])) : o;
+  param(s[0]).nfree = 0;
+  if (dims == 2) {
+    if (ssize(1)) set_free(param(s[1]), o2 + Eigen::Vector3d(0, 0, z_of(s[1])), {kX});
+    if (ssize(1)) frame.normalizations.push_back({{s[1]}, o2, kX, half_turn(kZ), false});
+    if (ssize(2)) frame.normalizations.push_back({{s[2]}, o2, kY, reflection(kY), true});
+  } else {
+    if (ssize(1)) set_free(param(s[1]), o, {kX});
+    if (ssize(2)) set_free(param(s[2]), o, {kX, kY});
+    if (ssize(1)) frame.normalizations.push_back({{s[1]}, o, kX, half_turn(kZ), false});
+    if (ssize(2)) frame.normalizations.push_back({{s[2]}, o, kY, half_turn(kX), false});
+    if (ssize(3)) frame.normalizations.push_back({{s[3]}, o, kZ, reflection(kZ), true});
+  }
+}
+
+// 3-D, fixed anchors on one line: the gauge turned onto that line.
+void two_fixed_axis_params(const std::vector<int>& others, const std::vector<Eigen::Vector3d>& fixed_pos,
+                           FrameModel& frame) {
+  const Eigen::Vector3d p0 = fixed_pos[0];
+  Eigen::Vector3d u = Eigen::Vector3d::Zero();
+  for (std::size_t k = 1; k < fixed_pos.size() && u.isZero(); ++k)
+    if ((fixed_pos[k] - p0).norm() > 1e-6) u = (fixed_pos[k] - p0).normalized();
+  frame.pin_point = p0;
+  frame.pin_rotation = min_rotation_from_x(u);
+  const Eigen::Vector3d e2 = frame.pin_rotation * kY;
+  const Eigen::Vector3d e3 = frame.pin_rotation * kZ;
+  if (!others.empty()) {
+    set_free(frame.params[static_cast<std::size_t>(others[0])], p0, {u, e2});
+    frame.normalizations.push_back({{others[0]}, p0, e2, half_turn(u), false});
+  }
+  if (others.size() > 1) frame.normalizations.push_back({{others[1]}, p0, e3, reflection(e3), true});
+}
+
+// Fixed anchors that pin all but a mirror image: its line (2-D) or plane (3-D) decides it.
+void mirror_params(const std::vector<int>& others, const std::vector<Eigen::Vector3d>& fixed_pos, FrameModel& frame) {
+  const Eigen::Vector3d p0 = fixed_pos[0];
+  Eigen::Vector3d normal = Eigen::Vector3d::Zero();
+  if (frame.dims == 2) {
+    for (std::size_t k = 1; k < fixed_pos.size() && normal.isZero(); ++k)
+      if ((fixed_pos[k] - p0).norm() > 1e-6) {
+        const Eigen::Vector3d u = (fixed_pos[k] - p0).normalized();
+        normal = Eigen::Vector3d(-u.y(), u.x(), 0.0);
+      }
+  } else {
+    std::size_t k1 = 1;
+    while (k1 < fixed_pos.size() && (fixed_pos[k1] - p0).norm() <= 1e-6) ++k1;
+    for (std::size_t k = k1 + 1; k < fixed_pos.size() && normal.isZero(); ++k) {
+      const Eigen::Vector3d c = (fixed_pos[k1] - p0).cross(fixed_pos[k] - p0);
+      if (c.norm() > 1e-6) normal = c.normalized();
+    }
+  }
+  if (!others.empty()) frame.normalizations.push_back({others, p0, normal, reflection(normal), true});
+}
+
+}  // namespace
+
 bool build_frame(const std::vector<AnchorSpec>& anchors, int dims, FrameModel& frame,
                  std::string& reason) {
-  const int n = static_cast<int>(anchors.size());
   frame = FrameModel{};
   frame.dims = dims;
   frame.params.assign(anchors.size(), AnchorParam{});
   std::vector<int> others;
   std::vector<Eigen::Vector3d> fixed_pos;
-  for (int i = 0; i < n; ++i) {
-    const AnchorSpec& a = anchors[static_cast<std::size_t>(i)];
-    if (a.fixed) {
-      if (!a.position) {
-        reason = "anchor " + std::to_string(a.id) + " is fixed but has no position";
-        return false;
-      }
-      if (!a.position->allFinite()) {
-        reason = "anchor " + std::to_string(a.id) + " is fixed at a non-finite position";
-        return false;
-      }
-      frame.fixed.push_back(i);
-      fixed_pos.push_back(dims == 2 ? flat(*a.position) : *a.position);
-    } else {
-      others.push_back(i);
-    }
-  }
+  if (!split_fixed(anchors, dims, frame, others, fixed_pos, reason)) return false;
   frame.order = frame.fixed;
   frame.order.insert(frame.order.end(), others.begin(), others.end());
   const int nf = static_cast<int>(frame.fixed.size());
@@ -104,69 +179,16 @@ bool build_frame(const std::vector<AnchorSpec>& anchors, int dims, FrameModel& f
   else if (rank == dims - 1) frame.kind = FrameKind::Mirror;
   else frame.kind = FrameKind::Pinned;
 
-  auto z_of = [&](int i) { return dims == 2 ? planar_height(anchors[static_cast<std::size_t>(i)]) : 0.0; };
-  auto param = [&](int i) -> AnchorParam& { return frame.params[static_cast<std::size_t>(i)]; };
   // Defaults: fixed anchors pinned, others fully free.
-  for (int i : frame.fixed) param(i).origin = *anchors[static_cast<std::size_t>(i)].position;
+  for (int i : frame.fixed) frame.params[static_cast<std::size_t>(i)].origin = *anchors[static_cast<std::size_t>(i)].position;
   for (int i : others) {
-    if (dims == 2) set_free(param(i), {0, 0, z_of(i)}, {kX, kY});
-    else set_free(param(i), Eigen::Vector3d::Zero(), {kX, kY, kZ});
+    AnchorParam& a = frame.params[static_cast<std::size_t>(i)];
+    if (dims == 2) set_free(a, {0, 0, planar_height(anchors[static_cast<std::size_t>(i)])}, {kX, kY});
+    else set_free(a, Eigen::Vector3d::Zero(), {kX, kY, kZ});
   }
-
-  const std::vector<int>& s = frame.order;
-  auto ssize = [&](std::size_t k) { return s.size() > k; };
-  if (frame.kind == FrameKind::Gauge || frame.kind == FrameKind::OneFixed) {
-    const Eigen::Vector3d o = frame.kind == FrameKind::Gauge
-                                  ? Eigen::Vector3d::Zero()
-                                  : *anchors[static_cast<std::size_t>(s[0])].position;
-    frame.pin_point = o;
-    const Eigen::Vector3d o2(o.x(), o.y(), 0.0);
-    if (frame.kind == FrameKind::Gauge) param(s[0]).origin = dims == 2 ? Eigen::Vector3d(0, 0, z_of(s[0])) : o;
-    param(s[0]).nfree = 0;
-    if (dims == 2) {
-      if (ssize(1)) set_free(param(s[1]), o2 + Eigen::Vector3d(0, 0, z_of(s[1])), {kX});
-      if (ssize(1)) frame.normalizations.push_back({{s[1]}, o2, kX, half_turn(kZ), false});
-      if (ssize(2)) frame.normalizations.push_back({{s[2]}, o2, kY, reflection(kY), true});
-    } else {
-      if (ssize(1)) set_free(param(s[1]), o, {kX});
-      if (ssize(2)) set_free(param(s[2]), o, {kX, kY});
-      if (ssize(1)) frame.normalizations.push_back({{s[1]}, o, kX, half_turn(kZ), false});
-      if (ssize(2)) frame.normalizations.push_back({{s[2]}, o, kY, half_turn(kX), false});
-      if (ssize(3)) frame.normalizations.push_back({{s[3]}, o, kZ, reflection(kZ), true});
-    }
-  } else if (frame.kind == FrameKind::TwoFixedAxis) {
-    const Eigen::Vector3d p0 = fixed_pos[0];
-    Eigen::Vector3d u = Eigen::Vector3d::Zero();
-    for (std::size_t k = 1; k < fixed_pos.size() && u.isZero(); ++k)
-      if ((fixed_pos[k] - p0).norm() > 1e-6) u = (fixed_pos[k] - p0).normalized();
-    frame.pin_point = p0;
-    frame.pin_rotation = min_rotation_from_x(u);
-    const Eigen::Vector3d e2 = frame.pin_rotation * kY;
-    const Eigen::Vector3d e3 = frame.pin_rotation * kZ;
-    if (!others.empty()) {
-      set_free(param(others[0]), p0, {u, e2});
-      frame.normalizations.push_back({{others[0]}, p0, e2, half_turn(u), false});
-    }
-    if (others.size() > 1) frame.normalizations.push_back({{others[1]}, p0, e3, reflection(e3), true});
-  } else if (frame.kind == FrameKind::Mirror) {
-    const Eigen::Vector3d p0 = fixed_pos[0];
-    Eigen::Vector3d normal = Eigen::Vector3d::Zero();
-    if (dims == 2) {
-      for (std::size_t k = 1; k < fixed_pos.size() && normal.isZero(); ++k)
-        if ((fixed_pos[k] - p0).norm() > 1e-6) {
-          const Eigen::Vector3d u = (fixed_pos[k] - p0).normalized();
-          normal = Eigen::Vector3d(-u.y(), u.x(), 0.0);
-        }
-    } else {
-      std::size_t k1 = 1;
-      while (k1 < fixed_pos.size() && (fixed_pos[k1] - p0).norm() <= 1e-6) ++k1;
-      for (std::size_t k = k1 + 1; k < fixed_pos.size() && normal.isZero(); ++k) {
-        const Eigen::Vector3d c = (fixed_pos[k1] - p0).cross(fixed_pos[k] - p0);
-        if (c.norm() > 1e-6) normal = c.normalized();
-      }
-    }
-    if (!others.empty()) frame.normalizations.push_back({others, p0, normal, reflection(normal), true});
-  }
+  if (frame.kind == FrameKind::Gauge || frame.kind == FrameKind::OneFixed) gauge_params(anchors, frame);
+  else if (frame.kind == FrameKind::TwoFixedAxis) two_fixed_axis_params(others, fixed_pos, frame);
+  else if (frame.kind == FrameKind::Mirror) mirror_params(others, fixed_pos, frame);
 
   int offset = 0;
   for (auto& a : frame.params) {
