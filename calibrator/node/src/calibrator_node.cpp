@@ -174,8 +174,10 @@ void CalibratorNode::start_request(uint32_t request_id, uint16_t mpp, std::uniqu
   wake_.notify_all();
 }
 
-void CalibratorNode::on_round(const msg::RangeArray& round) {
-  if (round.round() == 0) return;  // streamed tag ranges: the localizer's
+namespace {
+
+// The inter-anchor ranges of a round as the calibration library takes them.
+std::vector<calibration::PairRange> pairs_of(const msg::RangeArray& round) {
   std::vector<calibration::PairRange> pairs;
   for (const msg::Range& r : round.ranges()) {
     if (r.kind() != msg::Range_Constants::KIND_ANCHOR_ANCHOR) continue;
@@ -187,26 +189,50 @@ void CalibratorNode::on_round(const msg::RangeArray& round) {
     p.samples = std::max<uint32_t>(1, r.samples());
     pairs.push_back(p);
   }
+  return pairs;
+}
+
+// What DONE says: the pairs discounted as NLOS, the range offsets, the solver's notes.
+std::string done_note(const calibration::Result& result) {
+  std::string note;
+  if (!result.discounted.empty()) {
+    note = fmt::format("{} pair(s) discounted as NLOS:", result.discounted.size());
+    for (const auto& d : result.discounted) note += fmt::format(" {}-{} ({:+.2f} m)", d.from, d.to, d.residual_m);
+  }
+  if (result.bias_estimated) {
+    note += fmt::format("{}range bias {:+.3f} m; range offsets:", note.empty() ? "" : "; ", result.bias_m);
+    for (const auto& a : result.anchors) note += fmt::format(" {} {:+.3f}", a.id, a.range_offset);
+  }
+  for (const std::string& n : result.notes) note += (note.empty() ? "" : "; ") + n;  // e.g. the ranges dropped
+  return note;
+}
+
+}  // namespace
+
+// Out of order or repeated: a round not after the last one taken would publish an older map as
+// the newest. A last stamp far ahead of the clock means the clock was stepped back: take it.
+// Called with mutex_ held; false: dropped (counted).
+bool CalibratorNode::take_round_stamp(const msg::RangeArray& round) {
+  const double stamp_s = dds::to_seconds(round.header().stamp());
+  const double now_s = std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+  if (stamp_s > 0.0 && stamp_s <= last_round_stamp_s_ && last_round_stamp_s_ < now_s + 5.0) {
+    ++stats_.stale_rounds;
+    spdlog::warn("round {} dropped: stamped {:.3f}, not after the last round taken ({:.3f}): out of order or "
+                 "repeated", round.round(), stamp_s, last_round_stamp_s_);
+    return false;
+  }
+  if (stamp_s > 0.0) last_round_stamp_s_ = stamp_s;
+  return true;
+}
+
+void CalibratorNode::on_round(const msg::RangeArray& round) {
+  if (round.round() == 0) return;  // streamed tag ranges: the localizer's
+  const std::vector<calibration::PairRange> pairs = pairs_of(round);
   if (pairs.empty()) return;
 
   std::unique_lock<std::mutex> lock(mutex_);
   ++stats_.rounds;
-  {
-    // Out of order or repeated: a round not after the last one taken would publish an older map as
-    // the newest. A last stamp far ahead of the clock means the clock was stepped back: take it.
-    const double stamp_s = dds::to_seconds(round.header().stamp());
-    const double now_s =
-        std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
-    if (stamp_s > 0.0 && stamp_s <= last_round_stamp_s_ && last_round_stamp_s_ < now_s + 5.0) {
-      ++stats_.stale_rounds;
-      const double last = last_round_stamp_s_;
-      lock.unlock();
-      spdlog::warn("round {} dropped: stamped {:.3f}, not after the last round taken ({:.3f}): out of order or "
-                   "repeated", round.round(), stamp_s, last);
-      return;
-    }
-    if (stamp_s > 0.0) last_round_stamp_s_ = stamp_s;
-  }
+  if (!take_round_stamp(round)) return;
   const uint32_t request_id = phase_ == Phase::Measuring ? request_id_ : 0;
   phase_ = Phase::Solving;
   std::vector<calibration::AnchorPosition> previous;
@@ -232,6 +258,18 @@ void CalibratorNode::on_round(const msg::RangeArray& round) {
     publish_status(request_id, st::FAILED, 0.0f, result.reason);
     return;
   }
+  const StoredMap map = accept_map(result, request_id);
+  lock.unlock();
+  keep_and_publish(map);
+  const std::string note = done_note(result);
+  publish_status(request_id, st::DONE, 1.0f, note);
+  spdlog::info("map {} from round {} (request {}): residual {:.3f} m, {} iterations{}{}", map.calibration_id,
+               round.round(), request_id, result.residual_rms_m, result.iterations, note.empty() ? "" : "; ",
+               note);
+}
+
+// The next calibration_id for a solved round. Called with mutex_ held.
+StoredMap CalibratorNode::accept_map(const calibration::Result& result, uint32_t request_id) {
   StoredMap map;
   map.calibration_id = stats_.calibration_id + 1;
   map.request_id = request_id;
@@ -241,10 +279,12 @@ void CalibratorNode::on_round(const msg::RangeArray& round) {
   stats_.calibration_id = map.calibration_id;
   ++stats_.maps;
   last_map_ = map;
-  lock.unlock();
+  return map;
+}
 
-  // Kept before it is published: a calibrator killed in between must not come back with the map
-  // before it and then give this calibration_id to another map.
+// Kept before it is published: a calibrator killed in between must not come back with the map
+// before it and then give this calibration_id to another map.
+void CalibratorNode::keep_and_publish(const StoredMap& map) {
   if (!deployment_.calibrator.state_file.empty()) {
     try {
       save_state(deployment_.calibrator.state_file, map);
@@ -254,17 +294,6 @@ void CalibratorNode::on_round(const msg::RangeArray& round) {
   }
   publish_map(map);
   if (odometry_) odometry_->on_map(map);
-  std::string note;
-  if (!result.discounted.empty()) {
-    note = fmt::format("{} pair(s) discounted as NLOS:", result.discounted.size());
-    for (const auto& d : result.discounted) note += fmt::format(" {}-{} ({:+.2f} m)", d.from, d.to, d.residual_m);
-  }
-  if (result.bias_estimated) note += fmt::format("{}range bias {:+.3f} m", note.empty() ? "" : "; ", result.bias_m);
-  for (const std::string& n : result.notes) note += (note.empty() ? "" : "; ") + n;  // e.g. the ranges dropped
-  publish_status(request_id, st::DONE, 1.0f, note);
-  spdlog::info("map {} from round {} (request {}): residual {:.3f} m, {} iterations{}{}", map.calibration_id,
-               round.round(), request_id, result.residual_rms_m, result.iterations, note.empty() ? "" : "; ",
-               note);
 }
 
 void CalibratorNode::run_timer() {

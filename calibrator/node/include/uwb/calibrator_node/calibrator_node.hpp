@@ -68,6 +68,9 @@ class CalibratorNode {
 
   void on_command(const uwb_msgs::msg::CalibrationCommand& cmd);
   void on_round(const uwb_msgs::msg::RangeArray& round);
+  bool take_round_stamp(const uwb_msgs::msg::RangeArray& round);
+  StoredMap accept_map(const calibration::Result& result, uint32_t request_id);
+  void keep_and_publish(const StoredMap& map);
   void start_request(uint32_t request_id, uint16_t measurements_per_pair, std::unique_lock<std::mutex>& lock);
   void run_timer();
   void publish_status(uint32_t request_id, uint8_t state, float progress, const std::string& message);
