@@ -15,6 +15,7 @@ if(UWB_WITH_DDS)
   uwb_add_if_present(interop)
   uwb_add_if_present(integration)
   uwb_add_if_present(install)
+  uwb_add_if_present(build_tree)   # a build with nothing changed does nothing
   uwb_add_if_present(security)     # DDS Security: authentication, access control, encryption
   uwb_add_if_present(faults)       # kill -9 of each participant under the supervisor, bad input
   uwb_add_if_present(deploy)       # network namespaces (several hosts), the container /dev/shm trap
