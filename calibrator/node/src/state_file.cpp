@@ -86,7 +86,7 @@ std::optional<StoredMap> load_state(const std::string& path) {
       if (n["range_offset_variance"]) a.range_offset_variance = n["range_offset_variance"].as<double>();
       if (!a.position.allFinite() || !a.covariance.allFinite() || !std::isfinite(a.range_offset) ||
           !(a.range_offset_variance >= 0.0) || !std::isfinite(a.range_offset_variance))
-        throw bad("anchor " + std::to_string(a.id) + ": non-finite values");
+        throw bad("anchor " + std::to_string(a.id) + ": non-finite values or a negative range_offset_variance");
       m.anchors.push_back(a);
     }
     return m;
