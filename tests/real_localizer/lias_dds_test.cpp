@@ -115,14 +115,22 @@ TEST_P(LiasOverDds, EveryUpdateFixedAsInTheLibraryReplay) {
   // The map comes from transient local history; wait for it before the run starts.
   ASSERT_TRUE(test::eventually([&] { return localizer.output().find("anchor map 1") != std::string::npos; }, 10s))
       << localizer.output();
-  for (const TagUpdate& u : run.updates) {
-    ASSERT_TRUE(ranges.publish(ranges_of(u)));
-    std::this_thread::sleep_for(300us);
-  }
   const auto count = [&] {
     std::lock_guard<std::mutex> lock(mutex);
     return fixes.size();
   };
+  // Paced by the fixes: the range reader keeps the last 100 samples (the topic's QoS), so on a
+  // loaded machine a replay faster than the localizer would lose updates to the history, not to
+  // the localizer. Never more than 50 updates ahead of the fixes.
+  std::size_t sent = 0;
+  for (const TagUpdate& u : run.updates) {
+    ASSERT_TRUE(ranges.publish(ranges_of(u)));
+    ++sent;
+    if (sent > count() + 50) {
+      ASSERT_TRUE(test::eventually([&] { return count() + 10 >= sent; }, 10s)) << count() << " fixes of " << sent;
+    }
+    std::this_thread::sleep_for(300us);
+  }
   EXPECT_TRUE(test::eventually([&] { return count() >= run.updates.size(); }, 20s))
       << count() << " fixes of " << run.updates.size();
   EXPECT_EQ(localizer.stop(), 0);
