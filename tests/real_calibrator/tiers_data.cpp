@@ -5,8 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include <Eigen/Dense>
-
+#include "rigid_alignment.hpp"
 #include "uwb/config/deployment.hpp"
 
 namespace uwb::real_data {
@@ -77,21 +76,12 @@ std::vector<calibration::PairRange> window_round(const TiersSet& set, double t0_
 
 double rigid_error_2d(const std::vector<calibration::AnchorEstimate>& map,
                       const std::map<std::uint16_t, Eigen::Vector3d>& truth) {
-  const auto n = static_cast<Eigen::Index>(map.size());
-  Eigen::Matrix2Xd p(2, n), t(2, n);
-  for (Eigen::Index i = 0; i < n; ++i) {
-    p.col(i) = map[static_cast<std::size_t>(i)].position.head<2>();
-    t.col(i) = truth.at(map[static_cast<std::size_t>(i)].id).head<2>();
+  std::vector<Eigen::Vector2d> m, t;
+  for (const auto& a : map) {
+    m.push_back(a.position.head<2>());
+    t.push_back(truth.at(a.id).head<2>());
   }
-  const Eigen::Vector2d pc = p.rowwise().mean(), tc = t.rowwise().mean();
-  p.colwise() -= pc;
-  t.colwise() -= tc;
-  // Kabsch: the rotation R maximising trace(R p t^T), a proper rotation (det +1).
-  Eigen::JacobiSVD<Eigen::Matrix2d> svd(t * p.transpose(), Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Eigen::Matrix2d fix = Eigen::Matrix2d::Identity();
-  fix(1, 1) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1.0 : 1.0;
-  const Eigen::Matrix2d rot = svd.matrixU() * fix * svd.matrixV().transpose();
-  return ((rot * p) - t).colwise().norm().mean();
+  return test::aligned_error_2d(m, t, false);
 }
 
 double max_shift_2d(const std::vector<calibration::AnchorEstimate>& a, const std::vector<calibration::AnchorEstimate>& b) {

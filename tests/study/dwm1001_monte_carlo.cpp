@@ -1,10 +1,12 @@
 #include "dwm1001_monte_carlo.hpp"
 
+#include "rigid_alignment.hpp"
+
 #include <uwb/calibration/calibrator.hpp>
 #include <uwb/sim/dwm1001.hpp>
 #include <uwb/sim/world.hpp>
 
-#include <Eigen/Dense>
+#include <Eigen/Core>
 
 #include <cmath>
 #include <random>
@@ -49,20 +51,6 @@ std::vector<cal::PairRange> ranges_of(const sim::World& world, const sim::Rangin
   return out;
 }
 
-// Mean distance after the best rigid (or mirrored) 2-D alignment of `map` onto `truth`.
-double aligned_error(const std::vector<Eigen::Vector2d>& map, const std::vector<Eigen::Vector2d>& truth) {
-  const double n = static_cast<double>(map.size());
-  Eigen::Vector2d cm = Eigen::Vector2d::Zero(), ct = Eigen::Vector2d::Zero();
-  for (std::size_t i = 0; i < map.size(); ++i) cm += map[i] / n, ct += truth[i] / n;
-  Eigen::Matrix2d h = Eigen::Matrix2d::Zero();
-  for (std::size_t i = 0; i < map.size(); ++i) h += (map[i] - cm) * (truth[i] - ct).transpose();
-  const Eigen::JacobiSVD<Eigen::Matrix2d> svd(h, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  const Eigen::Matrix2d rot = svd.matrixV() * svd.matrixU().transpose();  // orthogonal, det +-1
-  double sum = 0.0;
-  for (std::size_t i = 0; i < map.size(); ++i) sum += (rot * (map[i] - cm) + ct - truth[i]).norm();
-  return sum / n;
-}
-
 cal::Options options(bool estimate_bias, double offset_sigma_m) {
   cal::Options o;
   o.dimensions = 2;
@@ -80,7 +68,7 @@ void solve(Way& way, const std::vector<cal::AnchorSpec>& specs, const std::vecto
   if (!r.ok) return;
   std::vector<Eigen::Vector2d> map;
   for (const cal::AnchorEstimate& a : r.anchors) map.push_back(a.position.head<2>());
-  way.mean_error_m += aligned_error(map, truth);
+  way.mean_error_m += uwb::test::aligned_error_2d(map, truth, true);  // the mirror image is the gauge's choice
   ++way.answered;
 }
 

@@ -5,11 +5,11 @@
 // and the previous map. Every round must be answered, in one continuous frame without flips.
 #include <gtest/gtest.h>
 
+#include "rigid_alignment.hpp"
+
 #include <uwb/calibration/calibrator.hpp>
 #include <uwb/sim/dwm1001.hpp>
 #include <uwb/sim/world.hpp>
-
-#include <Eigen/Dense>
 
 #include <cmath>
 #include <cstdio>
@@ -51,18 +51,12 @@ sim::WorldConfig driving_robots(std::uint64_t seed) {
 // allow_mirror: the best of the rotation and the reflection (shape only).
 double rigid_error(const std::vector<cal::AnchorEstimate>& map, const std::vector<Eigen::Vector3d>& truth,
                    bool allow_mirror = false) {
-  const auto n = static_cast<Eigen::Index>(truth.size());
-  Eigen::Matrix2Xd p(2, n), t(2, n);
-  for (Eigen::Index i = 0; i < n; ++i) {
-    p.col(i) = map[static_cast<std::size_t>(i)].position.head<2>();
-    t.col(i) = truth[static_cast<std::size_t>(i)].head<2>();
+  std::vector<Eigen::Vector2d> m, t;
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    m.push_back(map[i].position.head<2>());
+    t.push_back(truth[i].head<2>());
   }
-  p.colwise() -= Eigen::Vector2d(p.rowwise().mean());
-  t.colwise() -= Eigen::Vector2d(t.rowwise().mean());
-  Eigen::JacobiSVD<Eigen::Matrix2d> svd(t * p.transpose(), Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Eigen::Matrix2d fix = Eigen::Matrix2d::Identity();
-  fix(1, 1) = !allow_mirror && (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1.0 : 1.0;
-  return ((svd.matrixU() * fix * svd.matrixV().transpose() * p) - t).colwise().norm().mean();
+  return uwb::test::aligned_error_2d(m, t, allow_mirror);
 }
 
 std::vector<cal::PairRange> ranges_of(const sim::RangingRound& round) {
