@@ -99,8 +99,7 @@ struct Calibrator::Impl {
                     std::string& reason);
   bool search_outliers(const std::vector<AnchorSpec>& anchors, const detail::Problem& p, Result& out,
                        std::string& reason);
-  void refine_consensus_start(const std::vector<AnchorSpec>& anchors, const detail::Problem& p, double tol,
-                              Result& out);
+  void refine_consensus_start(const std::vector<AnchorSpec>& anchors, const detail::Problem& p, Result& out);
   double choose_by_consensus(const std::vector<AnchorSpec>& anchors, const detail::Problem& p, double tol,
                              Result& out);
   // by_consensus: a move is kept when it lowers the consensus cost, else the robust cost.

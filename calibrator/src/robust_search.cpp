@@ -158,7 +158,7 @@ bool Calibrator::Impl::search_outliers(const std::vector<AnchorSpec>& anchors, c
   const int bases = n <= 16 ? 8 : 3;
   if (!consensus_configurations(anchors, round.frame.dims, round.set, bias, tol, bases, search.configs)) return true;
   if (!by_consensus) {
-    refine_consensus_start(anchors, p, tol, out);
+    refine_consensus_start(anchors, p, out);
     return true;
   }
   const double best = choose_by_consensus(anchors, p, tol, out);
@@ -172,7 +172,7 @@ bool Calibrator::Impl::search_outliers(const std::vector<AnchorSpec>& anchors, c
 
 // The first consensus configuration, refined with the final loss, replaces the solution when its
 // robust cost is lower.
-void Calibrator::Impl::refine_consensus_start(const std::vector<AnchorSpec>& anchors, const Problem& p, double,
+void Calibrator::Impl::refine_consensus_start(const std::vector<AnchorSpec>& anchors, const Problem& p,
                                               Result& out) {
   const LossSpec loss = final_loss();
   Eigen::VectorXd& x = summary.x;
