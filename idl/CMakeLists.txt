@@ -25,6 +25,7 @@ set(pkg_uwb_msgs Range RangeArray CalibrationCommand CalibrationStatus Anchor An
 
 
 set(generated_sources)
+set(stamps)
 foreach(pkg builtin_interfaces std_msgs geometry_msgs nav_msgs uwb_msgs)
   set(src_dir ${CMAKE_CURRENT_SOURCE_DIR}/${pkg_${pkg}_root}/${pkg}/msg)
   set(idl_dir ${UWB_GUARDED_IDL_DIR}/${pkg}/msg)
@@ -49,7 +50,10 @@ foreach(pkg builtin_interfaces std_msgs geometry_msgs nav_msgs uwb_msgs)
   # The generated files are replaced only when their content changes (RunFastddsgen.cmake), so
   # their times cannot say whether fastddsgen ran since the IDL changed: a stamp does. Without it
   # every build re-ran fastddsgen once any IDL was newer than an unchanged output.
+  # The Makefile generators make no rule for a BYPRODUCT, so the library below waits for the
+  # uwb_msgs_generate target instead of naming the generated files as outputs.
   set(stamp ${CMAKE_CURRENT_BINARY_DIR}/scratch/${pkg}.stamp)
+  list(APPEND stamps ${stamp})
   add_custom_command(
     OUTPUT ${stamp}
     BYPRODUCTS ${outputs}
@@ -63,7 +67,10 @@ foreach(pkg builtin_interfaces std_msgs geometry_msgs nav_msgs uwb_msgs)
     VERBATIM)
 endforeach()
 
+add_custom_target(uwb_msgs_generate DEPENDS ${stamps})
+set_source_files_properties(${generated_sources} PROPERTIES GENERATED TRUE)
 add_library(uwb_msgs STATIC ${generated_sources})
+add_dependencies(uwb_msgs uwb_msgs_generate)
 add_library(uwb::msgs ALIAS uwb_msgs)
 target_include_directories(uwb_msgs PUBLIC $<BUILD_INTERFACE:${UWB_GEN_DIR}> $<INSTALL_INTERFACE:include>)
 target_link_libraries(uwb_msgs PUBLIC fastrtps fastcdr)
