@@ -34,7 +34,8 @@ add_library(uwb_bridge_io STATIC
   src/serial_port.cpp
   src/device_runner.cpp
   src/poll_loop.cpp
-  src/device_settings.cpp)
+  src/device_settings.cpp
+  src/device_health.cpp)
 add_library(uwb::bridge_io ALIAS uwb_bridge_io)
 target_include_directories(uwb_bridge_io PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)

@@ -4,7 +4,11 @@
 # and axis); three tags stay inside their hull. The anchors run the TIERS autocalibration firmware
 # (anchor 1, the first, is the initiator); the tags run Decawave PANS, two spoken to over the shell
 # and one over the TLV API. uwb_sim (`uwb_sim --config deploy/demo.yaml`) creates the device ports
-# under /tmp/uwb-demo/ as symlinks to pseudo-terminals; uwb_bridge reads the same file.
+# under $run_dir/ as symlinks to pseudo-terminals; uwb_bridge reads the same file. $run_dir in
+# any string of this file is the run folder: under uwb_launch a folder of that launch
+# (/tmp/uwb_launch_<pid>, printed when it starts, with the logs in it), else UWB_RUN_DIR from the
+# environment, else /tmp/uwb-<network>-domain<domain id>. So two demos (two domains, or one right
+# after another) never fight over a device path. Write plain paths to choose them yourself.
 # 60 steps of 0.5 s: the demo runs for 30 s; the calibrator recalibrates every 10 steps (5 s).
 #
 # ---- The sim: section (read by uwb_sim only; see also sim/README.md) -------------------------
@@ -69,7 +73,7 @@
 #     anchor_positions: initial  # what the tags' PANS believes: initial (true at step 0) | true | configured
 #     stream_period_s: 0.1  # lec/les/lep rate (10 Hz; the shell's `aurs` changes it)
 #   faults:                 # schedule; the same faults can be sent at run time (--control FIFO)
-#     - {at_s: 10, port: /tmp/uwb-demo/tag1, kind: garbage, count: 64}     # random bytes
+#     - {at_s: 10, port: $run_dir/tag1, kind: garbage, count: 64}     # random bytes
 #     - {at_step: 30, port: ..., kind: truncate, count: 2}    # next 2 lines/frames cut short
 #     - {at_s: 12, port: ..., kind: vanish, duration_s: 3}    # unplugged; back after 3 s (0 = never)
 #     - {at_s: 15, port: ..., kind: stuck_tlv, duration_s: 5} # PANS ignores shell entry
@@ -129,19 +133,19 @@ localizer:
 # -------------------------------------------------------------------------------------------------
 
 devices:
-  - {port: /tmp/uwb-demo/anchor1, protocol: tiers-autocal, role: anchor, id: 1, range_offset: -0.3574}
-  - {port: /tmp/uwb-demo/anchor2, protocol: tiers-autocal, role: anchor, id: 2, range_offset: -0.3574}
-  - {port: /tmp/uwb-demo/anchor3, protocol: tiers-autocal, role: anchor, id: 3, range_offset: -0.3574}
-  - {port: /tmp/uwb-demo/anchor4, protocol: tiers-autocal, role: anchor, id: 4, range_offset: -0.3574}
-  - {port: /tmp/uwb-demo/tag1, protocol: pans-shell, role: tag, id: 0x1A01}
-  - {port: /tmp/uwb-demo/tag2, protocol: pans-shell, role: tag, id: 0x1A02}
-  - {port: /tmp/uwb-demo/tag3, protocol: pans-tlv, role: tag, id: 0x1A03}
+  - {port: $run_dir/anchor1, protocol: tiers-autocal, role: anchor, id: 1, range_offset: -0.3574}
+  - {port: $run_dir/anchor2, protocol: tiers-autocal, role: anchor, id: 2, range_offset: -0.3574}
+  - {port: $run_dir/anchor3, protocol: tiers-autocal, role: anchor, id: 3, range_offset: -0.3574}
+  - {port: $run_dir/anchor4, protocol: tiers-autocal, role: anchor, id: 4, range_offset: -0.3574}
+  - {port: $run_dir/tag1, protocol: pans-shell, role: tag, id: 0x1A01}
+  - {port: $run_dir/tag2, protocol: pans-shell, role: tag, id: 0x1A02}
+  - {port: $run_dir/tag3, protocol: pans-tlv, role: tag, id: 0x1A03}
 
 sim:
   seed: 7
   step_s: 0.5
   steps: 60
-  ground_truth: /tmp/uwb-demo/ground_truth.csv
+  ground_truth: $run_dir/ground_truth.csv
   area: {min: [-5.0, -5.0, 0.0], max: [20.0, 12.0, 2.0]}
   anchors:                   # a formation drifting along +x, each robot with its own heading
     - {id: 1, position: [0.0, 0.0, 0.3], motion: {model: paper, velocity: [0.08, 0.02, 0.0], noise: 0.03, max_step: 0.1}}
@@ -163,9 +167,9 @@ sim:
     max_anchors: 4
     anchor_positions: initial
   faults:                    # mild wire faults the bridge must skip and count
-    - {at_s: 8, port: /tmp/uwb-demo/tag1, kind: garbage, count: 48}
-    - {at_s: 14, port: /tmp/uwb-demo/tag2, kind: truncate, count: 2}
-    # - {at_s: 20, port: /tmp/uwb-demo/tag3, kind: vanish, duration_s: 3}
+    - {at_s: 8, port: $run_dir/tag1, kind: garbage, count: 48}
+    - {at_s: 14, port: $run_dir/tag2, kind: truncate, count: 2}
+    # - {at_s: 20, port: $run_dir/tag3, kind: vanish, duration_s: 3}
 
 # ---- The launch: section (read by uwb_launch only; see also launch/README.md) ------------------
 # Without it (as here) `uwb_launch deploy/demo.yaml` runs: uwb_sim (first; its exit ends the
@@ -181,6 +185,6 @@ sim:
 #       args: []             # after --config FILE (pass_config: false leaves that out)
 #       restart: never       # never | on-failure (default) | always; backoff 0.5 s .. 8 s
 #       ends_launch: true    # the launch ends when it exits
-#     - {name: bridge1, executable: uwb_bridge, args: [--device, /tmp/uwb-demo/anchor1], wait_for_ports: true}
+#     - {name: bridge1, executable: uwb_bridge, args: [--device, $run_dir/anchor1], wait_for_ports: true}
 #     - {name: calibrator, executable: uwb_calibrator, wait_for_ports: true, max_restarts: 10}
 # -------------------------------------------------------------------------------------------------

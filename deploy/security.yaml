@@ -61,19 +61,19 @@ localizer:
   tag_height: 1.0
 
 devices:
-  - {port: /tmp/uwb-demo/anchor1, protocol: tiers-autocal, role: anchor, id: 1, range_offset: -0.3574}
-  - {port: /tmp/uwb-demo/anchor2, protocol: tiers-autocal, role: anchor, id: 2, range_offset: -0.3574}
-  - {port: /tmp/uwb-demo/anchor3, protocol: tiers-autocal, role: anchor, id: 3, range_offset: -0.3574}
-  - {port: /tmp/uwb-demo/anchor4, protocol: tiers-autocal, role: anchor, id: 4, range_offset: -0.3574}
-  - {port: /tmp/uwb-demo/tag1, protocol: pans-shell, role: tag, id: 0x1A01}
-  - {port: /tmp/uwb-demo/tag2, protocol: pans-shell, role: tag, id: 0x1A02}
-  - {port: /tmp/uwb-demo/tag3, protocol: pans-tlv, role: tag, id: 0x1A03}
+  - {port: $run_dir/anchor1, protocol: tiers-autocal, role: anchor, id: 1, range_offset: -0.3574}
+  - {port: $run_dir/anchor2, protocol: tiers-autocal, role: anchor, id: 2, range_offset: -0.3574}
+  - {port: $run_dir/anchor3, protocol: tiers-autocal, role: anchor, id: 3, range_offset: -0.3574}
+  - {port: $run_dir/anchor4, protocol: tiers-autocal, role: anchor, id: 4, range_offset: -0.3574}
+  - {port: $run_dir/tag1, protocol: pans-shell, role: tag, id: 0x1A01}
+  - {port: $run_dir/tag2, protocol: pans-shell, role: tag, id: 0x1A02}
+  - {port: $run_dir/tag3, protocol: pans-tlv, role: tag, id: 0x1A03}
 
 sim:
   seed: 7
   step_s: 0.5
   steps: 60
-  ground_truth: /tmp/uwb-demo/ground_truth.csv
+  ground_truth: $run_dir/ground_truth.csv
   area: {min: [-5.0, -5.0, 0.0], max: [20.0, 12.0, 2.0]}
   anchors:                   # a formation drifting along +x, each robot with its own heading
     - {id: 1, position: [0.0, 0.0, 0.3], motion: {model: paper, velocity: [0.08, 0.02, 0.0], noise: 0.03, max_step: 0.1}}
@@ -95,9 +95,9 @@ sim:
     max_anchors: 4
     anchor_positions: initial
   faults:                    # mild wire faults the bridge must skip and count
-    - {at_s: 8, port: /tmp/uwb-demo/tag1, kind: garbage, count: 48}
-    - {at_s: 14, port: /tmp/uwb-demo/tag2, kind: truncate, count: 2}
-    # - {at_s: 20, port: /tmp/uwb-demo/tag3, kind: vanish, duration_s: 3}
+    - {at_s: 8, port: $run_dir/tag1, kind: garbage, count: 48}
+    - {at_s: 14, port: $run_dir/tag2, kind: truncate, count: 2}
+    # - {at_s: 20, port: $run_dir/tag3, kind: vanish, duration_s: 3}
 
 # ---- The launch: section (read by uwb_launch only; see also launch/README.md) ------------------
 # Without it (as here) `uwb_launch deploy/demo.yaml` runs: uwb_sim (first; its exit ends the
@@ -113,6 +113,6 @@ sim:
 #       args: []             # after --config FILE (pass_config: false leaves that out)
 #       restart: never       # never | on-failure (default) | always; backoff 0.5 s .. 8 s
 #       ends_launch: true    # the launch ends when it exits
-#     - {name: bridge1, executable: uwb_bridge, args: [--device, /tmp/uwb-demo/anchor1], wait_for_ports: true}
+#     - {name: bridge1, executable: uwb_bridge, args: [--device, $run_dir/anchor1], wait_for_ports: true}
 #     - {name: calibrator, executable: uwb_calibrator, wait_for_ports: true, max_restarts: 10}
 # -------------------------------------------------------------------------------------------------

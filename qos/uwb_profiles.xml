@@ -430,5 +430,40 @@
         </durability>
       </qos>
     </data_reader>
+    <!-- /diagnostics (diagnostic_msgs/msg/DiagnosticArray, the ROS 2 convention): volatile, keep last 10 -->
+    <data_writer profile_name="diagnostics_writer">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>10</depth>
+        </historyQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>VOLATILE</kind>
+        </durability>
+      </qos>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_writer>
+    <!-- /diagnostics (diagnostic_msgs/msg/DiagnosticArray, the ROS 2 convention): volatile, keep last 10 -->
+    <data_reader profile_name="diagnostics_reader">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>10</depth>
+        </historyQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>VOLATILE</kind>
+        </durability>
+      </qos>
+    </data_reader>
   </profiles>
 </dds>

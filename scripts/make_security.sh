@@ -111,6 +111,7 @@ COMMAND=rt/uwb/calibration/command
 STATUS=rt/uwb/calibration/status
 ANCHORS='rt/uwb/anchors rt/uwb/anchors/*'
 TAGS='rt/uwb/tags rt/uwb/tags/*'
+DIAGNOSTICS=rt/diagnostics
 
 # identity  publish  subscribe
 identity() {
@@ -155,15 +156,15 @@ EOF
   fi
 }
 
-# The bridge publishes ranges and executes START/ABORT.
-identity bridge "$RANGES" "$COMMAND"
-# The calibrator reads ranges, commands and the robots' odometry; publishes maps (and the
-# propagated map), status, and its own periodic START.
-identity calibrator "$STATUS $ANCHORS $COMMAND" "$RANGES $COMMAND $ODOMETRY"
+# The bridge publishes ranges and its devices' health, and executes START/ABORT.
+identity bridge "$RANGES $DIAGNOSTICS" "$COMMAND"
+# The calibrator reads ranges, commands, the robots' odometry and the bridges' health (the cause of
+# a round that never came); publishes maps (and the propagated map), status, and its own periodic START.
+identity calibrator "$STATUS $ANCHORS $COMMAND" "$RANGES $COMMAND $ODOMETRY $DIAGNOSTICS"
 # The localizer reads maps and tag ranges, publishes fixes and the per-tag pose topics.
 identity localizer "$TAGS" "$ANCHORS $RANGES"
 # The operator (uwb_ctl) sends commands and may watch every topic (uwb_ctl echo ...).
-identity operator "$COMMAND" "rt/uwb/*"
+identity operator "$COMMAND" "rt/uwb/* $DIAGNOSTICS"
 # uwb_launch's demo monitor only watches maps, fixes, status and commands.
 identity monitor "" "$ANCHORS $TAGS $STATUS $COMMAND"
 

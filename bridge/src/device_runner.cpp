@@ -31,9 +31,9 @@ short DeviceRunner::poll_events() const {
 }
 
 std::optional<TimePoint> DeviceRunner::next_deadline() const {
-  if (!port_.is_open()) return reopen_at_;
   std::optional<TimePoint> d = session_->next_deadline();
-  if (!d || check_at_ < *d) d = check_at_;
+  const TimePoint own = port_.is_open() ? check_at_ : reopen_at_;
+  if (!d || own < *d) d = own;
   return d;
 }
 
@@ -75,6 +75,7 @@ void DeviceRunner::on_poll(short revents, TimePoint now) {
 void DeviceRunner::on_tick(TimePoint now) {
   if (!port_.is_open()) {
     if (now >= reopen_at_) try_open(now);
+    if (!port_.is_open()) session_->on_tick(now);
   } else {
     session_->on_tick(now);
     if (now >= check_at_) {

@@ -9,8 +9,8 @@ namespace uwb::bridge {
 const char* to_string(StartResult r) {
   switch (r) {
     case StartResult::Started: return "started";
+    case StartResult::Held: return "held: the device is not connected; START goes out when it is back";
     case StartResult::Busy: return "busy: a round is already running";
-    case StartResult::NotConnected: return "device not connected";
     case StartResult::NotSupported: return "this protocol has no calibration rounds";
   }
   return "?";

@@ -41,11 +41,15 @@ std::string seconds_text(Duration d) {
 
 TiersSession::TiersSession(Config config) : config_(std::move(config)), parser_(checked_count(config_)) {}
 
-void TiersSession::on_open(TimePoint) {
+void TiersSession::on_open(TimePoint now) {
   set_connected(true);
   parser_.reset();
   waiting_ = false;
   set_detail("");
+  if (held_until_) {
+    held_until_.reset();
+    send_start(now);
+  }
 }
 
 void TiersSession::on_close(TimePoint now) {
@@ -64,24 +68,40 @@ void TiersSession::on_bytes(const uint8_t* data, std::size_t size, TimePoint now
 
 void TiersSession::on_tick(TimePoint now) {
   if (waiting_ && now >= deadline_) fail(now, "no matrix within " + seconds_text(config_.round_timeout));
+  if (held_until_ && now >= *held_until_) {
+    held_until_.reset();
+    fail(now, "START not written: the device stayed disconnected for " + seconds_text(config_.round_timeout));
+  }
 }
 
 std::optional<TimePoint> TiersSession::next_deadline() const {
   if (waiting_) return deadline_;
-  return std::nullopt;
+  return held_until_;
 }
 
 StartResult TiersSession::start_round(TimePoint now) {
-  if (!connected()) return StartResult::NotConnected;
-  if (waiting_) return StartResult::Busy;
+  if (waiting_ || held_until_) return StartResult::Busy;
+  if (!connected()) {
+    held_until_ = now + config_.round_timeout;
+    return StartResult::Held;
+  }
+  send_start(now);
+  return StartResult::Started;
+}
+
+void TiersSession::send_start(TimePoint now) {
   write("S");
   waiting_ = true;
   deadline_ = now + config_.round_timeout;
   set_detail("");
-  return StartResult::Started;
 }
 
 bool TiersSession::abort_round(TimePoint now) {
+  if (held_until_) {
+    held_until_.reset();
+    fail(now, "aborted before the device was back");
+    return true;
+  }
   if (!waiting_) return false;
   fail(now, "aborted");
   return true;

@@ -1,3 +1,11 @@
+// uwb_ctl calibrate: START that is never lost, then the progress, then the map.
+//
+// /uwb/calibration/command is volatile: a START published before a reader has matched is gone.
+// So START is repeated (same request_id; the calibrator and the bridge take it once) until both
+// have answered: the calibrator with a status for the request, the origin anchor's bridge on
+// /diagnostics with what it did with it ("request 7: written", "... held ..."). A deployment
+// whose bridge does not report on /diagnostics (not ours) needs only the calibrator's answer, and
+// gets its START after discovery has settled, as before.
 #include <unistd.h>
 
 #include <chrono>
@@ -7,10 +15,9 @@
 #include <random>
 #include <thread>
 
+#include <diagnostic_msgs/msg/DiagnosticArrayPubSubTypes.h>
 #include <fmt/format.h>
 #include <uwb_msgs/msg/AnchorMapPubSubTypes.h>
-
-#include "uwb/dds/status_text.hpp"
 #include <uwb_msgs/msg/CalibrationCommandPubSubTypes.h>
 #include <uwb_msgs/msg/CalibrationStatusPubSubTypes.h>
 
@@ -19,6 +26,7 @@
 #include "uwb/app/cli.hpp"
 #include "uwb/dds/reader.hpp"
 #include "uwb/dds/stamp.hpp"
+#include "uwb/dds/status_text.hpp"
 #include "uwb/dds/writer.hpp"
 
 namespace uwb::ctl {
@@ -26,6 +34,11 @@ namespace {
 namespace msg = uwb_msgs::msg;
 namespace st = msg::CalibrationStatus_Constants;
 using Clock = std::chrono::steady_clock;
+using namespace std::chrono_literals;
+
+constexpr auto kResendPeriod = 250ms;
+constexpr auto kAckTimeout = 5s;         // START answered by the calibrator and the origin's bridge
+constexpr auto kBridgeSilence = 1500ms;  // no origin bridge on /diagnostics by then: not ours
 
 uint32_t new_request_id() {
   std::random_device rd;
@@ -34,114 +47,211 @@ uint32_t new_request_id() {
   return id == 0 ? 1 : id;
 }
 
-}  // namespace
-
-int run_calibrate(CtlOptions& options, const CalibrateOptions& c) {
-  const dds::ParticipantOptions po = participant_options_for(options);
-  dds::Participant participant(po);
+// What the readers saw of this request, shared with their threads.
+struct Observed {
   std::mutex mutex;
-  const uint32_t request = new_request_id();
-  std::optional<msg::CalibrationStatus> last;
+  std::optional<msg::CalibrationStatus> status;
   std::optional<msg::AnchorMap> map;
-  dds::Writer<msg::CalibrationCommandPubSubType> commands(participant, dds::kCalibrationCommand);
-  dds::Reader<msg::CalibrationStatusPubSubType> statuses(participant, dds::kCalibrationStatusLog,
-                                                         [&](const msg::CalibrationStatus& s) {
-                                                           if (s.request_id() != request) return;
-                                                           std::lock_guard<std::mutex> l(mutex);
-                                                           last = s;
-                                                         });
-  dds::Reader<msg::AnchorMapPubSubType> maps(participant, dds::kAnchors, [&](const msg::AnchorMap& m) {
-    if (m.request_id() != request) return;
-    std::lock_guard<std::mutex> l(mutex);
-    map = m;
-  });
+  bool origin_bridge_seen = false;
+  std::string origin_last_start;  // the origin bridge's last_start
+  std::string origin_summary;     // "<port>: <message>"
+};
 
-  const auto deadline = Clock::now() + std::chrono::milliseconds(static_cast<long>(c.timeout_s * 1000));
-  const auto match_deadline = std::min(deadline, Clock::now() + std::chrono::seconds(10));
-  while (commands.matched_readers() == 0 || statuses.matched_writers() == 0) {
-    if (Clock::now() >= match_deadline || !app::sleep_unless_stopped(std::chrono::milliseconds(20))) {
+void on_diagnostics(Observed& o, const diagnostic_msgs::msg::DiagnosticArray& d) {
+  for (const auto& s : d.status()) {
+    bool origin = false;
+    std::string last_start;
+    for (const auto& kv : s.values()) {
+      if (kv.key() == "origin") origin = kv.value() == "true";
+      if (kv.key() == "last_start") last_start = kv.value();
+    }
+    if (!origin) continue;
+    std::lock_guard<std::mutex> l(o.mutex);
+    o.origin_bridge_seen = true;
+    o.origin_last_start = last_start;
+    o.origin_summary = s.hardware_id() + ": " + s.message();
+  }
+}
+
+class CalibrateRun {
+ public:
+  CalibrateRun(CtlOptions& options, const CalibrateOptions& c)
+      : options_(options), c_(c), po_(participant_options_for(options)), participant_(po_),
+        request_(new_request_id()), deadline_(Clock::now() + std::chrono::milliseconds(static_cast<long>(c.timeout_s * 1000))),
+        commands_(participant_, dds::kCalibrationCommand),
+        statuses_(participant_, dds::kCalibrationStatusLog,
+                  [this](const msg::CalibrationStatus& s) {
+                    if (s.request_id() != request_) return;
+                    std::lock_guard<std::mutex> l(seen_.mutex);
+                    seen_.status = s;
+                  }),
+        maps_(participant_, dds::kAnchors,
+              [this](const msg::AnchorMap& m) {
+                if (m.request_id() != request_) return;
+                std::lock_guard<std::mutex> l(seen_.mutex);
+                seen_.map = m;
+              }),
+        diagnostics_(participant_, dds::kDiagnostics,
+                     [this](const diagnostic_msgs::msg::DiagnosticArray& d) { on_diagnostics(seen_, d); }) {}
+
+  int run() {
+    if (!wait_for_calibrator()) return 1;
+    if (!send_until_answered()) return 1;
+    return follow();
+  }
+
+ private:
+  bool wait_for_calibrator();
+  bool send_until_answered();
+  int follow();
+  bool show(const msg::CalibrationStatus& s);
+  void publish(uint8_t command);
+  int interrupted();
+  const char* nl() const { return tty_ ? "\n" : ""; }
+
+  CtlOptions& options_;
+  const CalibrateOptions c_;
+  const dds::ParticipantOptions po_;
+  dds::Participant participant_;
+  const uint32_t request_;
+  const Clock::time_point deadline_;
+  const bool tty_ = ::isatty(1) == 1;
+  std::string shown_;
+  Observed seen_;
+  dds::Writer<msg::CalibrationCommandPubSubType> commands_;
+  dds::Reader<msg::CalibrationStatusPubSubType> statuses_;
+  dds::Reader<msg::AnchorMapPubSubType> maps_;
+  dds::Reader<diagnostic_msgs::msg::DiagnosticArrayPubSubType> diagnostics_;
+};
+
+bool CalibrateRun::wait_for_calibrator() {
+  const auto match_deadline = std::min(deadline_, Clock::now() + 10s);
+  while (commands_.matched_readers() == 0 || statuses_.matched_writers() == 0) {
+    if (Clock::now() >= match_deadline || !app::sleep_unless_stopped(20ms)) {
       std::fprintf(stderr, "uwb_ctl: no calibrator on domain %d (nobody reads /uwb/calibration/command or writes "
-                           "/uwb/calibration/status)\n", po.domain_id);
-      return 1;
+                           "/uwb/calibration/status)\n", po_.domain_id);
+      return false;
     }
   }
-  // START is volatile: the bridge executes it too, and it may be discovered after the calibrator.
-  // Give discovery a moment: until the number of command readers was steady for 500 ms (at most 2 s).
-  {
-    const auto settle_until = Clock::now() + std::chrono::seconds(2);
-    int seen = commands.matched_readers();
-    auto steady_since = Clock::now();
-    while (Clock::now() < settle_until && Clock::now() - steady_since < std::chrono::milliseconds(500)) {
-      if (!app::sleep_unless_stopped(std::chrono::milliseconds(20))) return 1;
-      const int now_seen = commands.matched_readers();
-      if (now_seen != seen) {
-        seen = now_seen;
-        steady_since = Clock::now();
-      }
+  // For a bridge that does not answer on /diagnostics: until the number of command readers has
+  // been steady for 500 ms (at most 2 s), so that it has most likely matched too.
+  const auto settle_until = Clock::now() + 2s;
+  int seen = commands_.matched_readers();
+  auto steady_since = Clock::now();
+  while (Clock::now() < settle_until && Clock::now() - steady_since < 500ms) {
+    if (!app::sleep_unless_stopped(20ms)) return false;
+    if (const int now_seen = commands_.matched_readers(); now_seen != seen) {
+      seen = now_seen;
+      steady_since = Clock::now();
     }
   }
+  return true;
+}
+
+void CalibrateRun::publish(uint8_t command) {
   msg::CalibrationCommand cmd;
-  cmd.header(dds::make_header(options.network));
-  cmd.command(msg::CalibrationCommand_Constants::START);
-  cmd.request_id(request);
-  cmd.measurements_per_pair(static_cast<uint16_t>(c.measurements));
-  if (!commands.publish(cmd)) {
-    std::fprintf(stderr, "uwb_ctl: START could not be sent\n");
-    return 1;
+  cmd.header(dds::make_header(options_.network));
+  cmd.command(command);
+  cmd.request_id(request_);
+  cmd.measurements_per_pair(static_cast<uint16_t>(c_.measurements));
+  commands_.publish(cmd);
+}
+
+// START, repeated until the calibrator and the origin's bridge have both answered it. Once the
+// calibrator has, START is repeated only for an origin bridge seen on /diagnostics without it.
+bool CalibrateRun::send_until_answered() {
+  const auto first = Clock::now();
+  const auto give_up = std::min(deadline_, first + kAckTimeout);
+  const std::string ack = fmt::format("request {}:", request_);
+  auto next_send = first;
+  int sent = 0;
+  while (true) {
+    bool calibrator, bridge_seen, bridge_ack;
+    {
+      std::lock_guard<std::mutex> l(seen_.mutex);
+      calibrator = seen_.status.has_value();
+      bridge_seen = seen_.origin_bridge_seen;
+      bridge_ack = seen_.origin_last_start.rfind(ack, 0) == 0;
+    }
+    const auto now = Clock::now();
+    if (calibrator && (bridge_ack || (!bridge_seen && now - first >= kBridgeSilence))) break;
+    if (now >= give_up) {
+      std::lock_guard<std::mutex> l(seen_.mutex);
+      const std::string who = !calibrator ? "the calibrator" : "the origin anchor's bridge (" + seen_.origin_summary + ")";
+      std::fprintf(stderr, "uwb_ctl: START (request %u) not answered within %.1f s by %s\n", request_,
+                   std::chrono::duration<double>(give_up - first).count(), who.c_str());
+      return false;
+    }
+    if (now >= next_send && (!calibrator || (bridge_seen && !bridge_ack))) {
+      publish(msg::CalibrationCommand_Constants::START);
+      ++sent;
+      next_send = now + kResendPeriod;
+    }
+    if (!app::sleep_unless_stopped(10ms)) {
+      interrupted();
+      return false;
+    }
   }
-  std::printf("START sent, request %u, domain %d\n", request, po.domain_id);
+  const std::string times = sent > 1 ? fmt::format(" (sent {} times before it was answered)", sent) : "";
+  std::printf("START sent, request %u, domain %d%s\n", request_, po_.domain_id, times.c_str());
   std::fflush(stdout);
-  const bool tty = ::isatty(1) == 1;
-  std::string shown;
+  return true;
+}
+
+// Shows a status line; true when the request has ended (FAILED).
+bool CalibrateRun::show(const msg::CalibrationStatus& s) {
+  const std::string line =
+      fmt::format("{:<9} {}", dds::calibration_state_name(s.state()), dds::progress_bar_percent(s.progress(), 20));
+  if (line != shown_) {
+    if (tty_)
+      std::printf("\r\033[K%s", line.c_str());
+    else
+      std::printf("%s\n", line.c_str());
+    std::fflush(stdout);
+    shown_ = line;
+  }
+  if (s.state() != st::FAILED) return false;
+  std::printf("%scalibration FAILED: %s\n", nl(), s.message().c_str());
+  return true;
+}
+
+int CalibrateRun::follow() {
   std::optional<Clock::time_point> done_at;
   while (true) {
     std::optional<msg::CalibrationStatus> s;
     std::optional<msg::AnchorMap> m;
     {
-      std::lock_guard<std::mutex> l(mutex);
-      s = last;
-      m = map;
+      std::lock_guard<std::mutex> l(seen_.mutex);
+      s = seen_.status;
+      m = seen_.map;
     }
-    if (s) {
-      const std::string line = fmt::format("{:<9} {}", dds::calibration_state_name(s->state()), dds::progress_bar_percent(s->progress(), 20));
-      if (line != shown) {
-        if (tty)
-          std::printf("\r\033[K%s", line.c_str());
-        else
-          std::printf("%s\n", line.c_str());
-        std::fflush(stdout);
-        shown = line;
-      }
-      if (s->state() == st::FAILED) {
-        std::printf("%scalibration FAILED: %s\n", tty ? "\n" : "", s->message().c_str());
-        return 1;
-      }
-      if (s->state() == st::DONE && !done_at) done_at = Clock::now();
-    }
+    if (s && show(*s)) return 1;
+    if (s && s->state() == st::DONE && !done_at) done_at = Clock::now();
     if (done_at && m) {
-      std::printf("%s%s", tty ? "\n" : "", format_map_table(*m).c_str());
+      std::printf("%s%s", nl(), format_map_table(*m).c_str());
       return 0;
     }
-    if (done_at && Clock::now() - *done_at > std::chrono::seconds(3)) {
-      std::printf("%suwb_ctl: DONE, but the map of request %u did not arrive\n", tty ? "\n" : "", request);
+    if (done_at && Clock::now() - *done_at > 3s) {
+      std::printf("%suwb_ctl: DONE, but the map of request %u did not arrive\n", nl(), request_);
       return 1;
     }
-    if (Clock::now() >= deadline) {
-      std::printf("%suwb_ctl: timeout: no DONE or FAILED for request %u within %.1f s\n", tty ? "\n" : "", request,
-                  c.timeout_s);
+    if (Clock::now() >= deadline_) {
+      std::printf("%suwb_ctl: timeout: no DONE or FAILED for request %u within %.1f s\n", nl(), request_, c_.timeout_s);
       return 1;
     }
-    if (!app::sleep_unless_stopped(std::chrono::milliseconds(20))) {
-      msg::CalibrationCommand abort;
-      abort.header(dds::make_header(options.network));
-      abort.command(msg::CalibrationCommand_Constants::ABORT);
-      abort.request_id(request);
-      commands.publish(abort);
-      std::printf("%suwb_ctl: interrupted: ABORT sent for request %u\n", tty ? "\n" : "", request);
-      std::this_thread::sleep_for(std::chrono::milliseconds(200));  // let the ABORT go out
-      return 1;
-    }
+    if (!app::sleep_unless_stopped(20ms)) return interrupted();
   }
 }
+
+int CalibrateRun::interrupted() {
+  publish(msg::CalibrationCommand_Constants::ABORT);
+  std::printf("%suwb_ctl: interrupted: ABORT sent for request %u\n", nl(), request_);
+  std::this_thread::sleep_for(200ms);  // let the ABORT go out
+  return 1;
+}
+
+}  // namespace
+
+int run_calibrate(CtlOptions& options, const CalibrateOptions& c) { return CalibrateRun(options, c).run(); }
 
 }  // namespace uwb::ctl

@@ -56,6 +56,13 @@ uwb::launch::AnalysisSetup analysis_setup(const uwb::config::Deployment& d) {
   return s;
 }
 
+// UWB_RUN_DIR for this process and its children: the caller's, else /tmp/uwb_launch_<pid>.
+void choose_run_dir() {
+  const char* env = std::getenv(uwb::config::kRunDirVariable);
+  if (env != nullptr && *env != '\0') return;
+  ::setenv(uwb::config::kRunDirVariable, fmt::format("/tmp/uwb_launch_{}", ::getpid()).c_str(), 1);
+}
+
 std::string plot_script() {
   if (const char* env = std::getenv("UWB_PLOT_SCRIPT")) return env;
   return UWB_PLOT_SCRIPT;
@@ -116,6 +123,9 @@ int main(int argc, char** argv) {
   } catch (const std::exception& e) {
     uwb::app::fail(kProgram, e.what());
   }
+  // A run folder of this launch for $run_dir in the file (emulated device ports, ground truth)
+  // and the logs, unless the caller chose one: two launches never share a device path.
+  choose_run_dir();
   const uwb::config::Deployment deployment = uwb::app::load_deployment_or_exit(kProgram, file);
   const std::string bin_dir = fs::canonical("/proc/self/exe").parent_path().string();
   uwb::launch::LaunchPlan plan;
@@ -133,7 +143,7 @@ int main(int argc, char** argv) {
   if (report) {
     log_dir = (fs::absolute(report_dir) / "logs").string();
   } else {
-    log_dir = fmt::format("/tmp/uwb_launch_{}/logs", ::getpid());
+    log_dir = deployment.run_dir + "/logs";
   }
   Terminal term(quiet);
   term.event(fmt::format("{} on domain {}: {} processes, logs in {}", deployment.file.string(), plan.domain_id,

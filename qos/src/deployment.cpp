@@ -2,6 +2,7 @@
 
 #include <cerrno>
 #include <cstring>
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -227,6 +228,24 @@ int Deployment::anchor_index(uint16_t id) const {
   return -1;
 }
 
+// Replaces $run_dir in every value of the document, sections other tools own (sim:, launch:) included.
+void expand_run_dir(YAML::Node node, const std::string& run_dir) {
+  static const std::string kToken = "$run_dir";
+  if (node.IsScalar()) {
+    std::string s = node.Scalar();
+    bool changed = false;
+    for (size_t at = s.find(kToken); at != std::string::npos; at = s.find(kToken, at + run_dir.size())) {
+      s.replace(at, kToken.size(), run_dir);
+      changed = true;
+    }
+    if (changed) node = s;
+  } else if (node.IsSequence()) {
+    for (size_t i = 0; i < node.size(); ++i) expand_run_dir(node[i], run_dir);
+  } else if (node.IsMap()) {
+    for (auto it = node.begin(); it != node.end(); ++it) expand_run_dir(it->second, run_dir);
+  }
+}
+
 Deployment parse_deployment(const std::string& yaml_text, const std::string& name,
                             const fs::path& base_dir) {
   const Reader r{name, base_dir};
@@ -244,6 +263,8 @@ Deployment parse_deployment(const std::string& yaml_text, const std::string& nam
     d.network = r.string(root["network"], "network");
     if (d.network.empty()) r.fail("network", "must not be empty (it is the header.frame_id)");
   }
+  d.run_dir = run_dir(d.network, effective_domain_id(d));
+  expand_run_dir(d.root, d.run_dir);
   if (root["qos_profiles"]) {
     d.qos_profiles = r.path(root["qos_profiles"], "qos_profiles");
     if (!fs::exists(d.qos_profiles)) r.fail("qos_profiles", "no such file: " + d.qos_profiles);
@@ -321,6 +342,20 @@ int effective_domain_id(const Deployment& d) {
   if (errno != 0 || *end != '\0' || v < 0 || v > 232)
     throw ConfigError(std::string("ROS_DOMAIN_ID: expected an integer 0..232, got '") + env + "'");
   return static_cast<int>(v);
+}
+
+std::string run_dir(const std::string& network, int effective_domain) {
+  const char* env = std::getenv(kRunDirVariable);
+  if (env != nullptr && *env != '\0') {
+    if (env[0] != '/') throw ConfigError(std::string(kRunDirVariable) + ": expected an absolute path, got '" + env + "'");
+    std::string dir = fs::path(env).lexically_normal().string();
+    if (dir.size() > 1 && dir.back() == '/') dir.pop_back();
+    return dir;
+  }
+  std::string safe = network;
+  for (char& c : safe)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_') c = '_';
+  return "/tmp/uwb-" + safe + "-domain" + std::to_string(effective_domain);
 }
 
 }  // namespace uwb::config

@@ -23,7 +23,8 @@ uwb_bridge_test(bridge_session_tests SOURCES
   tiers_session_test.cpp
   pans_shell_session_test.cpp
   pans_tlv_session_test.cpp
-  device_settings_test.cpp)
+  device_settings_test.cpp
+  device_health_test.cpp)
 
 # Real ptys, real time, a device thread per test and PollLoop::post() across threads.
 uwb_bridge_test(bridge_serial_tests LABELS threads SOURCES

@@ -196,7 +196,7 @@ TEST(DeviceRunner, LosingTheDeviceMidRoundFailsTheRound) {
   pty.reset();
   ASSERT_TRUE(h.run_until([&] { return !h.failures.empty(); }, 1000ms));
   EXPECT_EQ(h.failures[0].reason, "device disconnected during the round");
-  EXPECT_EQ(h.runner->start_round(Clock::now()), StartResult::NotConnected);
+  EXPECT_EQ(h.runner->start_round(Clock::now()), StartResult::Held);
 }
 
 TEST(DeviceRunner, StatusEventsOnlyOnChange) {

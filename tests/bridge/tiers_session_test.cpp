@@ -20,7 +20,6 @@ TiersSession::Config config(std::vector<uint16_t> ids = {1, 2, 3, 4}) {
 
 TEST(TiersSession, StartWritesSAndTheMatrixBecomesOneRound) {
   TiersSession s(config({11, 22, 33}));
-  EXPECT_EQ(s.start_round(at_ms(0)), StartResult::NotConnected);
   s.on_open(at_ms(0));
   EXPECT_EQ(s.state(), DeviceState::Idle);
   EXPECT_EQ(s.start_round(at_ms(10)), StartResult::Started);
@@ -137,13 +136,59 @@ TEST(TiersSession, LosingTheDeviceFailsTheRoundAndReopeningStartsClean) {
   const auto f = events_of<RoundFailure>(s);
   ASSERT_EQ(f.size(), 1u);
   EXPECT_EQ(f[0].reason, "device disconnected during the round");
-  EXPECT_EQ(s.start_round(at_ms(300)), StartResult::NotConnected);
+  EXPECT_EQ(s.start_round(at_ms(300)), StartResult::Held);
+  EXPECT_EQ(s.take_output(), "");
   s.on_open(at_ms(400));
+  EXPECT_EQ(s.take_output(), "S");  // the held START, at once
   test::feed(s, text.substr(20), at_ms(500));  // the rest of the old matrix: garbage now
   EXPECT_TRUE(events_of<RangeBatch>(s).empty());
-  ASSERT_EQ(s.start_round(at_ms(600)), StartResult::Started);
+  EXPECT_EQ(s.start_round(at_ms(600)), StartResult::Busy);
   test::feed(s, text, at_ms(900));
-  EXPECT_EQ(events_of<RangeBatch>(s).size(), 1u);
+  const auto b = events_of<RangeBatch>(s);
+  ASSERT_EQ(b.size(), 1u);
+  EXPECT_TRUE(b[0].requested);
+}
+
+// Unplugged just before START, back 2 s later: the round runs. Back too late: a failure says why.
+TEST(TiersSession, StartWhileDisconnectedIsHeldForTheRoundTimeout) {
+  TiersSession s(config({1, 2}));
+  EXPECT_EQ(s.start_round(at_ms(0)), StartResult::Held);
+  EXPECT_EQ(s.start_round(at_ms(10)), StartResult::Busy);
+  EXPECT_EQ(s.next_deadline(), at_ms(10000));
+  s.on_tick(at_ms(2000));
+  EXPECT_TRUE(events_of<RoundFailure>(s).empty());
+  s.on_open(at_ms(2000));
+  EXPECT_EQ(s.take_output(), "S");
+  EXPECT_EQ(s.state(), DeviceState::WaitingForRound);
+  EXPECT_EQ(s.next_deadline(), at_ms(12000));  // the round's own timeout starts when it is written
+  test::feed(s, test::tiers_matrix(test::full_matrix(2)), at_ms(3000));
+  const auto b = events_of<RangeBatch>(s);
+  ASSERT_EQ(b.size(), 1u);
+  EXPECT_TRUE(b[0].requested);
+
+  TiersSession late(config({1, 2}));
+  EXPECT_EQ(late.start_round(at_ms(0)), StartResult::Held);
+  late.on_tick(at_ms(9999));
+  EXPECT_TRUE(events_of<RoundFailure>(late).empty());
+  late.on_tick(at_ms(10000));
+  const auto f = events_of<RoundFailure>(late);
+  ASSERT_EQ(f.size(), 1u);
+  EXPECT_EQ(f[0].reason, "START not written: the device stayed disconnected for 10 s");
+  late.on_open(at_ms(11000));
+  EXPECT_EQ(late.take_output(), "");  // expired: nothing goes out
+  EXPECT_EQ(late.next_deadline(), std::nullopt);
+}
+
+TEST(TiersSession, AHeldStartCanBeAborted) {
+  TiersSession s(config({1, 2}));
+  EXPECT_EQ(s.start_round(at_ms(0)), StartResult::Held);
+  EXPECT_TRUE(s.abort_round(at_ms(100)));
+  const auto f = events_of<RoundFailure>(s);
+  ASSERT_EQ(f.size(), 1u);
+  EXPECT_EQ(f[0].reason, "aborted before the device was back");
+  s.on_open(at_ms(200));
+  EXPECT_EQ(s.take_output(), "");
+  EXPECT_FALSE(s.abort_round(at_ms(300)));
 }
 
 TEST(TiersSession, GarbledMatrixIsReportedInTheDetail) {

@@ -12,3 +12,9 @@ target_include_directories(calibrator_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(calibrator_tests PRIVATE uwb::calibration GTest::gtest_main)
 uwb_warnings(calibrator_tests)
 gtest_discover_tests(calibrator_tests DISCOVERY_TIMEOUT 60)
+
+# The calibrator participant's DDS-free parts.
+add_executable(calibrator_node_tests origin_device_watch_test.cpp)
+target_link_libraries(calibrator_node_tests PRIVATE uwb_calibrator_node GTest::gtest_main)
+uwb_warnings(calibrator_node_tests)
+gtest_discover_tests(calibrator_node_tests DISCOVERY_TIMEOUT 60)

@@ -214,6 +214,30 @@ TEST(Deployment, RosDomainIdOverrides) {
   ::unsetenv("ROS_DOMAIN_ID");
 }
 
+// $run_dir in any string: UWB_RUN_DIR, else a folder keyed by network and (effective) domain.
+TEST(Deployment, RunDirIsExpandedEverywhere) {
+  const std::string text = std::string(kAnchors) + "network: site a\ndomain_id: 7\n" +
+                           "devices:\n  - {port: $run_dir/anchor1, protocol: tiers-autocal, role: anchor, id: 1}\n" +
+                           "sim: {ground_truth: $run_dir/truth.csv, faults: [{port: '$run_dir/anchor1'}]}\n";
+  ::unsetenv("ROS_DOMAIN_ID");
+  ::unsetenv(uwb::config::kRunDirVariable);
+  Deployment d = parse(text);
+  EXPECT_EQ(d.run_dir, "/tmp/uwb-site_a-domain7");
+  EXPECT_EQ(d.devices.at(0).port, "/tmp/uwb-site_a-domain7/anchor1");
+  EXPECT_EQ(d.root["sim"]["ground_truth"].as<std::string>(), "/tmp/uwb-site_a-domain7/truth.csv");
+  EXPECT_EQ(d.root["sim"]["faults"][0]["port"].as<std::string>(), "/tmp/uwb-site_a-domain7/anchor1");
+  ::setenv("ROS_DOMAIN_ID", "12", 1);
+  EXPECT_EQ(parse(text).devices.at(0).port, "/tmp/uwb-site_a-domain12/anchor1");
+  ::setenv(uwb::config::kRunDirVariable, "/var/run/uwb/launch_9/", 1);
+  d = parse(text);
+  EXPECT_EQ(d.run_dir, "/var/run/uwb/launch_9");
+  EXPECT_EQ(d.devices.at(0).port, "/var/run/uwb/launch_9/anchor1");
+  ::setenv(uwb::config::kRunDirVariable, "relative/dir", 1);
+  EXPECT_EQ(error_of(text), "UWB_RUN_DIR: expected an absolute path, got 'relative/dir'");
+  ::unsetenv(uwb::config::kRunDirVariable);
+  ::unsetenv("ROS_DOMAIN_ID");
+}
+
 TEST(Deployment, LoadsFromDiskAndKeepsOtherSections) {
   const fs::path dir = fs::temp_directory_path() / ("uwb_cfg_" + std::to_string(::getpid()));
   fs::create_directories(dir);

@@ -61,20 +61,11 @@ fi
 
 devices_ready ip netns exec "$(host_ns 3)"
 
-# START -> map. The bridge must have matched uwb_ctl's command writer before START goes out:
-# uwb_ctl waits for the calibrator and lets discovery settle (500 ms steady, at most 2 s), which a
-# loaded machine can outrun (the bridge then never sees that START: "no ranges"). Up to 4 tries.
-calibrated=0
-for attempt in 1 2 3 4; do
-  if run_role "ctl_calibrate_$attempt" ip netns exec "$(host_ns 3)" -- ctl calibrate --timeout 25; then
-    calibrated=1
-    break
-  fi
-  log "calibrate attempt $attempt failed: $(tail -n 1 "$WORK/ctl_calibrate_$attempt.log")"
-done
-((calibrated)) || fail "uwb_ctl calibrate did not get a map"
-grep -q "DONE" "$WORK/ctl_calibrate_$attempt.log" || fail "no DONE status"
-check_map "$WORK/ctl_calibrate_$attempt.log"
+# START -> map, first time: uwb_ctl repeats START until the calibrator and the origin's bridge answer.
+run_role ctl_calibrate ip netns exec "$(host_ns 3)" -- ctl calibrate --timeout 25 ||
+  fail "uwb_ctl calibrate did not get a map: $(tail -n 1 "$WORK/ctl_calibrate.log")"
+grep -q "DONE" "$WORK/ctl_calibrate.log" || fail "no DONE status"
+check_map "$WORK/ctl_calibrate.log"
 log "map from host 2 received on host 3: $(tr '\n' ';' <"$WORK/map.rows")"
 
 # map -> fixes: the localizer on host 3 got the map and the bridge's tag ranges from host 1.

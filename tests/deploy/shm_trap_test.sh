@@ -60,19 +60,12 @@ if [[ $mode == shared_memory ]]; then
 fi
 
 devices_ready "${private[@]}"
-calibrated=0
-for attempt in 1 2 3 4; do
-  if run_role "ctl_calibrate_$attempt" "${private[@]}" -- ctl calibrate --timeout 25; then
-    calibrated=1
-    break
-  fi
-  log "calibrate attempt $attempt failed: $(tail -n 1 "$WORK/ctl_calibrate_$attempt.log")"
-done
-((calibrated)) || fail "uwb_ctl calibrate did not get a map with profile $mode"
-check_map "$WORK/ctl_calibrate_$attempt.log"
+run_role ctl_calibrate "${private[@]}" -- ctl calibrate --timeout 25 ||
+  fail "uwb_ctl calibrate did not get a map with profile $mode: $(tail -n 1 "$WORK/ctl_calibrate.log")"
+check_map "$WORK/ctl_calibrate.log"
 run_role ctl_echo_tags "${private[@]}" -- ctl echo tags --count 5 --timeout 15 || fail "no 5 tag fixes with profile $mode"
 check_fixes "$WORK/ctl_echo_tags.log" 5
-for f in calibrator localizer "ctl_calibrate_$attempt" ctl_echo_tags; do
+for f in calibrator localizer ctl_calibrate ctl_echo_tags; do
   ! grep -q "$warning" "$WORK/$f.log" || fail "$f warned about the trap although profile $mode avoids it"
 done
 ! bridge_log | grep -q "$warning" || fail "the bridge warned about the trap although profile $mode avoids it"

@@ -98,13 +98,14 @@ TEST(CalibratorEndToEnd, StartMeasuresSolvesAndTimesOut) {
                          dir.file("cal.log"), env(domain));
   ASSERT_TRUE(eventually([&] { return h.connected() && h.commands.matched_readers() > 0; }, 10s)) << cal.output();
 
-  // START with no round: FAILED "no ranges within 1 s".
+  // START with no round (and no bridge): FAILED "no ranges within 1 s" and that no bridge spoke.
   h.start(11);
   ASSERT_TRUE(eventually([&] { return h.has_status(11, st::FAILED); }, 5s)) << cal.output();
   EXPECT_TRUE(h.has_status(11, st::MEASURING));
   for (const auto& s : h.status_snapshot())
     if (s.request_id() == 11 && s.state() == st::FAILED) {
-      EXPECT_EQ(s.message(), "no ranges within 1 s");
+      EXPECT_EQ(s.message(), "no ranges within 1 s: no bridge has reported the origin anchor's device on "
+                             "/diagnostics (is its uwb_bridge running?)");
     }
 
   // START, then the round: MEASURING -> SOLVING -> DONE and a map with request_id 12.

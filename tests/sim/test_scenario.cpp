@@ -200,8 +200,9 @@ TEST(Scenario, TheDemoDeploymentLoads) {
     if (d.protocol == config::Protocol::TiersAutocal) {
       EXPECT_LT(std::abs(d.range_offset + ar.offset + 2.0 * ar.device_offset_mean), 0.05);
     }
-    EXPECT_EQ(d.port.rfind("/tmp/uwb-demo/", 0), 0u);
+    EXPECT_EQ(d.port.rfind(s.deployment.run_dir + "/", 0), 0u) << d.port;  // $run_dir/anchor1 ...
   }
+  EXPECT_EQ(s.ground_truth.string(), s.deployment.run_dir + "/ground_truth.csv");
   EXPECT_NEAR(ar.device_offset_sd, 0.055, 0.01);
   EXPECT_NEAR(ar.pair_sigma, 0.07, 0.01);
   EXPECT_GT(ar.pair_nlos_fraction, 0.0);

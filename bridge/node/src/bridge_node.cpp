@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include "diagnostics_message.hpp"
 #include "uwb/bridge/from_deployment.hpp"
 #include "uwb/bridge/pans_shell_session.hpp"
 #include "uwb/dds/stamp.hpp"
@@ -23,6 +24,7 @@ constexpr std::size_t kMaxRangesPerSample = 100;
 BridgeNode::BridgeNode(dds::Participant& participant, const config::Deployment& deployment,
                        const std::vector<std::string>& ports)
     : network_(deployment.network), range_writer_(participant, dds::kRanges),
+      diagnostics_writer_(participant, dds::kDiagnostics),
       command_reader_(participant, dds::kCalibrationCommand,
                       [this](const msg::CalibrationCommand& c) { on_command(c); }) {
   // The reader may call back before the loop runs: on_command only posts to the loop.
@@ -33,7 +35,8 @@ BridgeNode::BridgeNode(dds::Participant& participant, const config::Deployment& 
   }
   for (const auto& s : all) {
     if (!ports.empty() && std::find(ports.begin(), ports.end(), s.port) == ports.end()) continue;
-    devices_.push_back(Device{s, bridge::make_runner(s), ""});
+    devices_.push_back(Device{s, bridge::make_runner(s), "", {}, std::nullopt, ""});
+    devices_.back().status.port = s.port;
   }
   if (devices_.empty()) throw std::invalid_argument("no devices to bridge (devices: is empty)");
   const uint16_t origin_id = deployment.anchors.front().id;
@@ -73,6 +76,28 @@ void BridgeNode::run() {
     loop_.run_once(std::chrono::milliseconds(100));
     for (auto& d : devices_) handle_events(d);
     flush_tag_updates();
+    publish_diagnostics_if_due(Clock::now());
+  }
+}
+
+void BridgeNode::publish_diagnostics_if_due(bridge::TimePoint now) {
+  // Once a second, and within 0.2 s of a change (a device unplugged, a START taken).
+  if (now < last_diagnostics_ + std::chrono::milliseconds(200)) return;
+  if (!diagnostics_due_ && now < last_diagnostics_ + std::chrono::seconds(1)) return;
+  diagnostics_due_ = false;
+  last_diagnostics_ = now;
+  std::vector<bridge::HealthReport> reports;
+  for (const Device& d : devices_) {
+    bridge::DeviceFacts f;
+    f.status = d.status;
+    f.origin = &d == origin_;
+    if (d.last_range) f.last_range_age_s = std::chrono::duration<double>(now - *d.last_range).count();
+    f.last_start = d.last_start;
+    reports.push_back(bridge::device_health(d.settings, f));
+  }
+  if (!diagnostics_writer_.publish(diagnostics_message(reports, network_))) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++stats_.publish_failures;
   }
 }
 
@@ -89,34 +114,57 @@ void BridgeNode::on_command(const msg::CalibrationCommand& c) {
   }
   if (origin_ == nullptr) return;  // another bridge owns the origin anchor's device
   loop_.post([this, code, request] {
-    const auto now = Clock::now();
     if (code == msg::CalibrationCommand_Constants::ABORT) {
-      const bool was = origin_->runner->abort_round(now);
+      const bool was = origin_->runner->abort_round(Clock::now());
       spdlog::info("request {}: ABORT{}", request, was ? "" : " (no round was running)");
       return;
     }
-    const bridge::StartResult r = origin_->runner->start_round(now);
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (r == bridge::StartResult::Started) {
-      ++stats_.starts;
-      spdlog::info("request {}: START written to {}", request, origin_->settings.port);
-    } else {
-      ++stats_.starts_refused;
-      spdlog::warn("request {}: START not sent to {}: {}", request, origin_->settings.port, bridge::to_string(r));
-    }
+    start_round(request);
   });
+}
+
+// On the loop thread. A START is repeated by a client until the calibrator answers: once is enough.
+void BridgeNode::start_round(uint32_t request) {
+  diagnostics_due_ = true;
+  if (request != 0 && request == last_request_) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++stats_.starts_repeated;
+    return;
+  }
+  last_request_ = request;
+  const bridge::StartResult r = origin_->runner->start_round(Clock::now());
+  const std::string& port = origin_->settings.port;
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (r == bridge::StartResult::Started) {
+    ++stats_.starts;
+    origin_->last_start = fmt::format("request {}: written", request);
+    spdlog::info("request {}: START written to {}", request, port);
+  } else if (r == bridge::StartResult::Held) {
+    ++stats_.starts_held;
+    origin_->last_start = fmt::format("request {}: held: {} is not connected; START goes out when it is back "
+                                      "(within {:g} s)", request, port,
+                                      std::chrono::duration<double>(origin_->settings.round_timeout).count());
+    spdlog::warn("{}", origin_->last_start);
+  } else {
+    ++stats_.starts_refused;
+    origin_->last_start = fmt::format("request {}: not written: {}", request, bridge::to_string(r));
+    spdlog::warn("request {}: START not sent to {}: {}", request, port, bridge::to_string(r));
+  }
 }
 
 void BridgeNode::handle_events(Device& d) {
   for (bridge::DeviceEvent& e : d.runner->take_events()) {
     if (auto* batch = std::get_if<bridge::RangeBatch>(&e)) {
+      if (!batch->ranges.empty()) d.last_range = batch->stamp;
       if (batch->round == 0) add_tag_update(*batch);
       else publish(*batch);
     } else if (auto* failure = std::get_if<bridge::RoundFailure>(&e)) {
       {
         std::lock_guard<std::mutex> lock(mutex_);
         ++stats_.round_failures;
+        if (&d == origin_) d.last_start = fmt::format("request {}: failed: {}", last_request_, failure->reason);
       }
+      diagnostics_due_ = true;
       spdlog::warn("{}: round failed: {}", d.settings.port, failure->reason);
     } else if (auto* status = std::get_if<bridge::DeviceStatus>(&e)) {
       const std::string line = status->summary();
@@ -124,6 +172,8 @@ void BridgeNode::handle_events(Device& d) {
         std::lock_guard<std::mutex> lock(mutex_);
         d.summary = line;
       }
+      d.status = *status;
+      diagnostics_due_ = true;
       if (status->state == bridge::DeviceState::Missing || status->state == bridge::DeviceState::Error)
         spdlog::warn("{}: {}", d.settings.port, line);
       else

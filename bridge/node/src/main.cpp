@@ -27,9 +27,10 @@ int main(int argc, char** argv) {
   spec.summary = [&] {
     const auto s = node->stats();
     std::string line =
-        fmt::format("rounds {} | tag updates {} | START {} (refused {}) | failed rounds {} | unknown commands {}",
-                    s.rounds_published, s.tag_updates_published, s.starts, s.starts_refused, s.round_failures,
-                    s.unknown_commands);
+        fmt::format("rounds {} | tag updates {} | START {} (held {}, refused {}, repeats {}) | failed rounds {} | "
+                    "unknown commands {}",
+                    s.rounds_published, s.tag_updates_published, s.starts, s.starts_held, s.starts_refused,
+                    s.starts_repeated, s.round_failures, s.unknown_commands);
     for (const auto& d : node->device_summaries()) line += " | " + d;
     return line;
   };

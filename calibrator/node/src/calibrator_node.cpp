@@ -52,7 +52,9 @@ CalibratorNode::CalibratorNode(dds::Participant& participant, const config::Depl
       odometry_(deployment.uses_odometry() ? std::make_unique<OdometryLink>(participant, deployment) : nullptr),
       command_reader_(participant, dds::kCalibrationCommand,
                       [this](const msg::CalibrationCommand& c) { on_command(c); }),
-      range_reader_(participant, dds::kRanges, [this](const msg::RangeArray& r) { on_round(r); }) {
+      range_reader_(participant, dds::kRanges, [this](const msg::RangeArray& r) { on_round(r); }),
+      diagnostics_reader_(participant, dds::kDiagnostics,
+                          [this](const diagnostic_msgs::msg::DiagnosticArray& d) { on_diagnostics(d); }) {
   restore_state();
   if (!last_map_ && deployment_.calibrator.period_s > 0) {
     // No map yet: the first periodic round comes after a second (discovery), not a whole period.
@@ -133,6 +135,7 @@ void CalibratorNode::on_command(const msg::CalibrationCommand& c) {
   std::unique_lock<std::mutex> lock(mutex_);
   ++stats_.commands;
   if (c.command() == cmd::START) {
+    if (already_taken(c.request_id())) return;
     const uint16_t mpp = c.measurements_per_pair() != 0 ? c.measurements_per_pair()
                                                         : deployment_.calibrator.measurements_per_pair;
     if (phase_ == Phase::Measuring && request_id_ != c.request_id()) {
@@ -158,6 +161,28 @@ void CalibratorNode::on_command(const msg::CalibrationCommand& c) {
                  c.request_id());
     publish_status(c.request_id(), st::FAILED, 0.0f,
                    fmt::format("unknown command code {} (expected START=0 or ABORT=1)", c.command()));
+  }
+}
+
+bool CalibratorNode::already_taken(uint32_t request_id) {
+  constexpr std::size_t kRemembered = 32;
+  if (request_id == 0) return false;  // the periodic rounds
+  if (std::find(taken_requests_.begin(), taken_requests_.end(), request_id) != taken_requests_.end()) {
+    ++stats_.repeated_starts;
+    return true;
+  }
+  if (taken_requests_.size() == kRemembered) taken_requests_.erase(taken_requests_.begin());
+  taken_requests_.push_back(request_id);
+  return false;
+}
+
+void CalibratorNode::on_diagnostics(const diagnostic_msgs::msg::DiagnosticArray& diagnostics) {
+  const auto now = Clock::now();
+  std::lock_guard<std::mutex> lock(mutex_);
+  for (const auto& s : diagnostics.status()) {
+    OriginDeviceWatch::Values values;
+    for (const auto& kv : s.values()) values[kv.key()] = kv.value();
+    origin_watch_.on_status(s.level(), s.message(), s.hardware_id(), values, now);
   }
 }
 
@@ -313,9 +338,10 @@ void CalibratorNode::run_timer() {
         phase_ = Phase::Idle;
         ++stats_.timeouts;
         ++stats_.failures;
+        const std::string why = fmt::format("no ranges within {:g} s: {}", timeout_s, origin_watch_.cause(now));
         lock.unlock();
-        spdlog::warn("request {}: no ranges within {:g} s", id, timeout_s);
-        publish_status(id, st::FAILED, 0.0f, fmt::format("no ranges within {:g} s", timeout_s));
+        spdlog::warn("request {}: {}", id, why);
+        publish_status(id, st::FAILED, 0.0f, why);
         lock.lock();
       } else if (now - last_progress >= std::chrono::milliseconds(200)) {
         last_progress = now;

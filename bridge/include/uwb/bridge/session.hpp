@@ -37,8 +37,8 @@ using DeviceEvent = std::variant<RangeBatch, RoundFailure, DeviceStatus>;
 
 enum class StartResult {
   Started,       // the request went to the device
+  Held,          // the device is (re)connecting: the request goes out when it is back in time
   Busy,          // a round is already being waited for
-  NotConnected,  // the port is not open
   NotSupported,  // this protocol has no rounds (pans-shell, pans-tlv)
 };
 const char* to_string(StartResult r);
@@ -56,6 +56,7 @@ class Session {
   virtual void on_open(TimePoint now) = 0;
   virtual void on_close(TimePoint now) = 0;
   virtual void on_bytes(const uint8_t* data, std::size_t size, TimePoint now) = 0;
+  // Called while the port is closed too (a session keeps its own timers, e.g. a held START).
   virtual void on_tick(TimePoint now) = 0;
   // The next time on_tick() must be called; nullopt = only when bytes arrive.
   virtual std::optional<TimePoint> next_deadline() const = 0;

@@ -5,6 +5,8 @@
 // abort_round() only stops the waiting: the firmware cannot be interrupted, so a matrix that still
 // arrives is delivered with requested = false (as is any matrix nobody asked this session for,
 // e.g. after a timeout); the node decides whether to publish those.
+// A START while the device is not connected (unplugged, reopening) is held for round_timeout and
+// written as soon as the device is back; held longer, it ends in a RoundFailure that says why.
 #pragma once
 
 #include <cstdint>
@@ -49,11 +51,13 @@ class TiersSession final : public Session {
  private:
   void deliver(const TiersRound& round, TimePoint now);
   void fail(TimePoint now, std::string reason);
+  void send_start(TimePoint now);
 
   Config config_;
   TiersParser parser_;
   bool waiting_ = false;
   TimePoint deadline_{};
+  std::optional<TimePoint> held_until_;  // a START waiting for the device to come back
   uint32_t rounds_ = 0;
   uint32_t round_id_ = 0;
 };

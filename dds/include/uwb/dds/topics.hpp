@@ -28,6 +28,11 @@ inline constexpr const char* kTagPoseProfile = "tag_pose";
 // Every status transition for monitors (uwb_ctl): a reader profile "calibration_status_log_reader".
 inline constexpr TopicSpec kCalibrationStatusLog{"/uwb/calibration/status", "calibration_status_log"};
 
+// Beside the contract: device and node health, diagnostic_msgs/msg/DiagnosticArray as rqt_robot_monitor
+// and the diagnostic aggregators read it. The bridge says here what the calibrator cannot know
+// (a device unplugged, a START held), and the calibrator's FAILED message quotes it.
+inline constexpr TopicSpec kDiagnostics{"/diagnostics", "diagnostics"};
+
 // "/uwb/anchors" -> "rt/uwb/anchors"
 std::string wire_topic_name(const std::string& ros_name);
 // "/uwb/tags/tag_00a3/pose" for tag 0x00A3 (lower-case hex, four digits).

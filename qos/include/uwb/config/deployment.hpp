@@ -108,6 +108,7 @@ struct Deployment {
   RangeModelConfig range_model;
   std::vector<DeviceConfig> devices;
   std::optional<SecurityConfig> security;  // security: (DDS Security); nullopt = off
+  std::string run_dir;           // what $run_dir stood for in the file's strings (see run_dir())
   YAML::Node root;               // the whole document, for sections other tools own (e.g. sim:)
 
   // Index of an anchor id in `anchors`, or -1.
@@ -125,5 +126,12 @@ Deployment parse_deployment(const std::string& yaml_text, const std::string& nam
 // ROS_DOMAIN_ID in the environment overrides the file's domain_id (docs/interfaces.md, Environment).
 // Throws ConfigError when the variable is set but not an integer in 0..232.
 int effective_domain_id(const Deployment& d);
+
+// The run folder a deployment file names as $run_dir in any string (device ports, sim.ground_truth,
+// sim.faults[].port, ...): UWB_RUN_DIR from the environment (uwb_launch sets a folder of its own per
+// launch for its children), else /tmp/uwb-<network>-domain<effective domain id>, so two deployments
+// on two domains never share emulated device paths. Throws ConfigError as effective_domain_id().
+std::string run_dir(const std::string& network, int effective_domain);
+inline constexpr const char* kRunDirVariable = "UWB_RUN_DIR";
 
 }  // namespace uwb::config

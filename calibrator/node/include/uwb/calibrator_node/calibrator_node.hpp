@@ -3,7 +3,9 @@
 // START on /uwb/calibration/command: status MEASURING (the bridge writes `S` to the origin
 // anchor's device), then the round arrives on /uwb/ranges: SOLVING, then one AnchorMap with the
 // command's request_id and DONE — or FAILED with the reason (degenerate geometry, too few
-// anchors, no ranges within calibrator.round_timeout_s). A round published by anyone (round != 0)
+// anchors, no ranges within calibrator.round_timeout_s, with the cause the origin anchor's bridge
+// reports on /diagnostics). A START repeated with the request_id of one already taken is ignored
+// (uwb_ctl repeats START until it is answered). A round published by anyone (round != 0)
 // is solved too and published with request_id 0. Every calibrator.period_s the node asks for a
 // round itself (START with request_id 0). The last map is kept in calibrator.state_file and
 // republished on start, and calibration_id keeps increasing across restarts.
@@ -19,6 +21,7 @@
 #include <thread>
 #include <vector>
 
+#include <diagnostic_msgs/msg/DiagnosticArrayPubSubTypes.h>
 #include <uwb_msgs/msg/AnchorMapPubSubTypes.h>
 #include <uwb_msgs/msg/CalibrationCommandPubSubTypes.h>
 #include <uwb_msgs/msg/CalibrationStatusPubSubTypes.h>
@@ -26,6 +29,7 @@
 
 #include "uwb/calibration/calibrator.hpp"
 #include "uwb/calibrator_node/odometry_link.hpp"
+#include "uwb/calibrator_node/origin_device_watch.hpp"
 #include "uwb/calibrator_node/state_file.hpp"
 #include "uwb/config/deployment.hpp"
 #include "uwb/dds/reader.hpp"
@@ -40,6 +44,7 @@ struct Stats {
   uint64_t maps = 0;             // AnchorMaps published
   uint64_t failures = 0;         // FAILED statuses published
   uint64_t timeouts = 0;         // START without a round in time
+  uint64_t repeated_starts = 0;  // START with the request_id of one already taken (ignored)
   uint64_t ranges_dropped = 0;   // invalid, unknown-id or self ranges left out of rounds
   uint64_t stale_rounds = 0;     // rounds stamped at or before the last one taken (dropped)
   uint64_t odometry_triggers = 0; // rounds requested because the propagated uncertainty grew
@@ -67,6 +72,8 @@ class CalibratorNode {
   enum class Phase { Idle, Measuring, Solving };
 
   void on_command(const uwb_msgs::msg::CalibrationCommand& cmd);
+  bool already_taken(uint32_t request_id);  // called with mutex_ held
+  void on_diagnostics(const diagnostic_msgs::msg::DiagnosticArray& diagnostics);
   void on_round(const uwb_msgs::msg::RangeArray& round);
   bool take_round_stamp(const uwb_msgs::msg::RangeArray& round);
   StoredMap accept_map(const calibration::Result& result, uint32_t request_id);
@@ -98,6 +105,8 @@ class CalibratorNode {
   Clock::time_point command_readers_since_{Clock::now()};
   double last_round_stamp_s_ = 0.0;  // header stamp of the last round taken (0: none yet)
   std::optional<StoredMap> last_map_;
+  std::vector<uint32_t> taken_requests_;  // the last START request_ids taken (not 0)
+  OriginDeviceWatch origin_watch_;
   Stats stats_;
   bool stopping_ = false;
   std::condition_variable wake_;
@@ -110,6 +119,7 @@ class CalibratorNode {
   // Readers last: they call back as soon as they exist, and stop first on destruction.
   dds::Reader<uwb_msgs::msg::CalibrationCommandPubSubType> command_reader_;
   dds::Reader<uwb_msgs::msg::RangeArrayPubSubType> range_reader_;
+  dds::Reader<diagnostic_msgs::msg::DiagnosticArrayPubSubType> diagnostics_reader_;
 };
 
 }  // namespace uwb::calibrator_node
