@@ -4,8 +4,8 @@
 // So START is repeated (same request_id; the calibrator and the bridge take it once) until both
 // have answered: the calibrator with a status for the request, the origin anchor's bridge on
 // /diagnostics with what it did with it ("request 7: written", "... held ..."). A deployment
-// whose bridge does not report on /diagnostics (not ours) needs only the calibrator's answer, and
-// gets its START after discovery has settled, as before.
+// whose bridge does not report on /diagnostics (not ours; and --config names no origin device)
+// needs only the calibrator's answer, and gets its START after discovery has settled.
 #include <unistd.h>
 
 #include <chrono>
@@ -37,7 +37,7 @@ using Clock = std::chrono::steady_clock;
 using namespace std::chrono_literals;
 
 constexpr auto kResendPeriod = 250ms;
-constexpr auto kAckTimeout = 5s;         // START answered by the calibrator and the origin's bridge
+constexpr auto kAckTimeout = 10s;        // START answered by the calibrator and the origin's bridge
 constexpr auto kBridgeSilence = 1500ms;  // no origin bridge on /diagnostics by then: not ours
 
 uint32_t new_request_id() {
@@ -174,15 +174,19 @@ bool CalibrateRun::send_until_answered() {
       bridge_ack = seen_.origin_last_start.rfind(ack, 0) == 0;
     }
     const auto now = Clock::now();
-    if (calibrator && (bridge_ack || (!bridge_seen && now - first >= kBridgeSilence))) break;
+    const bool want_bridge = bridge_seen || options_.origin_port.has_value();
+    if (calibrator && (bridge_ack || (!want_bridge && now - first >= kBridgeSilence))) break;
     if (now >= give_up) {
       std::lock_guard<std::mutex> l(seen_.mutex);
-      const std::string who = !calibrator ? "the calibrator" : "the origin anchor's bridge (" + seen_.origin_summary + ")";
+      const std::string who = !calibrator ? "the calibrator"
+                              : bridge_seen ? "the origin anchor's bridge (" + seen_.origin_summary + ")"
+                                            : "the origin anchor's bridge (no uwb_bridge reported " +
+                                                  options_.origin_port.value_or("it") + " on /diagnostics)";
       std::fprintf(stderr, "uwb_ctl: START (request %u) not answered within %.1f s by %s\n", request_,
                    std::chrono::duration<double>(give_up - first).count(), who.c_str());
       return false;
     }
-    if (now >= next_send && (!calibrator || (bridge_seen && !bridge_ack))) {
+    if (now >= next_send && (!calibrator || (want_bridge && !bridge_ack))) {
       publish(msg::CalibrationCommand_Constants::START);
       ++sent;
       next_send = now + kResendPeriod;

@@ -12,6 +12,10 @@ dds::ParticipantOptions participant_options_for(CtlOptions& o) {
     const config::Deployment d = config::load_deployment(o.config);
     p = dds::participant_options(d, "uwb_ctl");
     o.network = d.network;
+    for (const config::DeviceConfig& dev : d.devices)
+      if (dev.role == config::Role::Anchor && dev.protocol == config::Protocol::TiersAutocal && !d.anchors.empty() &&
+          dev.id == d.anchors.front().id)
+        o.origin_port = dev.port;
   } else {
     p.name = "uwb_ctl";
     config::Deployment none;

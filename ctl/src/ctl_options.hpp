@@ -2,6 +2,7 @@
 // and ROS_DOMAIN_ID.
 #pragma once
 
+#include <optional>
 #include <string>
 
 #include "uwb/dds/participant.hpp"
@@ -12,6 +13,9 @@ struct CtlOptions {
   std::string config;  // --config FILE (optional)
   int domain = -1;     // --domain N; -1 = from the file / ROS_DOMAIN_ID / 0
   std::string network = "net0";
+  // With --config: the origin anchor's tiers-autocal port, when the file lists one; `calibrate`
+  // then waits for that bridge's answer on /diagnostics too.
+  std::optional<std::string> origin_port;
 };
 
 // Participant options for uwb_ctl; throws config::ConfigError with a one-line reason.

@@ -54,6 +54,12 @@ if(TARGET uwb_launch AND TARGET uwb_sim AND TARGET uwb_calibrator AND TARGET uwb
   endif()
 endif()
 
+# Issue #21: a START held while the origin's device is unplugged; launches that share nothing.
+if(TARGET uwb_launch AND TARGET uwb_sim AND TARGET uwb_bridge AND TARGET uwb_calibrator AND TARGET uwb_ctl)
+  uwb_integration_test(test_launch_isolation launch_isolation_test.cpp)
+  add_dependencies(test_launch_isolation uwb_launch uwb_sim uwb_bridge uwb_calibrator uwb_localizer uwb_ctl)
+endif()
+
 if(TARGET uwb_bridge_node AND TARGET uwb_calibrator_node AND TARGET uwb_localizer_node AND TARGET uwb_sim)
   uwb_integration_test(test_in_process in_process_test.cpp)
   target_link_libraries(test_in_process PRIVATE uwb_bridge_node uwb_calibrator_node uwb_localizer_node)

@@ -60,4 +60,10 @@ inline constexpr int kBenchPipeline = 91;
 inline constexpr int kBenchCalibration = 92;
 inline constexpr int kBenchCalibrationEmulated = 93;  // uwb_sim + uwb_bridge + uwb_calibrator
 inline constexpr int kBenchPipelineLevers = 94;
+// tests/integration/launch_isolation_test (190-199): START while the origin is unplugged, launches
+// side by side and one after another.
+inline constexpr int kOriginUnplugged = 190;
+inline constexpr int kSideBySideA = 191;
+inline constexpr int kSideBySideB = 192;
+inline constexpr int kOneAfterAnother = 193;
 }  // namespace uwb::test::domain
