@@ -12,6 +12,7 @@ add_library(uwb_dds STATIC
   src/shared_memory_check.cpp
   src/security_properties.cpp
   src/status_text.cpp
+  src/diagnostics.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/builtin_profiles.cpp)
 add_library(uwb::dds ALIAS uwb_dds)
 target_include_directories(uwb_dds

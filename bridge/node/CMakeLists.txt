@@ -1,5 +1,5 @@
 # The uwb_bridge participant: a thin DDS shell around uwb::bridge_io.
-add_library(uwb_bridge_node STATIC src/bridge_node.cpp src/diagnostics_message.cpp)
+add_library(uwb_bridge_node STATIC src/bridge_node.cpp)
 add_library(uwb::bridge ALIAS uwb_bridge_node)
 target_include_directories(uwb_bridge_node PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)

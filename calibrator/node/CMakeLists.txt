@@ -1,6 +1,6 @@
 # The uwb_calibrator participant: a thin DDS shell around uwb::calibration.
 add_library(uwb_calibrator_node STATIC src/calibrator_node.cpp src/map_message.cpp src/odometry_link.cpp
-  src/origin_device_watch.cpp
+  src/origin_device_watch.cpp src/calibrator_health.cpp
   src/state_file.cpp)
 add_library(uwb::calibrator ALIAS uwb_calibrator_node)
 target_include_directories(uwb_calibrator_node PUBLIC

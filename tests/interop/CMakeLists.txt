@@ -22,7 +22,10 @@ set(interop_types
   uwb_msgs/CalibrationStatus
   uwb_msgs/Anchor
   uwb_msgs/AnchorMap
-  uwb_msgs/TagFix)
+  uwb_msgs/TagFix
+  diagnostic_msgs/KeyValue
+  diagnostic_msgs/DiagnosticStatus
+  diagnostic_msgs/DiagnosticArray)
 
 # Our IDL (the files rosidl reads) -> the Cyclone variant (module dds_, T -> T_), at build time.
 set(idl_roots ${PROJECT_SOURCE_DIR}/idl ${PROJECT_SOURCE_DIR}/idl/ros2)
@@ -94,4 +97,16 @@ if(TARGET uwb_calibrator AND TARGET uwb_localizer)
   gtest_discover_tests(uwb_ros2_client_test
     DISCOVERY_TIMEOUT 60
     PROPERTIES LABELS interop TIMEOUT 60)
+endif()
+
+# /diagnostics as rqt_robot_monitor reads it, from the real uwb_sim, uwb_bridge, uwb_calibrator and
+# uwb_localizer; a device unplugged through uwb_sim's control FIFO.
+if(TARGET uwb_calibrator AND TARGET uwb_localizer AND TARGET uwb_bridge AND TARGET uwb_sim)
+  add_executable(uwb_ros2_diagnostics_test cyclone_participant.cpp to_cyclone.cpp ros2_cyclone_node.cpp
+                 ros2_diagnostics_test.cpp)
+  target_link_libraries(uwb_ros2_diagnostics_test PRIVATE uwb_dds uwb_interop_cyclone_types uwb_test_support
+                                                          GTest::gtest_main)
+  uwb_warnings(uwb_ros2_diagnostics_test)
+  add_dependencies(uwb_ros2_diagnostics_test uwb_calibrator uwb_localizer uwb_bridge uwb_sim)
+  gtest_discover_tests(uwb_ros2_diagnostics_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS interop TIMEOUT 60)
 endif()

@@ -4,6 +4,9 @@
 #pragma once
 
 #include <cyclone/builtin_interfaces/msg/Time.h>
+#include <cyclone/diagnostic_msgs/msg/DiagnosticArray.h>
+#include <cyclone/diagnostic_msgs/msg/DiagnosticStatus.h>
+#include <cyclone/diagnostic_msgs/msg/KeyValue.h>
 #include <cyclone/geometry_msgs/msg/Point.h>
 #include <cyclone/geometry_msgs/msg/Pose.h>
 #include <cyclone/geometry_msgs/msg/PoseWithCovariance.h>

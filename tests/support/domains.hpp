@@ -54,6 +54,7 @@ inline constexpr int kSecurityCaptureOff = 164;
 inline constexpr int kRos2ClientCalibration = 54;
 inline constexpr int kRos2ClientLocalization = 55;
 inline constexpr int kRos2ClientQosMatching = 56;
+inline constexpr int kRos2ClientDiagnostics = 57;  // tests/interop/ros2_diagnostics_test
 // bench/pipeline and bench/calibration (bench range 91-99): their default domains; the lever runs
 // of scripts/bench.sh use kBenchPipelineLevers.
 inline constexpr int kBenchPipeline = 91;

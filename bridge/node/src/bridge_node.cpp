@@ -6,9 +6,9 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
-#include "diagnostics_message.hpp"
 #include "uwb/bridge/from_deployment.hpp"
 #include "uwb/bridge/pans_shell_session.hpp"
+#include "uwb/dds/diagnostics.hpp"
 #include "uwb/dds/stamp.hpp"
 #include "uwb/dds/topics.hpp"
 
@@ -86,16 +86,18 @@ void BridgeNode::publish_diagnostics_if_due(bridge::TimePoint now) {
   if (!diagnostics_due_ && now < last_diagnostics_ + std::chrono::seconds(1)) return;
   diagnostics_due_ = false;
   last_diagnostics_ = now;
-  std::vector<bridge::HealthReport> reports;
+  std::vector<dds::Diagnostic> entries;
   for (const Device& d : devices_) {
     bridge::DeviceFacts f;
     f.status = d.status;
     f.origin = &d == origin_;
     if (d.last_range) f.last_range_age_s = std::chrono::duration<double>(now - *d.last_range).count();
     f.last_start = d.last_start;
-    reports.push_back(bridge::device_health(d.settings, f));
+    bridge::HealthReport r = bridge::device_health(d.settings, f);
+    entries.push_back({static_cast<uint8_t>(r.level), std::move(r.name), std::move(r.message),
+                       std::move(r.hardware_id), std::move(r.values)});
   }
-  if (!diagnostics_writer_.publish(diagnostics_message(reports, network_))) {
+  if (!diagnostics_writer_.publish(dds::to_diagnostic_array(entries, network_))) {
     std::lock_guard<std::mutex> lock(mutex_);
     ++stats_.publish_failures;
   }

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include "uwb/calibrator_node/calibrator_health.hpp"
 #include "uwb/calibrator_node/map_message.hpp"
 #include "uwb/dds/convert.hpp"
 #include "uwb/dds/stamp.hpp"
@@ -62,9 +63,12 @@ CalibratorNode::CalibratorNode(dds::Participant& participant, const config::Depl
                                      std::chrono::duration<double>(deployment_.calibrator.period_s - 1.0));
   }
   timer_ = std::thread([this] { run_timer(); });
+  diagnostics_ = std::make_unique<dds::DiagnosticsPublisher>(participant, deployment_.network,
+                                                             [this] { return diagnostics(); });
 }
 
 CalibratorNode::~CalibratorNode() {
+  diagnostics_.reset();
   {
     std::lock_guard<std::mutex> lock(mutex_);
     stopping_ = true;
@@ -406,6 +410,25 @@ void CalibratorNode::publish_status(uint32_t request_id, uint8_t state, float pr
   s.progress(progress);
   s.message(message);
   status_writer_.publish(s);
+  if (state == st::FAILED || state == st::DONE) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    last_failure_ = state == st::FAILED ? message : "";
+  }
+}
+
+std::vector<dds::Diagnostic> CalibratorNode::diagnostics() {
+  CalibratorFacts f;
+  f.network = deployment_.network;
+  f.period_s = deployment_.calibrator.period_s;
+  f.now_s = std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    f.phase = phase_ == Phase::Idle ? "idle" : phase_ == Phase::Measuring ? "measuring" : "solving";
+    f.stats = stats_;
+    f.map = last_map_;
+    f.last_failure = last_failure_;
+  }
+  return {calibrator_health(f)};
 }
 
 void CalibratorNode::publish_map(const StoredMap& map) { map_writer_.publish(to_message(map, deployment_.network)); }

@@ -1,4 +1,5 @@
 #include "uwb/localizer_node/localizer_node.hpp"
+#include "uwb/localizer_node/localizer_health.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -108,6 +109,24 @@ LocalizerNode::LocalizerNode(dds::Participant& participant, const config::Deploy
   if (deployment.localizer.use_propagated_map)
     propagated_reader_ = std::make_unique<dds::Reader<msg::AnchorMapPubSubType>>(
         participant, dds::kAnchorsPropagated, [this](const msg::AnchorMap& m) { on_map(m, true); });
+  diagnostics_ = std::make_unique<dds::DiagnosticsPublisher>(participant, network_, [this] { return diagnostics(); });
+}
+
+std::vector<dds::Diagnostic> LocalizerNode::diagnostics() {
+  LocalizerFacts f;
+  f.network = network_;
+  f.now = stats();
+  f.before = diagnosed_;
+  const auto now = std::chrono::steady_clock::now();
+  f.period_s = std::chrono::duration<double>(now - diagnosed_at_).count();
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    f.has_map = map_ != nullptr;
+    f.tags = last_update_.size();
+  }
+  diagnosed_ = f.now;
+  diagnosed_at_ = now;
+  return {localizer_health(f)};
 }
 
 LocalizerNode::~LocalizerNode() = default;

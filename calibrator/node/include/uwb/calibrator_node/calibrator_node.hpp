@@ -32,6 +32,7 @@
 #include "uwb/calibrator_node/origin_device_watch.hpp"
 #include "uwb/calibrator_node/state_file.hpp"
 #include "uwb/config/deployment.hpp"
+#include "uwb/dds/diagnostics.hpp"
 #include "uwb/dds/reader.hpp"
 #include "uwb/dds/writer.hpp"
 
@@ -80,7 +81,9 @@ class CalibratorNode {
   void keep_and_publish(const StoredMap& map);
   void start_request(uint32_t request_id, uint16_t measurements_per_pair, std::unique_lock<std::mutex>& lock);
   void run_timer();
+  // Never with mutex_ held (it takes it to remember the last outcome for the diagnostics).
   void publish_status(uint32_t request_id, uint8_t state, float progress, const std::string& message);
+  std::vector<dds::Diagnostic> diagnostics();
   void publish_map(const StoredMap& map);
   void request_round();  // START with request_id 0 (periodic, or the odometry trigger)
   bool commands_settled(Clock::time_point now);  // called with mutex_ held, by run_timer
@@ -107,6 +110,7 @@ class CalibratorNode {
   std::optional<StoredMap> last_map_;
   std::vector<uint32_t> taken_requests_;  // the last START request_ids taken (not 0)
   OriginDeviceWatch origin_watch_;
+  std::string last_failure_;  // of the last FAILED; cleared by DONE
   Stats stats_;
   bool stopping_ = false;
   std::condition_variable wake_;
@@ -116,6 +120,7 @@ class CalibratorNode {
   dds::Writer<uwb_msgs::msg::CalibrationCommandPubSubType> command_writer_;  // periodic START
   std::unique_ptr<OdometryLink> odometry_;  // with anchors[].odometry_topic only
   std::thread timer_;
+  std::unique_ptr<dds::DiagnosticsPublisher> diagnostics_;  // created last in the constructor
   // Readers last: they call back as soon as they exist, and stop first on destruction.
   dds::Reader<uwb_msgs::msg::CalibrationCommandPubSubType> command_reader_;
   dds::Reader<uwb_msgs::msg::RangeArrayPubSubType> range_reader_;

@@ -11,6 +11,7 @@
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -24,6 +25,7 @@
 #include <uwb_msgs/msg/TagFixPubSubTypes.h>
 
 #include "uwb/config/deployment.hpp"
+#include "uwb/dds/diagnostics.hpp"
 #include "uwb/dds/reader.hpp"
 #include "uwb/dds/writer.hpp"
 #include "uwb/localization/anchor_offset_learner.hpp"
@@ -77,6 +79,7 @@ class LocalizerNode {
   void log_anchor_offsets(double stamp_s);
   void publish_fix(uint16_t tag, const builtin_interfaces::msg::Time& stamp, const localization::Fix& fix,
                    uint32_t calibration_id);
+  std::vector<dds::Diagnostic> diagnostics();  // on the diagnostics publisher's thread
 
   dds::Participant& participant_;
   const std::string network_;
@@ -108,6 +111,9 @@ class LocalizerNode {
   dds::Reader<uwb_msgs::msg::AnchorMapPubSubType> map_reader_;
   dds::Reader<uwb_msgs::msg::RangeArrayPubSubType> range_reader_;
   std::unique_ptr<dds::Reader<uwb_msgs::msg::AnchorMapPubSubType>> propagated_reader_;
+  Stats diagnosed_;  // the counters at the last diagnostics (the publisher's thread only)
+  std::chrono::steady_clock::time_point diagnosed_at_{std::chrono::steady_clock::now()};
+  std::unique_ptr<dds::DiagnosticsPublisher> diagnostics_;  // last: stops first
 };
 
 // Options for the solver from the deployment's localizer: and range_model: sections.
