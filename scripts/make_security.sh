@@ -159,10 +159,11 @@ EOF
 # The bridge publishes ranges and its devices' health, and executes START/ABORT.
 identity bridge "$RANGES $DIAGNOSTICS" "$COMMAND"
 # The calibrator reads ranges, commands, the robots' odometry and the bridges' health (the cause of
-# a round that never came); publishes maps (and the propagated map), status, and its own periodic START.
-identity calibrator "$STATUS $ANCHORS $COMMAND" "$RANGES $COMMAND $ODOMETRY $DIAGNOSTICS"
-# The localizer reads maps and tag ranges, publishes fixes and the per-tag pose topics.
-identity localizer "$TAGS" "$ANCHORS $RANGES"
+# a round that never came); publishes maps (and the propagated map), status, its own periodic START
+# and its health.
+identity calibrator "$STATUS $ANCHORS $COMMAND $DIAGNOSTICS" "$RANGES $COMMAND $ODOMETRY $DIAGNOSTICS"
+# The localizer reads maps and tag ranges, publishes fixes, the per-tag pose topics and its health.
+identity localizer "$TAGS $DIAGNOSTICS" "$ANCHORS $RANGES"
 # The operator (uwb_ctl) sends commands and may watch every topic (uwb_ctl echo ...).
 identity operator "$COMMAND" "rt/uwb/* $DIAGNOSTICS"
 # uwb_launch's demo monitor only watches maps, fixes, status and commands.

@@ -133,6 +133,7 @@ void BridgeNode::start_round(uint32_t request) {
     ++stats_.starts_repeated;
     return;
   }
+  const uint32_t running = last_request_;
   last_request_ = request;
   const bridge::StartResult r = origin_->runner->start_round(Clock::now());
   const std::string& port = origin_->settings.port;
@@ -147,10 +148,10 @@ void BridgeNode::start_round(uint32_t request) {
                                       "(within {:g} s)", request, port,
                                       std::chrono::duration<double>(origin_->settings.round_timeout).count());
     spdlog::warn("{}", origin_->last_start);
-  } else {
+  } else {  // Busy: the round of the request before is running (or held); its matrix serves both
     ++stats_.starts_refused;
-    origin_->last_start = fmt::format("request {}: not written: {}", request, bridge::to_string(r));
-    spdlog::warn("request {}: START not sent to {}: {}", request, port, bridge::to_string(r));
+    origin_->last_start = fmt::format("request {}: joins the round of request {}, already running", request, running);
+    spdlog::info("request {}: START not written to {}: {}", request, port, bridge::to_string(r));
   }
 }
 

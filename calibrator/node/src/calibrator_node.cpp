@@ -140,6 +140,9 @@ void CalibratorNode::on_command(const msg::CalibrationCommand& c) {
   ++stats_.commands;
   if (c.command() == cmd::START) {
     if (already_taken(c.request_id())) return;
+    // A periodic START (request 0: ours, or the odometry trigger) joins the round being measured;
+    // it never supersedes an operator's request.
+    if (c.request_id() == 0 && phase_ != Phase::Idle) return;
     const uint16_t mpp = c.measurements_per_pair() != 0 ? c.measurements_per_pair()
                                                         : deployment_.calibrator.measurements_per_pair;
     if (phase_ == Phase::Measuring && request_id_ != c.request_id()) {

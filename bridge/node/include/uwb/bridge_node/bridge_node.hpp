@@ -36,7 +36,7 @@ struct Stats {
   uint64_t publish_failures = 0;
   uint64_t starts = 0;                 // START commands executed (S written)
   uint64_t starts_held = 0;            // START held while the device was reconnecting
-  uint64_t starts_refused = 0;         // START that could not reach the device (a round was running)
+  uint64_t starts_refused = 0;         // START while a round was running (it joins that round)
   uint64_t starts_repeated = 0;        // START of a request already taken (ignored)
   uint64_t round_failures = 0;         // a requested round that did not come
   uint64_t tlv_switches = 0;           // pans-shell devices found in TLV mode and switched to TLV
