@@ -52,6 +52,9 @@ struct FakeBridge {
         commands(participant, uwb::dds::kCalibrationCommand, [this](const msg::CalibrationCommand& c) {
           if (c.command() != msg::CalibrationCommand_Constants::START || rounds_left.load() <= 0) return;
           --rounds_left;
+          // A real round takes a second: answering at once could reach the calibrator before the
+          // START itself does (two topics, no order between them), and be taken as unrequested.
+          std::this_thread::sleep_for(200ms);
           ranges.publish(round());
         }) {}
 
