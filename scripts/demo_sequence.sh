@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# demo_sequence.sh [RUNS] [FIRST_DOMAIN]: the check of issue #21 with the real demo. RUNS times
-# (default 20), one after another: `uwb_launch deploy/demo.yaml` on domain FIRST_DOMAIN + i % 5
-# (default 60), `uwb_ctl --domain <d> calibrate` 0.2 s after it started, then the launch is stopped
+# demo_sequence.sh [RUNS] [FIRST_DOMAIN] [DELAY_S]: the check of issue #21 with the real demo. RUNS
+# times (default 20), one after another: `uwb_launch deploy/demo.yaml` on domain FIRST_DOMAIN + i % 5
+# (default 60), `uwb_ctl --domain <d> calibrate` DELAY_S (default 0.2) after it started, then the launch is stopped
 # (SIGTERM) and waited for before the next starts. Then two demos at once on two domains, each
 # calibrated. Prints one line per calibration and the count of DONE; exit 0 when all were DONE and
 # no log says a port was in use.
@@ -9,6 +9,7 @@ set -uo pipefail
 cd "$(dirname "$0")/.."
 runs=${1:-20}
 first=${2:-60}
+delay=${3:-0.2}
 bin=build/bin
 work=$(mktemp -d /tmp/uwb_demo_sequence.XXXXXX)
 done_count=0
@@ -19,7 +20,7 @@ launch_and_calibrate() {
   local name=$1 domain=$2
   ROS_DOMAIN_ID=$domain "$bin/uwb_launch" deploy/demo.yaml --quiet >"$work/$name.launch.log" 2>&1 &
   launch_pid=$!
-  sleep 0.2
+  sleep "$delay"
   if "$bin/uwb_ctl" --domain "$domain" calibrate --timeout 30 >"$work/$name.ctl.log" 2>&1; then
     echo "$name (domain $domain): DONE"
     done_count=$((done_count + 1))
