@@ -1,14 +1,14 @@
 #!/usr/bin/env bash
 # demo_sequence.sh [RUNS] [FIRST_DOMAIN] [DELAY_S]: the check of issue #21 with the real demo. RUNS
 # times (default 20), one after another: `uwb_launch deploy/demo.yaml` on domain FIRST_DOMAIN + i % 5
-# (default 60), `uwb_ctl --domain <d> calibrate` DELAY_S (default 0.2) after it started, then the launch is stopped
+# (default 80), `uwb_ctl --domain <d> calibrate` DELAY_S (default 0.2) after it started, then the launch is stopped
 # (SIGTERM) and waited for before the next starts. Then two demos at once on two domains, each
 # calibrated. Prints one line per calibration and the count of DONE; exit 0 when all were DONE and
 # no log says a port was in use.
 set -uo pipefail
 cd "$(dirname "$0")/.."
 runs=${1:-20}
-first=${2:-60}
+first=${2:-80}
 delay=${3:-0.2}
 bin=build/bin
 work=$(mktemp -d /tmp/uwb_demo_sequence.XXXXXX)
