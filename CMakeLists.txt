@@ -69,6 +69,7 @@ uwb_add_if_present(bridge)         # DWM1001 protocol parsers and serial I/O
 uwb_add_if_present(sim)            # simulated world and DWM1001 emulator (uwb_sim)
 uwb_add_if_present(propagation)    # odometry propagation of anchors between calibrations
 uwb_add_if_present(study)          # the paper's evaluation, offline
+uwb_add_if_present(bag)            # rosbag2 bags (sqlite3 storage): uwb_ctl record, play, recalibrate
 
 if(UWB_WITH_DDS)
   uwb_add_if_present(idl)          # fastddsgen type support, ROS 2 names
