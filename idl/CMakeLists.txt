@@ -16,17 +16,19 @@ set(pkg_builtin_interfaces Time)
 set(pkg_std_msgs_root ros2)
 set(pkg_std_msgs Header)
 set(pkg_geometry_msgs_root ros2)
-set(pkg_geometry_msgs Point Quaternion Pose PoseWithCovariance PoseWithCovarianceStamped
+set(pkg_geometry_msgs Point Quaternion Pose PoseStamped PoseWithCovariance PoseWithCovarianceStamped
     Vector3 Twist TwistWithCovariance)
 set(pkg_nav_msgs_root ros2)
 set(pkg_nav_msgs Odometry)
+set(pkg_sensor_msgs_root ros2)
+set(pkg_sensor_msgs Range)  # to read real ROS 2 bags (tests/data/real/rosbag2_tiers_test1)
 set(pkg_uwb_msgs_root .)
 set(pkg_uwb_msgs Range RangeArray CalibrationCommand CalibrationStatus Anchor AnchorMap TagFix)
 
 
 set(generated_sources)
 set(stamps)
-foreach(pkg builtin_interfaces std_msgs geometry_msgs nav_msgs uwb_msgs)
+foreach(pkg builtin_interfaces std_msgs geometry_msgs nav_msgs sensor_msgs uwb_msgs)
   set(src_dir ${CMAKE_CURRENT_SOURCE_DIR}/${pkg_${pkg}_root}/${pkg}/msg)
   set(idl_dir ${UWB_GUARDED_IDL_DIR}/${pkg}/msg)
   foreach(name ${pkg_${pkg}})

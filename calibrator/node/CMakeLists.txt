@@ -1,6 +1,6 @@
 # The uwb_calibrator participant: a thin DDS shell around uwb::calibration.
 add_library(uwb_calibrator_node STATIC src/calibrator_node.cpp src/map_message.cpp src/odometry_link.cpp
-  src/state_file.cpp)
+  src/state_file.cpp src/round_pairs.cpp)
 add_library(uwb::calibrator ALIAS uwb_calibrator_node)
 target_include_directories(uwb_calibrator_node PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "ctl_options.hpp"
 
@@ -20,5 +21,34 @@ struct EchoOptions {
   double timeout_s = 0;   // 0 = none; else exit 1 when fewer than count samples came in time
 };
 int run_echo(CtlOptions& options, const EchoOptions& echo);
+
+// Bags: rosbag2's sqlite3 storage (uwb/bag). Bag problems throw bag::BagError and bad arguments
+// UsageError (exit 2 with one line).
+struct RecordOptions {
+  std::string bag;                  // the folder to create
+  std::vector<std::string> topics;  // ROS 2 names or echo's short names; empty = every uwb topic
+  double duration_s = 0;            // 0 = until Ctrl-C
+};
+// Records until Ctrl-C or the duration: 0, or 1 when writing failed.
+int run_record(CtlOptions& options, const RecordOptions& record);
+
+struct PlayOptions {
+  std::string bag;
+  double rate = 1.0;                // time scale: 2 plays twice as fast
+  std::vector<std::string> topics;  // the bag's topics to play; empty = all
+  bool loop = false;
+  double wait_s = 3.0;              // for every topic to have a reader before the first message
+};
+// Publishes the messages at their recorded times (scaled) with their recorded QoS, once or until
+// Ctrl-C (--loop): 0, or 1 when a sample could not be sent.
+int run_play(CtlOptions& options, const PlayOptions& play);
+
+struct RecalibrateOptions {
+  std::string bag;
+  std::string topic = "/uwb/ranges";
+};
+// The bag's rounds through uwb::calibration with the deployment's settings (options.config), no
+// DDS: prints every map and its residual. 0 when a round gave a map, 1 when none did.
+int run_recalibrate(CtlOptions& options, const RecalibrateOptions& recalibrate);
 
 }  // namespace uwb::ctl

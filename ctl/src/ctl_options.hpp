@@ -2,6 +2,7 @@
 // and ROS_DOMAIN_ID.
 #pragma once
 
+#include <stdexcept>
 #include <string>
 
 #include "uwb/dds/participant.hpp"
@@ -12,6 +13,13 @@ struct CtlOptions {
   std::string config;  // --config FILE (optional)
   int domain = -1;     // --domain N; -1 = from the file / ROS_DOMAIN_ID / 0
   std::string network = "net0";
+};
+
+// A command line that asks for something impossible (a topic uwb_ctl does not know, a missing
+// --config): one line and exit status 2, like a bad deployment file.
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
 };
 
 // Participant options for uwb_ctl; throws config::ConfigError with a one-line reason.

@@ -7,6 +7,7 @@
 #include <spdlog/spdlog.h>
 
 #include "uwb/calibrator_node/map_message.hpp"
+#include "uwb/calibrator_node/round_pairs.hpp"
 #include "uwb/dds/convert.hpp"
 #include "uwb/dds/stamp.hpp"
 #include "uwb/dds/topics.hpp"
@@ -176,22 +177,6 @@ void CalibratorNode::start_request(uint32_t request_id, uint16_t mpp, std::uniqu
 
 namespace {
 
-// The inter-anchor ranges of a round as the calibration library takes them.
-std::vector<calibration::PairRange> pairs_of(const msg::RangeArray& round) {
-  std::vector<calibration::PairRange> pairs;
-  for (const msg::Range& r : round.ranges()) {
-    if (r.kind() != msg::Range_Constants::KIND_ANCHOR_ANCHOR) continue;
-    calibration::PairRange p;
-    p.from = r.initiator();
-    p.to = r.responder();
-    p.distance_m = r.distance();
-    p.stddev_m = r.stddev();
-    p.samples = std::max<uint32_t>(1, r.samples());
-    pairs.push_back(p);
-  }
-  return pairs;
-}
-
 // What DONE says: the pairs discounted as NLOS, the range offsets, the solver's notes.
 std::string done_note(const calibration::Result& result) {
   std::string note;
@@ -227,7 +212,7 @@ bool CalibratorNode::take_round_stamp(const msg::RangeArray& round) {
 
 void CalibratorNode::on_round(const msg::RangeArray& round) {
   if (round.round() == 0) return;  // streamed tag ranges: the localizer's
-  const std::vector<calibration::PairRange> pairs = pairs_of(round);
+  const std::vector<calibration::PairRange> pairs = round_pairs(round);
   if (pairs.empty()) return;
 
   std::unique_lock<std::mutex> lock(mutex_);

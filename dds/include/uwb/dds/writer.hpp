@@ -1,6 +1,7 @@
 // A typed DataWriter on its own Publisher, created from the XML profile "<profile>_writer".
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -18,17 +19,33 @@ class Writer {
  public:
   using Message = typename PubSubType::type;
 
-  Writer(Participant& participant, const std::string& ros_name, const std::string& profile)
+  using QosAdjustment = std::function<void(eprosima::fastdds::dds::DataWriterQos&)>;
+
+  // From the profile "<profile>_writer". With `adjust`, the profile's QoS (the default QoS when
+  // `profile` is empty) is changed by it first: uwb_ctl play gives writers a bag's recorded QoS.
+  Writer(Participant& participant, const std::string& ros_name, const std::string& profile,
+         const QosAdjustment& adjust = {})
       : participant_(participant) {
     namespace fdds = eprosima::fastdds::dds;
     topic_ = participant.topic(wire_topic_name(ros_name), fdds::TypeSupport(new PubSubType()));
     publisher_ = participant.get()->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
     if (publisher_ == nullptr) throw std::runtime_error("cannot create a publisher for " + ros_name);
-    writer_ = publisher_->create_datawriter_with_profile(topic_.get(), profile + "_writer");
+    if (adjust) {
+      fdds::DataWriterQos qos = publisher_->get_default_datawriter_qos();
+      if (!profile.empty() && publisher_->get_datawriter_qos_from_profile(profile + "_writer", qos) !=
+                                  eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+        participant.get()->delete_publisher(publisher_);
+        throw std::runtime_error("no QoS profile '" + profile + "_writer' for " + ros_name);
+      }
+      adjust(qos);
+      writer_ = publisher_->create_datawriter(topic_.get(), qos);
+    } else {
+      writer_ = publisher_->create_datawriter_with_profile(topic_.get(), profile + "_writer");
+    }
     if (writer_ == nullptr) {
       participant.get()->delete_publisher(publisher_);
       throw std::runtime_error("cannot create the writer of " + ros_name + " from QoS profile '" +
-                               profile + "_writer' (is it in the XML profiles?)");
+                               profile + "_writer' (is it in the XML profiles, is the QoS consistent?)");
     }
   }
   Writer(Participant& participant, const TopicSpec& spec)

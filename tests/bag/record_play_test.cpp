@@ -1,0 +1,224 @@
+// Record a simulated deployment, play the bag into a fresh calibrator and localizer, and get the
+// same maps and fixes as live. Real processes over loopback DDS:
+// 1. live (domain 143): `uwb_ctl record live` while uwb_launch runs uwb_sim, the bridges,
+//    uwb_calibrator and uwb_localizer for 10 s of simulated drift;
+// 2. replay (domain 144): a fresh uwb_calibrator and uwb_localizer with the same deployment file,
+//    `uwb_ctl record replay --topics /uwb/anchors /uwb/tags`, and `uwb_ctl play live --topics
+//    /uwb/ranges` (the bridges' rounds and tag updates only);
+// 3. the two bags, read with uwb::bag: every live map again, in order, equal to 1e-9 (positions,
+//    covariances, offsets, residual); every live fix again (same tag and stamp) and, when it used
+//    the same map, equal to 1e-9.
+// The one difference a replay cannot remove: a tag update that reaches the localizer within a
+// millisecond or so of a new map may meet it in the other order than live, and then uses the
+// other map. range_model.offset_sigma_m is 0 here (the simulated devices have no offsets), so the
+// localizer fixes each update from its map and ranges alone and such an update changes that fix
+// only; at most a few per map are allowed, and the count is recorded.
+#include <csignal>
+#include <map>
+#include <sstream>
+#include <thread>
+#include <tuple>
+
+#include <gtest/gtest.h>
+
+#include <uwb_msgs/msg/AnchorMapPubSubTypes.h>
+#include <uwb_msgs/msg/TagFixPubSubTypes.h>
+
+#include "domains.hpp"
+#include "process.hpp"
+#include "uwb/bag/bag_reader.hpp"
+#include "uwb/dds/cdr.hpp"
+
+namespace {
+using namespace std::chrono_literals;
+namespace msg = uwb_msgs::msg;
+
+constexpr int kLive = uwb::test::domain::kBagRecordLive;
+constexpr int kReplay = uwb::test::domain::kBagReplay;
+constexpr double kTolerance = 1e-9;
+
+std::string deployment(const std::string& dir) {
+  std::ostringstream y;
+  y << "domain_id: " << kLive << "\nnetwork: bagnet\n"
+    << "anchors:\n  - {id: 1, height: 0.3}\n  - {id: 2, height: 0.3}\n  - {id: 3, height: 0.3}\n  - {id: 4, height: 0.3}\n"
+    << "calibrator: {dimensions: 2, estimate_bias: false, period_s: 1.5}\n"
+    << "localizer: {dimensions: 2, tag_height: 1.0}\n"
+    << "range_model: {offset_sigma_m: 0.0}\n"
+    << "devices:\n";
+  for (int i = 1; i <= 4; ++i)
+    y << "  - {port: " << dir << "/anchor" << i << ", protocol: tiers-autocal, role: anchor, id: " << i << "}\n";
+  y << "  - {port: " << dir << "/tag1, protocol: pans-shell, role: tag, id: 0x1A01}\n"
+    << "  - {port: " << dir << "/tag2, protocol: pans-tlv, role: tag, id: 0x1A02}\n"
+    << "sim:\n  seed: 11\n  step_s: 0.5\n  steps: 20\n  area: {min: [-5.0, -5.0, 0.0], max: [20.0, 12.0, 2.0]}\n"
+    << "  anchors:\n"
+    << "    - {id: 1, position: [0.0, 0.0, 0.3], motion: {model: paper, velocity: [0.08, 0.02, 0.0], noise: 0.03, max_step: 0.1}}\n"
+    << "    - {id: 2, position: [8.0, 0.0, 0.3], motion: {model: paper, velocity: [0.10, -0.02, 0.0], noise: 0.03, max_step: 0.1}}\n"
+    << "    - {id: 3, position: [8.0, 6.0, 0.3], motion: {model: paper, velocity: [0.06, 0.04, 0.0], noise: 0.03, max_step: 0.1}}\n"
+    << "    - {id: 4, position: [0.0, 6.0, 0.3], motion: {model: paper, velocity: [0.08, 0.00, 0.0], noise: 0.03, max_step: 0.1}}\n"
+    << "  tags:\n    - {id: 0x1A01, position: [2.5, 2.0, 1.0], motion: {model: in_hull, noise: 0.01}}\n"
+    << "    - {id: 0x1A02, position: [5.5, 4.0, 1.0], motion: {model: in_hull, noise: 0.01}}\n"
+    << "  ranging:\n"
+    << "    anchors: {sigma: 0.035, sigma_per_m: 0.001, quantum: 0.01, nlos_probability: 0.02, nlos_min: 0.3, nlos_max: 2.0}\n"
+    << "    tags: {sigma: 0.04, sigma_per_m: 0.001, quantum: 0.001, nlos_probability: 0.02, nlos_min: 0.3, nlos_max: 2.0}\n"
+    << "  pans: {max_anchors: 4, anchor_positions: initial}\n";
+  return y.str();
+}
+
+template <typename PubSubType>
+std::vector<typename PubSubType::type> messages_of(const std::string& bag, const std::string& topic) {
+  uwb::bag::BagReader reader(bag);
+  reader.check_counts();
+  std::vector<typename PubSubType::type> out;
+  const auto index = reader.find_topic(topic);
+  if (!index) return out;
+  reader.select({*index});
+  uwb::bag::BagMessage m;
+  while (reader.next(m)) {
+    out.emplace_back();
+    EXPECT_TRUE(uwb::dds::from_cdr<PubSubType>(m.data, out.back())) << bag << " " << topic;
+  }
+  return out;
+}
+
+template <typename A>
+double max_difference(const A& a, const A& b) {
+  double d = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) d = std::max(d, std::abs(a[i] - b[i]));
+  return d;
+}
+
+double difference(const msg::Anchor& a, const msg::Anchor& b) {
+  const auto& p = a.position();
+  const auto& q = b.position();
+  return std::max({std::abs(p.x() - q.x()), std::abs(p.y() - q.y()), std::abs(p.z() - q.z()),
+                   max_difference(a.covariance(), b.covariance()), std::abs(a.range_offset() - b.range_offset()),
+                   std::abs(a.range_offset_variance() - b.range_offset_variance())});
+}
+
+// The largest difference of any map field (positions, covariances, offsets, residual).
+double expect_same_maps(const std::vector<msg::AnchorMap>& live, const std::vector<msg::AnchorMap>& replay) {
+  double largest = 0;
+  EXPECT_EQ(replay.size(), live.size());
+  for (std::size_t k = 0; k < std::min(live.size(), replay.size()); ++k) {
+    EXPECT_EQ(replay[k].calibration_id(), live[k].calibration_id());
+    EXPECT_EQ(replay[k].request_id(), live[k].request_id());
+    EXPECT_NEAR(replay[k].residual_rms(), live[k].residual_rms(), kTolerance) << "map " << live[k].calibration_id();
+    largest = std::max(largest, static_cast<double>(std::abs(replay[k].residual_rms() - live[k].residual_rms())));
+    EXPECT_EQ(replay[k].anchors().size(), live[k].anchors().size());
+    for (std::size_t i = 0; i < std::min(live[k].anchors().size(), replay[k].anchors().size()); ++i) {
+      EXPECT_EQ(replay[k].anchors()[i].id(), live[k].anchors()[i].id());
+      const double d = difference(replay[k].anchors()[i], live[k].anchors()[i]);
+      EXPECT_LE(d, kTolerance) << "map " << live[k].calibration_id() << " anchor " << live[k].anchors()[i].id();
+      largest = std::max(largest, d);
+    }
+  }
+  return largest;
+}
+
+using FixKey = std::tuple<uint16_t, int32_t, uint32_t>;  // tag, stamp
+std::map<FixKey, msg::TagFix> by_key(const std::vector<msg::TagFix>& fixes) {
+  std::map<FixKey, msg::TagFix> m;
+  for (const auto& f : fixes) m[{f.tag(), f.header().stamp().sec(), f.header().stamp().nanosec()}] = f;
+  return m;
+}
+
+struct FixComparison {
+  double largest = 0;     // difference of position or covariance over the fixes of the same map
+  int same = 0;           // same map, equal to 1e-9
+  int other_map = 0;      // the update met the new map in the other order
+  int replay_only = 0;    // after the last live fix of the tag (the live localizer was stopping)
+};
+
+FixComparison compare_fixes(const std::vector<msg::TagFix>& live_v, const std::vector<msg::TagFix>& replay_v) {
+  const auto live = by_key(live_v), replay = by_key(replay_v);
+  FixComparison c;
+  std::map<uint16_t, FixKey> last_live;
+  for (const auto& [key, f] : live) {
+    last_live[f.tag()] = std::max(last_live[f.tag()], key);
+    const auto it = replay.find(key);
+    EXPECT_NE(it, replay.end()) << "no replayed fix for tag " << f.tag() << " at " << std::get<1>(key) << "."
+                                << std::get<2>(key);
+    if (it == replay.end()) continue;
+    if (it->second.calibration_id() != f.calibration_id()) {
+      ++c.other_map;
+      continue;
+    }
+    const auto& p = f.position();
+    const auto& q = it->second.position();
+    const double d = std::max({std::abs(p.x() - q.x()), std::abs(p.y() - q.y()), std::abs(p.z() - q.z()),
+                               max_difference(f.covariance(), it->second.covariance())});
+    EXPECT_LE(d, kTolerance) << "tag " << f.tag();
+    c.largest = std::max(c.largest, d);
+    EXPECT_EQ(it->second.anchors_used(), f.anchors_used());
+    ++c.same;
+  }
+  for (const auto& [key, f] : replay)
+    if (!live.count(key)) {
+      EXPECT_GT(key, last_live[f.tag()]) << "a replayed fix that was not live, before the end";
+      ++c.replay_only;
+    }
+  return c;
+}
+
+bool wait_for_text(uwb::test::Process& p, const std::string& text, std::chrono::milliseconds timeout) {
+  return uwb::test::eventually([&] { return p.output().find(text) != std::string::npos; }, timeout);
+}
+
+TEST(BagRecordPlay, ReplayGivesTheLiveMapsAndFixes) {
+  uwb::test::TempDir dir("bag_record_play");
+  const std::string yaml = dir.write("deploy.yaml", deployment(dir.path()));
+  const std::string live_bag = dir.file("live"), replay_bag = dir.file("replay");
+
+  // 1. Live, recorded.
+  uwb::test::Process rec("uwb_ctl", {"--domain", std::to_string(kLive), "record", live_bag}, dir.file("rec.log"));
+  ASSERT_TRUE(wait_for_text(rec, "recording 6 topics", 10s)) << rec.output();
+  uwb::test::Process launch("uwb_launch", {yaml, "--quiet"}, dir.file("launch.log"),
+                            {{"ROS_DOMAIN_ID", std::to_string(kLive)}});
+  const auto launched = launch.wait(60s);
+  ASSERT_TRUE(launched.has_value()) << launch.output();
+  ASSERT_EQ(*launched, 0) << launch.output();
+  std::this_thread::sleep_for(300ms);
+  rec.signal(SIGINT);
+  ASSERT_EQ(rec.wait(10s).value_or(-1), 0) << rec.output();
+
+  // 2. Replayed into a fresh calibrator and localizer.
+  const std::map<std::string, std::string> env{{"ROS_DOMAIN_ID", std::to_string(kReplay)}};
+  uwb::test::Process cal("uwb_calibrator", {"--config", yaml}, dir.file("cal.log"), env);
+  uwb::test::Process loc("uwb_localizer", {"--config", yaml}, dir.file("loc.log"), env);
+  uwb::test::Process rec2("uwb_ctl", {"--domain", std::to_string(kReplay), "record", replay_bag, "--topics",
+                                      "/uwb/anchors", "/uwb/tags"}, dir.file("rec2.log"));
+  ASSERT_TRUE(wait_for_text(cal, "running on domain", 10s)) << cal.output();
+  ASSERT_TRUE(wait_for_text(loc, "running on domain", 10s)) << loc.output();
+  ASSERT_TRUE(wait_for_text(rec2, "recording 2 topics", 10s)) << rec2.output();
+  const auto [played, play_out] =
+      uwb::test::run("uwb_ctl", {"--domain", std::to_string(kReplay), "play", live_bag, "--topics", "/uwb/ranges"}, 60s);
+  ASSERT_EQ(played, 0) << play_out;
+  std::this_thread::sleep_for(500ms);
+  rec2.signal(SIGINT);
+  ASSERT_EQ(rec2.wait(10s).value_or(-1), 0) << rec2.output();
+  EXPECT_EQ(cal.stop(), 0) << cal.output();
+  EXPECT_EQ(loc.stop(), 0) << loc.output();
+
+  // 3. The same maps and fixes.
+  const auto live_maps = messages_of<msg::AnchorMapPubSubType>(live_bag, "/uwb/anchors");
+  const auto replay_maps = messages_of<msg::AnchorMapPubSubType>(replay_bag, "/uwb/anchors");
+  ASSERT_GE(live_maps.size(), 2u) << launch.output();  // the second seeded by the first
+  const double map_difference = expect_same_maps(live_maps, replay_maps);
+  const auto live_fixes = messages_of<msg::TagFixPubSubType>(live_bag, "/uwb/tags");
+  const auto replay_fixes = messages_of<msg::TagFixPubSubType>(replay_bag, "/uwb/tags");
+  ASSERT_GE(live_fixes.size(), 50u);
+  const FixComparison c = compare_fixes(live_fixes, replay_fixes);
+  RecordProperty("maps", static_cast<int>(live_maps.size()));
+  RecordProperty("map_difference", std::to_string(map_difference));
+  RecordProperty("fix_difference", std::to_string(c.largest));
+  RecordProperty("fixes_live", static_cast<int>(live_fixes.size()));
+  RecordProperty("fixes_same", c.same);
+  RecordProperty("fixes_other_map", c.other_map);
+  RecordProperty("fixes_replay_only", c.replay_only);
+  std::printf("maps %zu, largest difference %g; live fixes %zu: %d of the same map (largest difference %g), %d met "
+              "the new map in the other order, %d replayed only\n",
+              live_maps.size(), map_difference, live_fixes.size(), c.same, c.largest, c.other_map, c.replay_only);
+  EXPECT_LE(c.other_map, 3 * static_cast<int>(live_maps.size()));
+}
+
+}  // namespace
