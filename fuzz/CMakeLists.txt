@@ -1,4 +1,5 @@
-# libFuzzer targets for the bridge's parsers and sessions (UWB_BUILD_FUZZ=ON, clang only).
+# libFuzzer targets for the bridge's parsers and sessions and for the bag reader (UWB_BUILD_FUZZ=ON,
+# clang only).
 # Each target is built with -fsanitize=fuzzer,address,undefined over its own instrumented copy
 # of the parser/session sources. Seed corpora live in fuzz/corpus/<name>/ (committed, read-only
 # to the runs: new inputs go to a work directory in the build tree).
@@ -40,3 +41,15 @@ uwb_fuzzer(tiers_autocal)
 uwb_fuzzer(pans_shell)
 uwb_fuzzer(pans_tlv)
 uwb_fuzzer(sessions)
+
+# The bag reader (uwb::bag, bag/) on damaged bags: its own instrumented copy, with sqlite3 and yaml-cpp.
+if(TARGET uwb_bag)
+  find_package(SQLite3 REQUIRED)
+  add_library(uwb_bag_fuzz_objects STATIC ${UWB_BAG_SOURCES})
+  target_include_directories(uwb_bag_fuzz_objects PUBLIC ${UWB_BAG_INCLUDE_DIR})
+  target_link_libraries(uwb_bag_fuzz_objects PUBLIC yaml-cpp SQLite::SQLite3)
+  target_compile_options(uwb_bag_fuzz_objects PUBLIC -fsanitize=fuzzer-no-link ${UWB_FUZZ_SANITIZERS})
+  uwb_bridge_warnings(uwb_bag_fuzz_objects)
+  uwb_fuzzer(bag_reader)
+  target_link_libraries(fuzz_bag_reader PRIVATE uwb_bag_fuzz_objects)
+endif()
