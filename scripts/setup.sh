@@ -6,7 +6,7 @@ set -euo pipefail
 PACKAGES=(
   build-essential cmake pkg-config
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
-  libceres-dev libeigen3-dev libyaml-cpp-dev
+  libceres-dev libeigen3-dev libyaml-cpp-dev libsqlite3-dev
   googletest libgtest-dev libgmock-dev libbenchmark-dev
   cyclonedds-dev cyclonedds-tools
   libcli11-dev libspdlog-dev libfmt-dev nlohmann-json3-dev
