@@ -107,6 +107,9 @@ void create_writers(dds::Participant& participant, const bag::BagReader& reader,
     const std::string profile = ours != nullptr && t.name == ours->writer.ros_name ? ours->writer.profile : "";
     p.writer = p.type->publisher(participant, t.name, profile, [&profiles](eprosima::fastdds::dds::DataWriterQos& q) {
       q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+      // Frequent heartbeats: the readers acknowledge the last messages soon after they went out,
+      // so play can end without dropping them (Fast DDS's default period is 3 s).
+      q.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 100'000'000);
       if (!profiles.empty()) apply_bag_qos(profiles.front(), q);
     });
   }

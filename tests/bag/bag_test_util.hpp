@@ -1,5 +1,5 @@
-// Shared by the bag tests: a small bag of made-up messages, and the rows of a bag's files read
-// with sqlite3 directly (not through the reader under test).
+// Shared by the bag tests: a small bag of made-up messages, the rows of a bag's files read with
+// sqlite3 directly (not through the reader under test), and the maps `uwb_ctl recalibrate` prints.
 #pragma once
 
 #include <sqlite3.h>
@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <random>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -65,6 +66,20 @@ inline std::vector<std::vector<std::string>> sqlite_rows(const std::filesystem::
   sqlite3_finalize(stmt);
   sqlite3_close(db);
   return rows;
+}
+
+// The map tables of recalibrate's output: per map, rows "id x y z sx sy sz".
+inline std::vector<std::vector<std::vector<double>>> printed_maps(const std::string& out) {
+  std::vector<std::vector<std::vector<double>>> maps;
+  std::istringstream in(out);
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("round ", 0) == 0 && line.find(": map ") != std::string::npos) maps.emplace_back();
+    std::istringstream ls(line);
+    std::vector<double> v;
+    for (double x; ls >> x;) v.push_back(x);
+    if (v.size() == 7 && ls.eof() && !maps.empty()) maps.back().push_back(v);
+  }
+  return maps;
 }
 
 }  // namespace uwb::test

@@ -58,20 +58,6 @@ std::string deployment() {
          "calibrator:\n  dimensions: 2\n  period_s: 0\n";
 }
 
-// The map tables of recalibrate's output: per map, rows "id x y z sx sy sz".
-std::vector<std::vector<std::vector<double>>> printed_maps(const std::string& out) {
-  std::vector<std::vector<std::vector<double>>> maps;
-  std::istringstream in(out);
-  for (std::string line; std::getline(in, line);) {
-    if (line.rfind("round ", 0) == 0 && line.find(": map ") != std::string::npos) maps.emplace_back();
-    std::istringstream ls(line);
-    std::vector<double> v;
-    for (double x; ls >> x;) v.push_back(x);
-    if (v.size() == 7 && ls.eof() && !maps.empty()) maps.back().push_back(v);
-  }
-  return maps;
-}
-
 void expect_one_line_exit_2(const std::pair<int, std::string>& result, const std::string& expected_start) {
   const auto& [status, out] = result;
   EXPECT_EQ(status, 2) << out;
@@ -126,7 +112,7 @@ TEST(BagCtl, RecalibratePrintsTheLibrarysMaps) {
   const uwb::config::Deployment d = uwb::config::load_deployment(config);
   uwb::calibration::Calibrator solver(uwb::calibrator_node::calibration_options(d));
   const auto specs = uwb::calibrator_node::anchor_specs(d);
-  const auto maps = printed_maps(out);
+  const auto maps = uwb::test::printed_maps(out);
   ASSERT_EQ(maps.size(), rounds.size()) << out;
   std::vector<uwb::calibration::AnchorPosition> previous;
   for (std::size_t k = 0; k < rounds.size(); ++k) {

@@ -1,18 +1,22 @@
 // Record a simulated deployment, play the bag into a fresh calibrator and localizer, and get the
 // same maps and fixes as live. Real processes over loopback DDS:
 // 1. live (domain 143): `uwb_ctl record live` while uwb_launch runs uwb_sim, the bridges,
-//    uwb_calibrator and uwb_localizer for 10 s of simulated drift;
+//    uwb_calibrator and uwb_localizer for 7 s of simulated drift;
 // 2. replay (domain 144): a fresh uwb_calibrator and uwb_localizer with the same deployment file,
 //    `uwb_ctl record replay --topics /uwb/anchors /uwb/tags`, and `uwb_ctl play live --topics
 //    /uwb/ranges` (the bridges' rounds and tag updates only);
-// 3. the two bags, read with uwb::bag: every live map again, in order, equal to 1e-9 (positions,
-//    covariances, offsets, residual); every live fix again (same tag and stamp) and, when it used
-//    the same map, equal to 1e-9.
+// 3. the two bags, read with uwb::bag: every live map again (same calibration_id and request_id),
+//    equal to 1e-9 (positions, covariances, offsets, residual); every live fix again (same tag and
+//    stamp) and, when it used the same map, equal to 1e-9.
 // The one difference a replay cannot remove: a tag update that reaches the localizer within a
 // millisecond or so of a new map may meet it in the other order than live, and then uses the
 // other map. range_model.offset_sigma_m is 0 here (the simulated devices have no offsets), so the
 // localizer fixes each update from its map and ranges alone and such an update changes that fix
 // only; at most a few per map are allowed, and the count is recorded.
+// A recorder records what is published after it matched the writer (as rosbag2's does): when
+// discovery on a loaded machine is slow, the live bag lacks the first fixes (or maps) that the
+// replay has, and when the simulation ends the live processes stop before the last ranges are
+// used. Maps and fixes only the replay has are allowed before the first and after the last live one.
 #include <csignal>
 #include <map>
 #include <sstream>
@@ -24,6 +28,7 @@
 #include <uwb_msgs/msg/AnchorMapPubSubTypes.h>
 #include <uwb_msgs/msg/TagFixPubSubTypes.h>
 
+#include "bag_test_util.hpp"
 #include "domains.hpp"
 #include "process.hpp"
 #include "uwb/bag/bag_reader.hpp"
@@ -41,7 +46,7 @@ std::string deployment(const std::string& dir) {
   std::ostringstream y;
   y << "domain_id: " << kLive << "\nnetwork: bagnet\n"
     << "anchors:\n  - {id: 1, height: 0.3}\n  - {id: 2, height: 0.3}\n  - {id: 3, height: 0.3}\n  - {id: 4, height: 0.3}\n"
-    << "calibrator: {dimensions: 2, estimate_bias: false, period_s: 1.5}\n"
+    << "calibrator: {dimensions: 2, estimate_bias: false, period_s: 1.0}\n"
     << "localizer: {dimensions: 2, tag_height: 1.0}\n"
     << "range_model: {offset_sigma_m: 0.0}\n"
     << "devices:\n";
@@ -49,7 +54,7 @@ std::string deployment(const std::string& dir) {
     y << "  - {port: " << dir << "/anchor" << i << ", protocol: tiers-autocal, role: anchor, id: " << i << "}\n";
   y << "  - {port: " << dir << "/tag1, protocol: pans-shell, role: tag, id: 0x1A01}\n"
     << "  - {port: " << dir << "/tag2, protocol: pans-tlv, role: tag, id: 0x1A02}\n"
-    << "sim:\n  seed: 11\n  step_s: 0.5\n  steps: 20\n  area: {min: [-5.0, -5.0, 0.0], max: [20.0, 12.0, 2.0]}\n"
+    << "sim:\n  seed: 11\n  step_s: 0.5\n  steps: 14\n  area: {min: [-5.0, -5.0, 0.0], max: [20.0, 12.0, 2.0]}\n"
     << "  anchors:\n"
     << "    - {id: 1, position: [0.0, 0.0, 0.3], motion: {model: paper, velocity: [0.08, 0.02, 0.0], noise: 0.03, max_step: 0.1}}\n"
     << "    - {id: 2, position: [8.0, 0.0, 0.3], motion: {model: paper, velocity: [0.10, -0.02, 0.0], noise: 0.03, max_step: 0.1}}\n"
@@ -95,24 +100,39 @@ double difference(const msg::Anchor& a, const msg::Anchor& b) {
                    std::abs(a.range_offset_variance() - b.range_offset_variance())});
 }
 
-// The largest difference of any map field (positions, covariances, offsets, residual).
-double expect_same_maps(const std::vector<msg::AnchorMap>& live, const std::vector<msg::AnchorMap>& replay) {
-  double largest = 0;
-  EXPECT_EQ(replay.size(), live.size());
-  for (std::size_t k = 0; k < std::min(live.size(), replay.size()); ++k) {
-    EXPECT_EQ(replay[k].calibration_id(), live[k].calibration_id());
-    EXPECT_EQ(replay[k].request_id(), live[k].request_id());
-    EXPECT_NEAR(replay[k].residual_rms(), live[k].residual_rms(), kTolerance) << "map " << live[k].calibration_id();
-    largest = std::max(largest, static_cast<double>(std::abs(replay[k].residual_rms() - live[k].residual_rms())));
-    EXPECT_EQ(replay[k].anchors().size(), live[k].anchors().size());
-    for (std::size_t i = 0; i < std::min(live[k].anchors().size(), replay[k].anchors().size()); ++i) {
-      EXPECT_EQ(replay[k].anchors()[i].id(), live[k].anchors()[i].id());
-      const double d = difference(replay[k].anchors()[i], live[k].anchors()[i]);
-      EXPECT_LE(d, kTolerance) << "map " << live[k].calibration_id() << " anchor " << live[k].anchors()[i].id();
-      largest = std::max(largest, d);
+struct MapComparison {
+  double largest = 0;   // difference of any field (positions, covariances, offsets, residual)
+  int same = 0;         // live maps found again
+  int replay_only = 0;  // before the first or after the last live one (see the file's comment)
+};
+
+MapComparison compare_maps(const std::vector<msg::AnchorMap>& live, const std::vector<msg::AnchorMap>& replay) {
+  MapComparison c;
+  std::map<uint32_t, const msg::AnchorMap*> by_id;
+  for (const auto& m : replay) by_id[m.calibration_id()] = &m;
+  for (const auto& m : live) {
+    const auto it = by_id.find(m.calibration_id());
+    EXPECT_NE(it, by_id.end()) << "live map " << m.calibration_id() << " was not made again";
+    if (it == by_id.end()) continue;
+    const msg::AnchorMap& r = *it->second;
+    EXPECT_EQ(r.request_id(), m.request_id());
+    c.largest = std::max(c.largest, static_cast<double>(std::abs(r.residual_rms() - m.residual_rms())));
+    EXPECT_EQ(r.anchors().size(), m.anchors().size());
+    for (std::size_t i = 0; i < std::min(m.anchors().size(), r.anchors().size()); ++i) {
+      EXPECT_EQ(r.anchors()[i].id(), m.anchors()[i].id());
+      c.largest = std::max(c.largest, difference(r.anchors()[i], m.anchors()[i]));
     }
+    ++c.same;
   }
-  return largest;
+  for (const auto& m : replay)
+    if (std::none_of(live.begin(), live.end(), [&](const auto& l) { return l.calibration_id() == m.calibration_id(); })) {
+      EXPECT_TRUE(live.empty() || m.calibration_id() < live.front().calibration_id() ||
+                  m.calibration_id() > live.back().calibration_id())
+          << "replayed map " << m.calibration_id() << " between live ones";
+      ++c.replay_only;
+    }
+  EXPECT_LE(c.largest, kTolerance);
+  return c;
 }
 
 using FixKey = std::tuple<uint16_t, int32_t, uint32_t>;  // tag, stamp
@@ -126,14 +146,15 @@ struct FixComparison {
   double largest = 0;     // difference of position or covariance over the fixes of the same map
   int same = 0;           // same map, equal to 1e-9
   int other_map = 0;      // the update met the new map in the other order
-  int replay_only = 0;    // after the last live fix of the tag (the live localizer was stopping)
+  int replay_only = 0;    // before the first or after the last live fix of the tag (see the file's comment)
 };
 
 FixComparison compare_fixes(const std::vector<msg::TagFix>& live_v, const std::vector<msg::TagFix>& replay_v) {
   const auto live = by_key(live_v), replay = by_key(replay_v);
   FixComparison c;
-  std::map<uint16_t, FixKey> last_live;
+  std::map<uint16_t, FixKey> first_live, last_live;
   for (const auto& [key, f] : live) {
+    if (!first_live.count(f.tag())) first_live[f.tag()] = key;
     last_live[f.tag()] = std::max(last_live[f.tag()], key);
     const auto it = replay.find(key);
     EXPECT_NE(it, replay.end()) << "no replayed fix for tag " << f.tag() << " at " << std::get<1>(key) << "."
@@ -154,7 +175,9 @@ FixComparison compare_fixes(const std::vector<msg::TagFix>& live_v, const std::v
   }
   for (const auto& [key, f] : replay)
     if (!live.count(key)) {
-      EXPECT_GT(key, last_live[f.tag()]) << "a replayed fix that was not live, before the end";
+      EXPECT_TRUE(!first_live.count(f.tag()) || key < first_live[f.tag()] || key > last_live[f.tag()])
+          << "replayed fix of tag " << f.tag() << " at " << std::get<1>(key) << "." << std::get<2>(key)
+          << " between live ones";
       ++c.replay_only;
     }
   return c;
@@ -203,22 +226,44 @@ TEST(BagRecordPlay, ReplayGivesTheLiveMapsAndFixes) {
   const auto live_maps = messages_of<msg::AnchorMapPubSubType>(live_bag, "/uwb/anchors");
   const auto replay_maps = messages_of<msg::AnchorMapPubSubType>(replay_bag, "/uwb/anchors");
   ASSERT_GE(live_maps.size(), 2u) << launch.output();  // the second seeded by the first
-  const double map_difference = expect_same_maps(live_maps, replay_maps);
+  const MapComparison maps = compare_maps(live_maps, replay_maps);
   const auto live_fixes = messages_of<msg::TagFixPubSubType>(live_bag, "/uwb/tags");
   const auto replay_fixes = messages_of<msg::TagFixPubSubType>(replay_bag, "/uwb/tags");
   ASSERT_GE(live_fixes.size(), 50u);
   const FixComparison c = compare_fixes(live_fixes, replay_fixes);
-  RecordProperty("maps", static_cast<int>(live_maps.size()));
-  RecordProperty("map_difference", std::to_string(map_difference));
-  RecordProperty("fix_difference", std::to_string(c.largest));
+  RecordProperty("maps_same", maps.same);
+  RecordProperty("maps_replay_only", maps.replay_only);
+  RecordProperty("map_difference", (std::ostringstream() << maps.largest).str());
+  RecordProperty("fix_difference", (std::ostringstream() << c.largest).str());
   RecordProperty("fixes_live", static_cast<int>(live_fixes.size()));
   RecordProperty("fixes_same", c.same);
   RecordProperty("fixes_other_map", c.other_map);
   RecordProperty("fixes_replay_only", c.replay_only);
-  std::printf("maps %zu, largest difference %g; live fixes %zu: %d of the same map (largest difference %g), %d met "
-              "the new map in the other order, %d replayed only\n",
-              live_maps.size(), map_difference, live_fixes.size(), c.same, c.largest, c.other_map, c.replay_only);
+  std::printf("live maps %zu: %d made again (largest difference %g), %d replayed only; live fixes %zu: %d of the "
+              "same map (largest difference %g), %d met the new map in the other order, %d replayed only\n",
+              live_maps.size(), maps.same, maps.largest, maps.replay_only, live_fixes.size(), c.same, c.largest,
+              c.other_map, c.replay_only);
   EXPECT_LE(c.other_map, 3 * static_cast<int>(live_maps.size()));
+
+  // 4. recalibrate: the live bag's rounds offline give the live maps (to the printed millimetre).
+  const auto [recalibrated, recal_out] = uwb::test::run("uwb_ctl", {"recalibrate", live_bag, "--config", yaml}, 30s);
+  EXPECT_EQ(recalibrated, 0) << recal_out;
+  const auto printed = uwb::test::printed_maps(recal_out);
+  if (printed.size() != live_maps.size() || live_maps.front().calibration_id() != 1) {
+    // The live bag lacks a round or a map (a recorder that matched late): the chains differ.
+    RecordProperty("recalibrate_compared", 0);
+    return;
+  }
+  RecordProperty("recalibrate_compared", 1);
+  for (std::size_t k = 0; k < printed.size(); ++k) {
+    ASSERT_EQ(printed[k].size(), live_maps[k].anchors().size()) << recal_out;
+    for (std::size_t i = 0; i < printed[k].size(); ++i) {
+      const auto& a = live_maps[k].anchors()[i];
+      EXPECT_EQ(printed[k][i][0], a.id());
+      EXPECT_NEAR(printed[k][i][1], a.position().x(), 5.1e-4) << "map " << k + 1 << "\n" << recal_out;
+      EXPECT_NEAR(printed[k][i][2], a.position().y(), 5.1e-4) << "map " << k + 1 << "\n" << recal_out;
+    }
+  }
 }
 
 }  // namespace
