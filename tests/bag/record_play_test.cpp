@@ -183,6 +183,12 @@ FixComparison compare_fixes(const std::vector<msg::TagFix>& live_v, const std::v
   return c;
 }
 
+std::string text(double v) {
+  std::ostringstream out;
+  out << v;
+  return out.str();
+}
+
 bool wait_for_text(uwb::test::Process& p, const std::string& text, std::chrono::milliseconds timeout) {
   return uwb::test::eventually([&] { return p.output().find(text) != std::string::npos; }, timeout);
 }
@@ -233,8 +239,8 @@ TEST(BagRecordPlay, ReplayGivesTheLiveMapsAndFixes) {
   const FixComparison c = compare_fixes(live_fixes, replay_fixes);
   RecordProperty("maps_same", maps.same);
   RecordProperty("maps_replay_only", maps.replay_only);
-  RecordProperty("map_difference", (std::ostringstream() << maps.largest).str());
-  RecordProperty("fix_difference", (std::ostringstream() << c.largest).str());
+  RecordProperty("map_difference", text(maps.largest));
+  RecordProperty("fix_difference", text(c.largest));
   RecordProperty("fixes_live", static_cast<int>(live_fixes.size()));
   RecordProperty("fixes_same", c.same);
   RecordProperty("fixes_other_map", c.other_map);
