@@ -193,13 +193,9 @@ bool wait_for_text(uwb::test::Process& p, const std::string& text, std::chrono::
   return uwb::test::eventually([&] { return p.output().find(text) != std::string::npos; }, timeout);
 }
 
-TEST(BagRecordPlay, ReplayGivesTheLiveMapsAndFixes) {
-  uwb::test::TempDir dir("bag_record_play");
-  const std::string yaml = dir.write("deploy.yaml", deployment(dir.path()));
-  const std::string live_bag = dir.file("live"), replay_bag = dir.file("replay");
-
-  // 1. Live, recorded.
-  uwb::test::Process rec("uwb_ctl", {"--domain", std::to_string(kLive), "record", live_bag}, dir.file("rec.log"));
+// 1. Live, recorded: `uwb_ctl record` from before uwb_launch starts until after it ended.
+void record_live(const uwb::test::TempDir& dir, const std::string& yaml, const std::string& bag) {
+  uwb::test::Process rec("uwb_ctl", {"--domain", std::to_string(kLive), "record", bag}, dir.file("rec.log"));
   ASSERT_TRUE(wait_for_text(rec, "recording 6 topics", 10s)) << rec.output();
   uwb::test::Process launch("uwb_launch", {yaml, "--quiet"}, dir.file("launch.log"),
                             {{"ROS_DOMAIN_ID", std::to_string(kLive)}});
@@ -209,34 +205,66 @@ TEST(BagRecordPlay, ReplayGivesTheLiveMapsAndFixes) {
   std::this_thread::sleep_for(300ms);
   rec.signal(SIGINT);
   ASSERT_EQ(rec.wait(10s).value_or(-1), 0) << rec.output();
+}
 
-  // 2. Replayed into a fresh calibrator and localizer.
+// 2. The live bag's ranges played into a fresh calibrator and localizer, their output recorded.
+void replay(const uwb::test::TempDir& dir, const std::string& yaml, const std::string& live, const std::string& bag) {
   const std::map<std::string, std::string> env{{"ROS_DOMAIN_ID", std::to_string(kReplay)}};
   uwb::test::Process cal("uwb_calibrator", {"--config", yaml}, dir.file("cal.log"), env);
   uwb::test::Process loc("uwb_localizer", {"--config", yaml}, dir.file("loc.log"), env);
-  uwb::test::Process rec2("uwb_ctl", {"--domain", std::to_string(kReplay), "record", replay_bag, "--topics",
-                                      "/uwb/anchors", "/uwb/tags"}, dir.file("rec2.log"));
+  uwb::test::Process rec("uwb_ctl", {"--domain", std::to_string(kReplay), "record", bag, "--topics", "/uwb/anchors",
+                                     "/uwb/tags"}, dir.file("rec2.log"));
   ASSERT_TRUE(wait_for_text(cal, "running on domain", 10s)) << cal.output();
   ASSERT_TRUE(wait_for_text(loc, "running on domain", 10s)) << loc.output();
-  ASSERT_TRUE(wait_for_text(rec2, "recording 2 topics", 10s)) << rec2.output();
-  const auto [played, play_out] =
-      uwb::test::run("uwb_ctl", {"--domain", std::to_string(kReplay), "play", live_bag, "--topics", "/uwb/ranges"}, 60s);
-  ASSERT_EQ(played, 0) << play_out;
+  ASSERT_TRUE(wait_for_text(rec, "recording 2 topics", 10s)) << rec.output();
+  const auto [played, out] =
+      uwb::test::run("uwb_ctl", {"--domain", std::to_string(kReplay), "play", live, "--topics", "/uwb/ranges"}, 60s);
+  ASSERT_EQ(played, 0) << out;
   std::this_thread::sleep_for(500ms);
-  rec2.signal(SIGINT);
-  ASSERT_EQ(rec2.wait(10s).value_or(-1), 0) << rec2.output();
+  rec.signal(SIGINT);
+  ASSERT_EQ(rec.wait(10s).value_or(-1), 0) << rec.output();
   EXPECT_EQ(cal.stop(), 0) << cal.output();
   EXPECT_EQ(loc.stop(), 0) << loc.output();
+}
+
+// 4. recalibrate: the live bag's rounds offline give the live maps (to the printed millimetre).
+// False when they could not be compared: the live bag lacks a round or a map (a recorder that
+// matched late), so the chains of maps differ.
+bool expect_recalibrated_live_maps(const std::string& yaml, const std::string& live,
+                                   const std::vector<msg::AnchorMap>& maps) {
+  const auto [status, out] = uwb::test::run("uwb_ctl", {"recalibrate", live, "--config", yaml}, 30s);
+  EXPECT_EQ(status, 0) << out;
+  const auto printed = uwb::test::printed_maps(out);
+  if (printed.size() != maps.size() || maps.front().calibration_id() != 1) return false;
+  for (std::size_t k = 0; k < printed.size(); ++k) {
+    EXPECT_EQ(printed[k].size(), maps[k].anchors().size()) << out;
+    for (std::size_t i = 0; i < std::min(printed[k].size(), maps[k].anchors().size()); ++i) {
+      const auto& a = maps[k].anchors()[i];
+      EXPECT_EQ(printed[k][i][0], a.id());
+      EXPECT_NEAR(printed[k][i][1], a.position().x(), 5.1e-4) << "map " << k + 1 << "\n" << out;
+      EXPECT_NEAR(printed[k][i][2], a.position().y(), 5.1e-4) << "map " << k + 1 << "\n" << out;
+    }
+  }
+  return true;
+}
+
+TEST(BagRecordPlay, ReplayGivesTheLiveMapsAndFixes) {
+  uwb::test::TempDir dir("bag_record_play");
+  const std::string yaml = dir.write("deploy.yaml", deployment(dir.path()));
+  const std::string live_bag = dir.file("live"), replay_bag = dir.file("replay");
+  ASSERT_NO_FATAL_FAILURE(record_live(dir, yaml, live_bag));
+  ASSERT_NO_FATAL_FAILURE(replay(dir, yaml, live_bag, replay_bag));
 
   // 3. The same maps and fixes.
   const auto live_maps = messages_of<msg::AnchorMapPubSubType>(live_bag, "/uwb/anchors");
   const auto replay_maps = messages_of<msg::AnchorMapPubSubType>(replay_bag, "/uwb/anchors");
-  ASSERT_GE(live_maps.size(), 2u) << launch.output();  // the second seeded by the first
+  ASSERT_GE(live_maps.size(), 2u);  // the second seeded by the first
   const MapComparison maps = compare_maps(live_maps, replay_maps);
   const auto live_fixes = messages_of<msg::TagFixPubSubType>(live_bag, "/uwb/tags");
   const auto replay_fixes = messages_of<msg::TagFixPubSubType>(replay_bag, "/uwb/tags");
   ASSERT_GE(live_fixes.size(), 50u);
   const FixComparison c = compare_fixes(live_fixes, replay_fixes);
+  EXPECT_LE(c.other_map, 3 * static_cast<int>(live_maps.size()));
   RecordProperty("maps_same", maps.same);
   RecordProperty("maps_replay_only", maps.replay_only);
   RecordProperty("map_difference", text(maps.largest));
@@ -249,27 +277,7 @@ TEST(BagRecordPlay, ReplayGivesTheLiveMapsAndFixes) {
               "same map (largest difference %g), %d met the new map in the other order, %d replayed only\n",
               live_maps.size(), maps.same, maps.largest, maps.replay_only, live_fixes.size(), c.same, c.largest,
               c.other_map, c.replay_only);
-  EXPECT_LE(c.other_map, 3 * static_cast<int>(live_maps.size()));
-
-  // 4. recalibrate: the live bag's rounds offline give the live maps (to the printed millimetre).
-  const auto [recalibrated, recal_out] = uwb::test::run("uwb_ctl", {"recalibrate", live_bag, "--config", yaml}, 30s);
-  EXPECT_EQ(recalibrated, 0) << recal_out;
-  const auto printed = uwb::test::printed_maps(recal_out);
-  if (printed.size() != live_maps.size() || live_maps.front().calibration_id() != 1) {
-    // The live bag lacks a round or a map (a recorder that matched late): the chains differ.
-    RecordProperty("recalibrate_compared", 0);
-    return;
-  }
-  RecordProperty("recalibrate_compared", 1);
-  for (std::size_t k = 0; k < printed.size(); ++k) {
-    ASSERT_EQ(printed[k].size(), live_maps[k].anchors().size()) << recal_out;
-    for (std::size_t i = 0; i < printed[k].size(); ++i) {
-      const auto& a = live_maps[k].anchors()[i];
-      EXPECT_EQ(printed[k][i][0], a.id());
-      EXPECT_NEAR(printed[k][i][1], a.position().x(), 5.1e-4) << "map " << k + 1 << "\n" << recal_out;
-      EXPECT_NEAR(printed[k][i][2], a.position().y(), 5.1e-4) << "map " << k + 1 << "\n" << recal_out;
-    }
-  }
+  RecordProperty("recalibrate_compared", expect_recalibrated_live_maps(yaml, live_bag, live_maps) ? 1 : 0);
 }
 
 }  // namespace
