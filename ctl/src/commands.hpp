@@ -37,7 +37,8 @@ struct PlayOptions {
   double rate = 1.0;                // time scale: 2 plays twice as fast
   std::vector<std::string> topics;  // the bag's topics to play; empty = all
   bool loop = false;
-  double wait_s = 3.0;              // for every topic to have a reader before the first message
+  int readers = 1;                  // readers every topic should have before the first message
+  double wait_s = 5.0;              // ... waiting at most this long
 };
 // Publishes the messages at their recorded times (scaled) with their recorded QoS, once or until
 // Ctrl-C (--loop): 0, or 1 when a sample could not be sent.

@@ -32,7 +32,9 @@ void add_bag_commands(CLI::App& cli, BagCommands& b) {
   b.play->add_option("--rate", b.pl.rate, "Time scale (2: twice as fast)")->check(CLI::Range(0.001, 1000.0))->capture_default_str();
   b.play->add_option("--topics", b.pl.topics, "The bag's topics to play (default: all)");
   b.play->add_flag("--loop", b.pl.loop, "Play again from the start until Ctrl-C");
-  b.play->add_option("--wait", b.pl.wait_s, "Seconds to wait for readers of every topic before playing")
+  b.play->add_option("--readers", b.pl.readers, "Readers every topic should have before the first message")
+      ->check(CLI::Range(0, 1000))->capture_default_str();
+  b.play->add_option("--wait", b.pl.wait_s, "Seconds to wait for them at most (then it plays anyway)")
       ->check(CLI::Range(0.0, 3600.0))->capture_default_str();
   b.recalibrate = cli.add_subcommand("recalibrate", "Solve a bag's calibration rounds offline with --config's "
                                                     "settings (no DDS); print every map and its residual");

@@ -105,36 +105,41 @@ void create_writers(dds::Participant& participant, const bag::BagReader& reader,
     const auto profiles = bag::parse_offered_qos_profiles(t.offered_qos_profiles, reader.name() + ": topic " + t.name);
     const BagTopic* ours = find_bag_topic(t.name);
     const std::string profile = ours != nullptr && t.name == ours->writer.ros_name ? ours->writer.profile : "";
-    p.writer = p.type->publisher(participant, t.name, profile, [&profiles](eprosima::fastdds::dds::DataWriterQos& q) {
+    // A topic that is not ours and has no recorded QoS gets ROS 2's default (bag::QosProfile's).
+    const bag::QosProfile recorded = profiles.empty() ? bag::QosProfile{} : profiles.front();
+    const bool apply = !profiles.empty() || profile.empty();
+    p.writer = p.type->publisher(participant, t.name, profile, [&](eprosima::fastdds::dds::DataWriterQos& q) {
       q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
       // Frequent heartbeats: the readers acknowledge the last messages soon after they went out,
       // so play can end without dropping them (Fast DDS's default period is 3 s).
       q.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 100'000'000);
-      if (!profiles.empty()) apply_bag_qos(profiles.front(), q);
+      if (apply) apply_bag_qos(recorded, q);
     });
   }
 }
 
-// Until every writer has a reader and their numbers held for 0.5 s, at most `wait_s`.
-void wait_for_readers(const bag::BagReader& reader, const std::vector<PlayTopic>& topics, double wait_s) {
-  const auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(wait_s));
+// Until every writer has `readers` readers and their numbers held for 0.5 s, at most `wait_s`.
+// A participant that joins is found by the others within one announcement period (Fast DDS: 3 s),
+// so a reader may come later than the first: --readers says how many to wait for.
+void wait_for_readers(const bag::BagReader& reader, const std::vector<PlayTopic>& topics, const PlayOptions& p) {
+  const auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(p.wait_s));
   std::vector<int> seen(topics.size(), -1);
   auto steady_since = Clock::now();
   while (Clock::now() < until) {
     bool all = true;
     for (std::size_t i = 0; i < topics.size(); ++i) {
       const int n = topics[i].writer->matched_readers();
-      all = all && n > 0;
+      all = all && n >= p.readers;
       if (n != seen[i]) steady_since = Clock::now();
       seen[i] = n;
     }
     if (all && Clock::now() - steady_since >= std::chrono::milliseconds(500)) return;
     if (!app::sleep_unless_stopped(std::chrono::milliseconds(20))) return;
   }
-  for (std::size_t i = 0; i < topics.size(); ++i)
-    if (topics[i].writer->matched_readers() == 0 && wait_s > 0)
-      std::fprintf(stderr, "uwb_ctl: play: nobody reads %s yet; playing anyway\n",
-                   reader.topics()[topics[i].index].name.c_str());
+  for (std::size_t i = 0; i < topics.size() && p.wait_s > 0; ++i)
+    if (const int n = topics[i].writer->matched_readers(); n < p.readers)
+      std::fprintf(stderr, "uwb_ctl: play: %d of %d readers of %s after %g s; playing anyway\n", n, p.readers,
+                   reader.topics()[topics[i].index].name.c_str(), p.wait_s);
 }
 
 // Sleeps until `due`; false when a stop was requested.
@@ -182,7 +187,7 @@ int run_play(CtlOptions& options, const PlayOptions& p) {
   dds::Participant participant(po);
   std::vector<PlayTopic> topics = std::move(checked);  // their writers go before the participant
   create_writers(participant, reader, topics);
-  wait_for_readers(reader, topics, p.wait_s);
+  wait_for_readers(reader, topics, p);
   std::printf("playing %llu messages of %zu topics from %s (%.1f s at rate %g) on domain %d\n",
               static_cast<unsigned long long>(count), topics.size(), reader.name().c_str(),
               static_cast<double>(span_ns) * 1e-9, p.rate, po.domain_id);

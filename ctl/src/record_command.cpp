@@ -1,4 +1,5 @@
 // uwb_ctl record BAG [--topics ...] [--duration S]: the uwb topics into a rosbag2 bag.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <mutex>
@@ -86,7 +87,7 @@ std::vector<const BagTopic*> chosen_topics(const std::vector<std::string>& names
   for (const std::string& name : names) {
     const BagTopic* t = find_bag_topic(name);
     if (t == nullptr) throw UsageError("record: unknown topic '" + name + "' (one of " + bag_topic_names() + ")");
-    topics.push_back(t);
+    if (std::find(topics.begin(), topics.end(), t) == topics.end()) topics.push_back(t);
   }
   return topics;
 }

@@ -4,7 +4,8 @@
 //    uwb_calibrator and uwb_localizer for 7 s of simulated drift;
 // 2. replay (domain 144): a fresh uwb_calibrator and uwb_localizer with the same deployment file,
 //    `uwb_ctl record replay --topics /uwb/anchors /uwb/tags`, and `uwb_ctl play live --topics
-//    /uwb/ranges` (the bridges' rounds and tag updates only);
+//    /uwb/ranges --readers 2` (the bridges' rounds and tag updates only, once both the calibrator
+//    and the localizer read them);
 // 3. the two bags, read with uwb::bag: every live map again (same calibration_id and request_id),
 //    equal to 1e-9 (positions, covariances, offsets, residual); every live fix again (same tag and
 //    stamp) and, when it used the same map, equal to 1e-9.
@@ -17,7 +18,9 @@
 // discovery on a loaded machine is slow, the live bag lacks the first fixes (or maps) that the
 // replay has, and when the simulation ends the live processes stop before the last ranges are
 // used. Maps and fixes only the replay has are allowed before the first and after the last live one.
+// A live bag without the first round (its recorder found the anchor bridge late) is recorded again.
 #include <csignal>
+#include <filesystem>
 #include <map>
 #include <sstream>
 #include <thread>
@@ -26,6 +29,7 @@
 #include <gtest/gtest.h>
 
 #include <uwb_msgs/msg/AnchorMapPubSubTypes.h>
+#include <uwb_msgs/msg/RangeArrayPubSubTypes.h>
 #include <uwb_msgs/msg/TagFixPubSubTypes.h>
 
 #include "bag_test_util.hpp"
@@ -207,6 +211,18 @@ void record_live(const uwb::test::TempDir& dir, const std::string& yaml, const s
   ASSERT_EQ(rec.wait(10s).value_or(-1), 0) << rec.output();
 }
 
+// Whether the live bag holds every round the live calibrator solved, from the bridge's first on:
+// a recorder that found the anchor bridge only after its first round (discovery can take one
+// announcement period, 3 s) lacks it, and then the replay's chain of maps starts elsewhere.
+bool has_every_round(const std::string& bag) {
+  const auto rounds = messages_of<msg::RangeArrayPubSubType>(bag, "/uwb/ranges");
+  const auto maps = messages_of<msg::AnchorMapPubSubType>(bag, "/uwb/anchors");
+  uint32_t expected = 1;
+  for (const auto& r : rounds)
+    if (r.round() != 0 && r.round() != expected++) return false;
+  return expected > 1 && !maps.empty() && maps.back().calibration_id() < expected;
+}
+
 // 2. The live bag's ranges played into a fresh calibrator and localizer, their output recorded.
 void replay(const uwb::test::TempDir& dir, const std::string& yaml, const std::string& live, const std::string& bag) {
   const std::map<std::string, std::string> env{{"ROS_DOMAIN_ID", std::to_string(kReplay)}};
@@ -218,7 +234,8 @@ void replay(const uwb::test::TempDir& dir, const std::string& yaml, const std::s
   ASSERT_TRUE(wait_for_text(loc, "running on domain", 10s)) << loc.output();
   ASSERT_TRUE(wait_for_text(rec, "recording 2 topics", 10s)) << rec.output();
   const auto [played, out] =
-      uwb::test::run("uwb_ctl", {"--domain", std::to_string(kReplay), "play", live, "--topics", "/uwb/ranges"}, 60s);
+      uwb::test::run("uwb_ctl", {"--domain", std::to_string(kReplay), "play", live, "--topics", "/uwb/ranges",
+                                 "--readers", "2", "--wait", "10"}, 60s);  // the calibrator and the localizer
   ASSERT_EQ(played, 0) << out;
   std::this_thread::sleep_for(500ms);
   rec.signal(SIGINT);
@@ -253,6 +270,12 @@ TEST(BagRecordPlay, ReplayGivesTheLiveMapsAndFixes) {
   const std::string yaml = dir.write("deploy.yaml", deployment(dir.path()));
   const std::string live_bag = dir.file("live"), replay_bag = dir.file("replay");
   ASSERT_NO_FATAL_FAILURE(record_live(dir, yaml, live_bag));
+  if (!has_every_round(live_bag)) {  // once more, rarely: see has_every_round
+    RecordProperty("live_recorded_again", 1);
+    std::filesystem::remove_all(live_bag);
+    ASSERT_NO_FATAL_FAILURE(record_live(dir, yaml, live_bag));
+    ASSERT_TRUE(has_every_round(live_bag)) << "the live recorder missed a round twice";
+  }
   ASSERT_NO_FATAL_FAILURE(replay(dir, yaml, live_bag, replay_bag));
 
   // 3. The same maps and fixes.
