@@ -3,6 +3,7 @@
 #pragma once
 
 #include <optional>
+#include <stdexcept>
 #include <string>
 
 #include "uwb/dds/participant.hpp"
@@ -16,6 +17,13 @@ struct CtlOptions {
   // With --config: the origin anchor's tiers-autocal port, when the file lists one; `calibrate`
   // then waits for that bridge's answer on /diagnostics too.
   std::optional<std::string> origin_port;
+};
+
+// A command line that asks for something impossible (a topic uwb_ctl does not know, a missing
+// --config): one line and exit status 2, like a bad deployment file.
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
 };
 
 // Participant options for uwb_ctl; throws config::ConfigError with a one-line reason.
