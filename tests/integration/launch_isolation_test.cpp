@@ -1,8 +1,8 @@
 // Issue #21, with the real processes: a START that waits for its device, and deployments that never
 // share device paths.
 // - OriginUnplugged: uwb_sim, uwb_bridge and uwb_calibrator; the origin anchor's device vanishes
-//   just before `uwb_ctl calibrate`. Back 2 s later: the round completes (DONE, the bridge held the
-//   START). Gone for longer than the round timeout: FAILED naming the device.
+//   just before a START. Back 2 s later: the round completes (DONE, the bridge held the START).
+//   Gone for longer than the round timeout: `uwb_ctl calibrate` FAILED naming the device.
 // - TwoDemosSideBySide: one deployment file ($run_dir ports) under two uwb_launch at once on two
 //   domains: both calibrate, no "in use" in any log.
 // - DemosOneAfterAnother: five launches in a row, each calibrated by `uwb_ctl calibrate` 0.2 s
@@ -11,19 +11,27 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <mutex>
 #include <regex>
 #include <sstream>
 #include <string>
 #include <thread>
 
 #include <gtest/gtest.h>
+#include <uwb_msgs/msg/CalibrationCommandPubSubTypes.h>
+#include <uwb_msgs/msg/CalibrationStatusPubSubTypes.h>
 
 #include "domains.hpp"
 #include "process.hpp"
+#include "uwb/dds/reader.hpp"
+#include "uwb/dds/stamp.hpp"
+#include "uwb/dds/writer.hpp"
 
 namespace {
 using namespace std::chrono_literals;
 namespace fs = std::filesystem;
+namespace msg = uwb_msgs::msg;
 using uwb::test::eventually;
 
 // Four static anchors of the paper's layout; `ports` is "$run_dir" or a folder.
@@ -58,6 +66,41 @@ std::pair<int, std::string> calibrate(const std::string& file, int domain) {
                         40s);
 }
 
+// A client that sends START and follows its request's status.
+struct StartClient {
+  explicit StartClient(int domain)
+      : participant([&] {
+          uwb::dds::ParticipantOptions o;
+          o.domain_id = domain;
+          o.name = "start_client";
+          return o;
+        }()),
+        commands(participant, uwb::dds::kCalibrationCommand),
+        statuses(participant, uwb::dds::kCalibrationStatusLog, [this](const msg::CalibrationStatus& s) {
+          std::lock_guard<std::mutex> l(mutex);
+          last[s.request_id()] = s.state();
+        }) {}
+
+  void start(uint32_t request) {
+    msg::CalibrationCommand c;
+    c.header(uwb::dds::make_header("iso"));
+    c.command(msg::CalibrationCommand_Constants::START);
+    c.request_id(request);
+    commands.publish(c);
+  }
+  int state_of(uint32_t request) {
+    std::lock_guard<std::mutex> l(mutex);
+    const auto it = last.find(request);
+    return it == last.end() ? -1 : it->second;
+  }
+
+  uwb::dds::Participant participant;
+  std::mutex mutex;
+  std::map<uint32_t, int> last;
+  uwb::dds::Writer<msg::CalibrationCommandPubSubType> commands;
+  uwb::dds::Reader<msg::CalibrationStatusPubSubType> statuses;
+};
+
 TEST(LaunchIsolation, OriginUnpluggedJustBeforeStart) {
   const int domain = uwb::test::domain::kOriginUnplugged;
   uwb::test::TempDir dir("origin_unplug");
@@ -71,14 +114,19 @@ TEST(LaunchIsolation, OriginUnpluggedJustBeforeStart) {
   auto [status, out] = calibrate(file, domain);  // the first: everything connected
   ASSERT_EQ(status, 0) << out << bridge.output() << cal.output();
 
+  // Unplugged, START at once (from a writer already matched: uwb_ctl's own start-up can outlast
+  // 2 s on a loaded machine), replugged 2 s later: the held START gives the round.
   const std::string origin = dir.file("anchor1");
+  StartClient client(domain);
+  ASSERT_TRUE(eventually([&] { return client.commands.matched_readers() >= 2; }, 10s));  // bridge, calibrator
   send_fault(fifo, "vanish " + origin + " 2");
   ASSERT_TRUE(eventually([&] { return bridge.output().find(origin + ": missing") != std::string::npos; }, 5s))
       << bridge.output();
-  std::tie(status, out) = calibrate(file, domain);
-  EXPECT_EQ(status, 0) << out << bridge.output() << cal.output();
-  EXPECT_NE(out.find("DONE"), std::string::npos) << out;
-  EXPECT_NE(bridge.output().find("held: " + origin + " is not connected"), std::string::npos) << bridge.output();
+  client.start(4242);
+  EXPECT_TRUE(eventually([&] { return client.state_of(4242) == msg::CalibrationStatus_Constants::DONE; }, 15s))
+      << bridge.output() << cal.output();
+  EXPECT_NE(bridge.output().find("request 4242: held: " + origin + " is not connected"), std::string::npos)
+      << bridge.output();
 
   ASSERT_TRUE(eventually([&] { return bridge.output().rfind(origin + ": idle") > bridge.output().rfind("missing"); },
                          10s)) << bridge.output();
