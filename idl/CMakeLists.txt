@@ -12,23 +12,31 @@ set(UWB_IDL_ROOTS ${UWB_GUARDED_IDL_DIR})
 
 # package -> (root, message names); ROS 2's own types are used only by our build.
 set(pkg_builtin_interfaces_root ros2)
-set(pkg_builtin_interfaces Time)
+set(pkg_builtin_interfaces Time Duration)
 set(pkg_std_msgs_root ros2)
-set(pkg_std_msgs Header)
+set(pkg_std_msgs Header ColorRGBA)
 set(pkg_geometry_msgs_root ros2)
 set(pkg_geometry_msgs Point Quaternion Pose PoseWithCovariance PoseWithCovarianceStamped
-    Vector3 Twist TwistWithCovariance)
+    Vector3 Twist TwistWithCovariance Transform TransformStamped)
 set(pkg_nav_msgs_root ros2)
 set(pkg_nav_msgs Odometry)
 set(pkg_diagnostic_msgs_root ros2)
 set(pkg_diagnostic_msgs KeyValue DiagnosticStatus DiagnosticArray)
+# /tf and the RViz markers (Marker in the layout of Humble and later).
+set(pkg_tf2_msgs_root ros2)
+set(pkg_tf2_msgs TFMessage)
+set(pkg_sensor_msgs_root ros2)
+set(pkg_sensor_msgs CompressedImage)
+set(pkg_visualization_msgs_root ros2)
+set(pkg_visualization_msgs UVCoordinate MeshFile Marker MarkerArray)
 set(pkg_uwb_msgs_root .)
 set(pkg_uwb_msgs Range RangeArray CalibrationCommand CalibrationStatus Anchor AnchorMap TagFix)
 
 
 set(generated_sources)
 set(stamps)
-foreach(pkg builtin_interfaces std_msgs geometry_msgs nav_msgs diagnostic_msgs uwb_msgs)
+foreach(pkg builtin_interfaces std_msgs geometry_msgs nav_msgs diagnostic_msgs tf2_msgs sensor_msgs
+            visualization_msgs uwb_msgs)
   set(src_dir ${CMAKE_CURRENT_SOURCE_DIR}/${pkg_${pkg}_root}/${pkg}/msg)
   set(idl_dir ${UWB_GUARDED_IDL_DIR}/${pkg}/msg)
   foreach(name ${pkg_${pkg}})
