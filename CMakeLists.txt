@@ -73,6 +73,7 @@ uwb_add_if_present(study)          # the paper's evaluation, offline
 if(UWB_WITH_DDS)
   uwb_add_if_present(idl)          # fastddsgen type support, ROS 2 names
   uwb_add_if_present(dds)          # thin RAII layer over Fast DDS shared by all participants
+  uwb_add_if_present(viz)          # maps and fixes as /tf transforms and RViz markers (no DDS entities)
   uwb_add_if_present(calibrator/node)
   uwb_add_if_present(localizer/node)
   uwb_add_if_present(bridge/node)

@@ -2,7 +2,7 @@
 # QoS profiles and executables, with the exported CMake package uwb_autocal:
 #   find_package(uwb_autocal) -> uwb_autocal::msgs, ::calibrator, ::localizer, ::bridge (the DDS
 #   participants' node classes), ::calibration, ::localization, ::bridge_io (the DDS-free
-#   algorithm libraries), ::dds, ::config, ::app.
+#   algorithm libraries), ::dds, ::config, ::app, ::viz (maps and fixes as /tf and RViz markers).
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
@@ -10,7 +10,7 @@ include(CMakePackageConfigHelpers)
 set(_uwb_exports
   uwb_config:config uwb_app:app uwb_msgs:msgs uwb_dds:dds
   uwb_calibration:calibration uwb_localization:localization uwb_bridge_io:bridge_io
-  uwb_bridge_config:bridge_config uwb_sim_world:sim_world uwb_propagation:propagation
+  uwb_bridge_config:bridge_config uwb_sim_world:sim_world uwb_propagation:propagation uwb_viz:viz
   uwb_calibrator_node:calibrator uwb_localizer_node:localizer uwb_bridge_node:bridge)
 set(_uwb_targets)
 foreach(pair ${_uwb_exports})
@@ -29,7 +29,7 @@ install(TARGETS ${_uwb_targets} EXPORT uwb_autocalTargets
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
 # Public headers of every library folder.
-foreach(dir qos app dds calibrator localizer bridge sim propagation
+foreach(dir qos app dds viz calibrator localizer bridge sim propagation
             calibrator/node localizer/node bridge/node)
   if(EXISTS ${PROJECT_SOURCE_DIR}/${dir}/include)
     install(DIRECTORY ${PROJECT_SOURCE_DIR}/${dir}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

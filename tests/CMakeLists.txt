@@ -12,6 +12,7 @@ uwb_add_if_present(study)
 uwb_add_if_present(propagation)
 if(UWB_WITH_DDS)
   uwb_add_if_present(dds)
+  uwb_add_if_present(viz)          # maps and fixes as /tf transforms and RViz markers
   uwb_add_if_present(interop)
   uwb_add_if_present(integration)
   uwb_add_if_present(install)
