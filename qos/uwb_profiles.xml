@@ -341,6 +341,84 @@
         </durability>
       </qos>
     </data_reader>
+    <!-- /tf (tf2_msgs/msg/TFMessage): volatile, keep last 100, what tf2 listeners ask for
+         (tf2_ros::DynamicListenerQoS: reliable, volatile, depth 100) -->
+    <data_writer profile_name="tf_writer">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>100</depth>
+        </historyQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>VOLATILE</kind>
+        </durability>
+      </qos>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_writer>
+    <!-- /tf: volatile, keep last 100 -->
+    <data_reader profile_name="tf_reader">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>100</depth>
+        </historyQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>VOLATILE</kind>
+        </durability>
+      </qos>
+    </data_reader>
+    <!-- /uwb/anchors/markers (visualization_msgs/msg/MarkerArray for RViz): transient local, keep
+         last 1, like /uwb/anchors, so an RViz started later (durability transient local) gets
+         the current map's markers -->
+    <data_writer profile_name="anchor_markers_writer">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>1</depth>
+        </historyQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>TRANSIENT_LOCAL</kind>
+        </durability>
+      </qos>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+      <times>
+        <heartbeatPeriod>
+          <sec>0</sec>
+          <nanosec>200000000</nanosec>
+        </heartbeatPeriod>
+      </times>
+    </data_writer>
+    <data_reader profile_name="anchor_markers_reader">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>1</depth>
+        </historyQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>TRANSIENT_LOCAL</kind>
+        </durability>
+      </qos>
+    </data_reader>
     <!-- each robot's nav_msgs/msg/Odometry (anchors[].odometry_topic): best effort, volatile, so
          ROS 2 default-QoS (reliable) and SensorData (best-effort) publishers both match; every
          sample is summed, so the depth holds a burst -->

@@ -112,6 +112,8 @@ STATUS=rt/uwb/calibration/status
 ANCHORS='rt/uwb/anchors rt/uwb/anchors/*'
 TAGS='rt/uwb/tags rt/uwb/tags/*'
 DIAGNOSTICS=rt/diagnostics
+# tf2's frames: the calibrator's anchors, the localizer's tags (their markers are under rt/uwb/anchors/*).
+TF=rt/tf
 
 # identity  publish  subscribe
 identity() {
@@ -159,12 +161,13 @@ EOF
 # The bridge publishes ranges and its devices' health, and executes START/ABORT.
 identity bridge "$RANGES $DIAGNOSTICS" "$COMMAND"
 # The calibrator reads ranges, commands, the robots' odometry and the bridges' health (the cause of
-# a round that never came); publishes maps (and the propagated map), status, and its own periodic START.
-identity calibrator "$STATUS $ANCHORS $COMMAND" "$RANGES $COMMAND $ODOMETRY $DIAGNOSTICS"
-# The localizer reads maps and tag ranges, publishes fixes and the per-tag pose topics.
-identity localizer "$TAGS" "$ANCHORS $RANGES"
+# a round that never came); publishes maps (and the propagated map, the RViz markers), status, its own
+# periodic START, and the anchors' frames on /tf.
+identity calibrator "$STATUS $ANCHORS $COMMAND $TF" "$RANGES $COMMAND $ODOMETRY $DIAGNOSTICS"
+# The localizer reads maps and tag ranges, publishes fixes, the per-tag pose topics and the tags' frames.
+identity localizer "$TAGS $TF" "$ANCHORS $RANGES"
 # The operator (uwb_ctl) sends commands and may watch every topic (uwb_ctl echo ...).
-identity operator "$COMMAND" "rt/uwb/* $DIAGNOSTICS"
+identity operator "$COMMAND" "rt/uwb/* $DIAGNOSTICS $TF"
 # uwb_launch's demo monitor only watches maps, fixes, status and commands.
 identity monitor "" "$ANCHORS $TAGS $STATUS $COMMAND"
 

@@ -1,11 +1,11 @@
 # The uwb_calibrator participant: a thin DDS shell around uwb::calibration.
-add_library(uwb_calibrator_node STATIC src/calibrator_node.cpp src/map_message.cpp src/odometry_link.cpp
+add_library(uwb_calibrator_node STATIC src/anchor_viz.cpp src/calibrator_node.cpp src/map_message.cpp src/odometry_link.cpp
   src/origin_device_watch.cpp
   src/state_file.cpp)
 add_library(uwb::calibrator ALIAS uwb_calibrator_node)
 target_include_directories(uwb_calibrator_node PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
-target_link_libraries(uwb_calibrator_node PUBLIC uwb_calibration uwb_propagation uwb_dds spdlog::spdlog yaml-cpp)
+target_link_libraries(uwb_calibrator_node PUBLIC uwb_calibration uwb_propagation uwb_dds uwb_viz spdlog::spdlog yaml-cpp)
 uwb_warnings(uwb_calibrator_node)
 
 add_executable(uwb_calibrator src/main.cpp)

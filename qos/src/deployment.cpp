@@ -203,6 +203,30 @@ LocalizerConfig read_localizer(const Reader& r, const YAML::Node& n) {
   return l;
 }
 
+// tf: {anchors, tags, max_rate_hz}, or tf: false / true for both. Unknown keys are refused: a
+// misspelt rate would silently keep the default.
+TfConfig read_tf(const Reader& r, const YAML::Node& n) {
+  TfConfig t;
+  if (!n) return t;
+  if (n.IsScalar()) {
+    t.anchors = t.tags = r.boolean(n, "tf");
+    return t;
+  }
+  r.require_map(n, "tf");
+  for (auto it = n.begin(); it != n.end(); ++it) {
+    const std::string key = it->first.IsScalar() ? it->first.Scalar() : std::string("(not a name)");
+    if (key != "anchors" && key != "tags" && key != "max_rate_hz")
+      r.fail("tf." + key, "unknown key (expected anchors, tags or max_rate_hz)");
+  }
+  if (n["anchors"]) t.anchors = r.boolean(n["anchors"], "tf.anchors");
+  if (n["tags"]) t.tags = r.boolean(n["tags"], "tf.tags");
+  if (n["max_rate_hz"]) {
+    t.max_rate_hz = r.number(n["max_rate_hz"], "tf.max_rate_hz");
+    if (!(t.max_rate_hz > 0.0) || t.max_rate_hz > 1000.0) r.fail("tf.max_rate_hz", "must be in (0, 1000] Hz");
+  }
+  return t;
+}
+
 }  // namespace
 
 const char* to_string(Protocol p) {
@@ -289,6 +313,7 @@ Deployment parse_deployment(const std::string& yaml_text, const std::string& nam
   d.calibrator = read_calibrator(r, root["calibrator"]);
   d.localizer = read_localizer(r, root["localizer"]);
   d.range_model = read_range_model(r, root["range_model"]);
+  d.tf = read_tf(r, root["tf"]);
   d.security = read_security(root["security"], name, base_dir);
   if (d.calibrator.dimensions == 3 && d.anchors.size() < 4)
     r.fail("anchors", "calibrator.dimensions 3 needs at least 4 anchors, got " + std::to_string(d.anchors.size()));

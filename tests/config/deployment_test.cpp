@@ -303,4 +303,27 @@ TEST(Deployment, OdometryMistakes) {
             "site.yaml: localizer.use_propagated_map: expected true or false, got 'maybe'");
 }
 
+// tf: on by default; anchors and tags apart, or both at once; the rate bounded; typos refused.
+TEST(Deployment, TfSection) {
+  const Deployment d = parse(kAnchors);
+  EXPECT_TRUE(d.tf.anchors);
+  EXPECT_TRUE(d.tf.tags);
+  EXPECT_DOUBLE_EQ(d.tf.max_rate_hz, 10.0);
+  const Deployment given = parse(std::string(kAnchors) + "tf: {anchors: false, max_rate_hz: 2.5}\n");
+  EXPECT_FALSE(given.tf.anchors);
+  EXPECT_TRUE(given.tf.tags);
+  EXPECT_DOUBLE_EQ(given.tf.max_rate_hz, 2.5);
+  const Deployment off = parse(std::string(kAnchors) + "tf: false\n");
+  EXPECT_FALSE(off.tf.anchors);
+  EXPECT_FALSE(off.tf.tags);
+  EXPECT_EQ(error_of(std::string(kAnchors) + "tf: {max_rate_hz: 0}\n"), "site.yaml: tf.max_rate_hz: must be in (0, 1000] Hz");
+  EXPECT_EQ(error_of(std::string(kAnchors) + "tf: {max_rate_hz: 5000}\n"), "site.yaml: tf.max_rate_hz: must be in (0, 1000] Hz");
+  EXPECT_EQ(error_of(std::string(kAnchors) + "tf: {max_rate: 5}\n"),
+            "site.yaml: tf.max_rate: unknown key (expected anchors, tags or max_rate_hz)");
+  EXPECT_EQ(error_of(std::string(kAnchors) + "tf: {tags: sometimes}\n"),
+            "site.yaml: tf.tags: expected true or false, got 'sometimes'");
+  EXPECT_EQ(error_of(std::string(kAnchors) + "tf: maybe\n"), "site.yaml: tf: expected true or false, got 'maybe'");
+  EXPECT_EQ(error_of(std::string(kAnchors) + "tf: [1, 2]\n"), "site.yaml: tf: expected a mapping of keys");
+}
+
 }  // namespace

@@ -49,7 +49,8 @@ CalibratorNode::CalibratorNode(dds::Participant& participant, const config::Depl
       status_writer_(participant, dds::kCalibrationStatus),
       map_writer_(participant, dds::kAnchors),
       command_writer_(participant, dds::kCalibrationCommand),
-      odometry_(deployment.uses_odometry() ? std::make_unique<OdometryLink>(participant, deployment) : nullptr),
+      viz_(participant, deployment),
+      odometry_(deployment.uses_odometry() ? std::make_unique<OdometryLink>(participant, deployment, &viz_) : nullptr),
       command_reader_(participant, dds::kCalibrationCommand,
                       [this](const msg::CalibrationCommand& c) { on_command(c); }),
       range_reader_(participant, dds::kRanges, [this](const msg::RangeArray& r) { on_round(r); }),
@@ -408,6 +409,10 @@ void CalibratorNode::publish_status(uint32_t request_id, uint8_t state, float pr
   status_writer_.publish(s);
 }
 
-void CalibratorNode::publish_map(const StoredMap& map) { map_writer_.publish(to_message(map, deployment_.network)); }
+void CalibratorNode::publish_map(const StoredMap& map) {
+  const msg::AnchorMap message = to_message(map, deployment_.network);
+  map_writer_.publish(message);
+  viz_.on_map(map, message.header().stamp(), false);  // markers and /tf
+}
 
 }  // namespace uwb::calibrator_node

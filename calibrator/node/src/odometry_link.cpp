@@ -1,5 +1,6 @@
 #include "uwb/calibrator_node/odometry_link.hpp"
 
+#include "uwb/calibrator_node/anchor_viz.hpp"
 #include "uwb/calibrator_node/map_message.hpp"
 
 #include <cmath>
@@ -40,10 +41,11 @@ double sigma_xy(const Eigen::Matrix3d& c) {
 
 }  // namespace
 
-OdometryLink::OdometryLink(dds::Participant& participant, const config::Deployment& deployment)
+OdometryLink::OdometryLink(dds::Participant& participant, const config::Deployment& deployment, AnchorViz* viz)
     : options_(deployment.calibrator.odometry),
       network_(deployment.network),
       propagator_(propagator_options(deployment.calibrator.odometry)),
+      viz_(viz),
       writer_(participant, dds::kAnchorsPropagated) {
   for (const auto& a : deployment.anchors) {
     if (a.odometry_topic.empty()) continue;
@@ -143,7 +145,9 @@ void OdometryLink::publish_propagated() {
       }
     moved.anchors.push_back(e);
   }
-  writer_.publish(to_message(moved, network_));
+  const uwb_msgs::msg::AnchorMap message = to_message(moved, network_);
+  writer_.publish(message);
+  if (viz_) viz_->on_map(moved, message.header().stamp(), true);
   ++stats_.propagated_maps;
 }
 

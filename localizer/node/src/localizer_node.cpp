@@ -99,6 +99,7 @@ LocalizerNode::LocalizerNode(dds::Participant& participant, const config::Deploy
       anchor_offsets_(learn_anchor_offsets_ ? anchor_offset_options(deployment)
                                             : localization::AnchorOffsetOptions{}),
       fix_writer_(participant, dds::kTags),
+      tag_tf_(deployment.tf.tags ? std::make_unique<TagTf>(participant, deployment) : nullptr),
       map_reader_(participant, dds::kAnchors, [this](const msg::AnchorMap& m) { on_map(m, false); }),
       range_reader_(participant, dds::kRanges, [this](const msg::RangeArray& r) { on_ranges(r); }) {
   if (const char* why = localization::validate_options(solver_.options()))
@@ -344,6 +345,7 @@ void LocalizerNode::publish_fix(uint16_t tag, const builtin_interfaces::msg::Tim
     ++stats_.fixes;
   }
   writer->publish(pose);
+  if (tag_tf_) tag_tf_->on_fix(tag, stamp, fix.position);
 }
 
 }  // namespace uwb::localizer_node

@@ -21,6 +21,11 @@ inline constexpr TopicSpec kTags{"/uwb/tags", "tags"};
 // Beside the contract: the last map propagated with the robots' odometry between calibrations
 // (same type and calibration_id as the map it came from; published only with calibrator.odometry).
 inline constexpr TopicSpec kAnchorsPropagated{"/uwb/anchors/propagated", "anchors_propagated"};
+// Visualisation (docs/interfaces.md, TF frames and RViz markers): the anchors' and tags' frames
+// for tf2 (tf2_msgs/msg/TFMessage; volatile, as tf2 listeners read it), and the anchor map as
+// RViz markers (visualization_msgs/msg/MarkerArray; latched, so a late RViz gets it).
+inline constexpr TopicSpec kTf{"/tf", "tf"};
+inline constexpr TopicSpec kAnchorMarkers{"/uwb/anchors/markers", "anchor_markers"};
 // Reader profile for each robot's nav_msgs/msg/Odometry (anchors[].odometry_topic): best effort, so
 // both ROS 2 default (reliable) and SensorData (best-effort) odometry publishers match.
 inline constexpr const char* kOdometryProfile = "odometry";

@@ -96,6 +96,14 @@ struct LocalizerConfig {
   bool use_propagated_map = true;  // also take /uwb/anchors/propagated (odometry between calibrations)
 };
 
+// tf: the anchors' and tags' frames on /tf (tf2_msgs/msg/TFMessage), below the map frame `network`.
+struct TfConfig {
+  bool anchors = true;        // the calibrator sends <network> -> <network>/anchor_<id>
+  bool tags = true;           // the localizer sends <network> -> <network>/tag_<hex4>
+  double max_rate_hz = 10.0;  // anchors: the current map's frames this often; tags: each tag's at
+                              // most this often. > 0
+};
+
 struct Deployment {
   std::filesystem::path file;    // where it was loaded from (absolute)
   int domain_id = 0;             // as written in the file; see effective_domain_id()
@@ -106,6 +114,7 @@ struct Deployment {
   CalibratorConfig calibrator;
   LocalizerConfig localizer;
   RangeModelConfig range_model;
+  TfConfig tf;
   std::vector<DeviceConfig> devices;
   std::optional<SecurityConfig> security;  // security: (DDS Security); nullopt = off
   std::string run_dir;           // what $run_dir stood for in the file's strings (see run_dir())

@@ -28,6 +28,7 @@
 #include <uwb_msgs/msg/RangeArrayPubSubTypes.h>
 
 #include "uwb/calibration/calibrator.hpp"
+#include "uwb/calibrator_node/anchor_viz.hpp"
 #include "uwb/calibrator_node/odometry_link.hpp"
 #include "uwb/calibrator_node/origin_device_watch.hpp"
 #include "uwb/calibrator_node/state_file.hpp"
@@ -114,6 +115,7 @@ class CalibratorNode {
   dds::Writer<uwb_msgs::msg::CalibrationStatusPubSubType> status_writer_;
   dds::Writer<uwb_msgs::msg::AnchorMapPubSubType> map_writer_;
   dds::Writer<uwb_msgs::msg::CalibrationCommandPubSubType> command_writer_;  // periodic START
+  AnchorViz viz_;  // every map published as RViz markers and /tf frames; before odometry_, which uses it
   std::unique_ptr<OdometryLink> odometry_;  // with anchors[].odometry_topic only
   std::thread timer_;
   // Readers last: they call back as soon as they exist, and stop first on destruction.

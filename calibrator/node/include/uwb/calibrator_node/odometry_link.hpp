@@ -26,6 +26,8 @@
 
 namespace uwb::calibrator_node {
 
+class AnchorViz;
+
 struct OdometryStats {
   uint64_t messages = 0;         // odometry samples received
   uint64_t rejected = 0;         // samples the propagator refused (non-finite, bad covariance)
@@ -39,8 +41,9 @@ class OdometryLink {
   using Clock = std::chrono::steady_clock;
 
   // Subscribes every anchors[].odometry_topic of the deployment. Throws std::invalid_argument on
-  // bad calibrator.odometry options, std::runtime_error when DDS refuses an entity.
-  OdometryLink(dds::Participant& participant, const config::Deployment& deployment);
+  // bad calibrator.odometry options, std::runtime_error when DDS refuses an entity. `viz` (may be
+  // null; must outlive this) gets every propagated map published, for markers and /tf.
+  OdometryLink(dds::Participant& participant, const config::Deployment& deployment, AnchorViz* viz = nullptr);
   ~OdometryLink();
   OdometryLink(const OdometryLink&) = delete;
   OdometryLink& operator=(const OdometryLink&) = delete;
@@ -67,6 +70,7 @@ class OdometryLink {
   bool changed_ = false;
   Clock::time_point last_publish_{};
   OdometryStats stats_;
+  AnchorViz* const viz_;
 
   dds::Writer<uwb_msgs::msg::AnchorMapPubSubType> writer_;
   // Readers last: they call back as soon as they exist, and stop first on destruction.

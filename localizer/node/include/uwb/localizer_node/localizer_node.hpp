@@ -29,6 +29,7 @@
 #include "uwb/localization/anchor_offset_learner.hpp"
 #include "uwb/localization/localizer.hpp"
 #include "uwb/localization/tag_offset_tracker.hpp"
+#include "uwb/localizer_node/tag_tf.hpp"
 
 namespace uwb::localizer_node {
 
@@ -104,6 +105,7 @@ class LocalizerNode {
   std::map<uint16_t, LastUpdate> last_update_;  // per tag
 
   dds::Writer<uwb_msgs::msg::TagFixPubSubType> fix_writer_;
+  std::unique_ptr<TagTf> tag_tf_;  // with tf.tags: each fix on /tf
   // Readers last: they start calling back as soon as they exist, and stop first on destruction.
   dds::Reader<uwb_msgs::msg::AnchorMapPubSubType> map_reader_;
   dds::Reader<uwb_msgs::msg::RangeArrayPubSubType> range_reader_;
