@@ -22,7 +22,18 @@ set(interop_types
   uwb_msgs/CalibrationStatus
   uwb_msgs/Anchor
   uwb_msgs/AnchorMap
-  uwb_msgs/TagFix)
+  uwb_msgs/TagFix
+  builtin_interfaces/Duration
+  std_msgs/ColorRGBA
+  geometry_msgs/Vector3
+  geometry_msgs/Transform
+  geometry_msgs/TransformStamped
+  tf2_msgs/TFMessage
+  sensor_msgs/CompressedImage
+  visualization_msgs/UVCoordinate
+  visualization_msgs/MeshFile
+  visualization_msgs/Marker
+  visualization_msgs/MarkerArray)
 
 # Our IDL (the files rosidl reads) -> the Cyclone variant (module dds_, T -> T_), at build time.
 set(idl_roots ${PROJECT_SOURCE_DIR}/idl ${PROJECT_SOURCE_DIR}/idl/ros2)
@@ -78,7 +89,8 @@ gtest_discover_tests(uwb_interop_test
 
 # ROS 2 clients on Cyclone DDS against the real uwb_calibrator and uwb_localizer processes
 # (tests/support starts them from build/bin): a calibration driven over the wire, late latched and
-# volatile map readers, fixes and poses at ROS 2 readers, and which ROS 2 QoS presets match.
+# volatile map readers, fixes and poses at ROS 2 readers, /tf at a tf2 listener and the markers at a
+# late RViz, and which ROS 2 QoS presets match.
 if(TARGET uwb_calibrator AND TARGET uwb_localizer)
   add_executable(uwb_ros2_client_test
     cyclone_participant.cpp
@@ -86,11 +98,11 @@ if(TARGET uwb_calibrator AND TARGET uwb_localizer)
     ros2_cyclone_node.cpp
     ros2_deployment.cpp
     ros2_client_test.cpp)
-  target_link_libraries(uwb_ros2_client_test PRIVATE uwb_dds uwb_interop_cyclone_types uwb_test_support
+  target_link_libraries(uwb_ros2_client_test PRIVATE uwb_dds uwb_viz uwb_interop_cyclone_types uwb_test_support
                                                      GTest::gtest_main)
   uwb_warnings(uwb_ros2_client_test)
   add_dependencies(uwb_ros2_client_test uwb_calibrator uwb_localizer)
-  # Domains 54..56 (tests/support/domains.hpp), one per test: ctest -j runs them side by side.
+  # Domains 54..56 and 58 (tests/support/domains.hpp), one per test: ctest -j runs them side by side.
   gtest_discover_tests(uwb_ros2_client_test
     DISCOVERY_TIMEOUT 60
     PROPERTIES LABELS interop TIMEOUT 60)

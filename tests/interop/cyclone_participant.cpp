@@ -35,6 +35,11 @@ QosPtr make_qos(RosQos preset) {
       dds_qset_durability(qos.get(), DDS_DURABILITY_TRANSIENT_LOCAL);
       dds_qset_history(qos.get(), DDS_HISTORY_KEEP_LAST, 1);
       break;
+    case RosQos::kTfListener:
+      dds_qset_reliability(qos.get(), DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+      dds_qset_durability(qos.get(), DDS_DURABILITY_VOLATILE);
+      dds_qset_history(qos.get(), DDS_HISTORY_KEEP_LAST, 100);
+      break;
   }
   return qos;
 }
@@ -67,6 +72,8 @@ const char* to_string(RosQos qos) {
       return "ROS 2 sensor data (best effort, volatile, keep last 5)";
     case RosQos::kLatched:
       return "latched (reliable, transient local, keep last 1)";
+    case RosQos::kTfListener:
+      return "tf2 listener (reliable, volatile, keep last 100)";
   }
   return "?";
 }

@@ -22,6 +22,7 @@ enum class RosQos {
   kDefault,     // rclcpp::QoS(10): reliable, volatile, keep last 10
   kSensorData,  // rclcpp::SensorDataQoS(): best effort, volatile, keep last 5
   kLatched,     // what nav2 uses for maps: reliable, transient local, keep last 1
+  kTfListener,  // tf2_ros::TransformListener on /tf: reliable, volatile, keep last 100
 };
 const char* to_string(RosQos qos);
 

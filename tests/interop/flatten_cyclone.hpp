@@ -22,5 +22,17 @@ void flatten(const uwb_msgs_msg_dds__CalibrationStatus_& m, const std::string& a
 void flatten(const uwb_msgs_msg_dds__Anchor_& m, const std::string& at, Leaves& out);
 void flatten(const uwb_msgs_msg_dds__AnchorMap_& m, const std::string& at, Leaves& out);
 void flatten(const uwb_msgs_msg_dds__TagFix_& m, const std::string& at, Leaves& out);
+// /tf and the RViz markers.
+void flatten(const builtin_interfaces_msg_dds__Duration_& m, const std::string& at, Leaves& out);
+void flatten(const std_msgs_msg_dds__ColorRGBA_& m, const std::string& at, Leaves& out);
+void flatten(const geometry_msgs_msg_dds__Vector3_& m, const std::string& at, Leaves& out);
+void flatten(const geometry_msgs_msg_dds__Transform_& m, const std::string& at, Leaves& out);
+void flatten(const geometry_msgs_msg_dds__TransformStamped_& m, const std::string& at, Leaves& out);
+void flatten(const tf2_msgs_msg_dds__TFMessage_& m, const std::string& at, Leaves& out);
+void flatten(const sensor_msgs_msg_dds__CompressedImage_& m, const std::string& at, Leaves& out);
+void flatten(const visualization_msgs_msg_dds__UVCoordinate_& m, const std::string& at, Leaves& out);
+void flatten(const visualization_msgs_msg_dds__MeshFile_& m, const std::string& at, Leaves& out);
+void flatten(const visualization_msgs_msg_dds__Marker_& m, const std::string& at, Leaves& out);
+void flatten(const visualization_msgs_msg_dds__MarkerArray_& m, const std::string& at, Leaves& out);
 
 }  // namespace uwb::interop

@@ -16,6 +16,11 @@ void flatten_sequence(const std::vector<Element>& s, const std::string& at, Leav
   for (std::size_t i = 0; i < s.size(); ++i) flatten(s[i], element(at, i), out);
 }
 
+void flatten_bytes(const std::vector<uint8_t>& s, const std::string& at, Leaves& out) {
+  out.add_length(at, s.size());
+  for (std::size_t i = 0; i < s.size(); ++i) out.add(element(at, i), s[i]);
+}
+
 }  // namespace
 
 void flatten(const builtin_interfaces::msg::Time& m, const std::string& at, Leaves& out) {
@@ -113,6 +118,81 @@ void flatten(const uwb_msgs::msg::TagFix& m, const std::string& at, Leaves& out)
   out.add(field(at, "calibration_id"), m.calibration_id());
   out.add(field(at, "anchors_used"), m.anchors_used());
   out.add(field(at, "residual_rms"), m.residual_rms());
+}
+
+void flatten(const builtin_interfaces::msg::Duration& m, const std::string& at, Leaves& out) {
+  out.add(field(at, "sec"), m.sec());
+  out.add(field(at, "nanosec"), m.nanosec());
+}
+
+void flatten(const std_msgs::msg::ColorRGBA& m, const std::string& at, Leaves& out) {
+  out.add(field(at, "r"), m.r());
+  out.add(field(at, "g"), m.g());
+  out.add(field(at, "b"), m.b());
+  out.add(field(at, "a"), m.a());
+}
+
+void flatten(const geometry_msgs::msg::Vector3& m, const std::string& at, Leaves& out) {
+  out.add(field(at, "x"), m.x());
+  out.add(field(at, "y"), m.y());
+  out.add(field(at, "z"), m.z());
+}
+
+void flatten(const geometry_msgs::msg::Transform& m, const std::string& at, Leaves& out) {
+  flatten(m.translation(), field(at, "translation"), out);
+  flatten(m.rotation(), field(at, "rotation"), out);
+}
+
+void flatten(const geometry_msgs::msg::TransformStamped& m, const std::string& at, Leaves& out) {
+  flatten(m.header(), field(at, "header"), out);
+  out.add(field(at, "child_frame_id"), m.child_frame_id());
+  flatten(m.transform(), field(at, "transform"), out);
+}
+
+void flatten(const tf2_msgs::msg::TFMessage& m, const std::string& at, Leaves& out) {
+  flatten_sequence(m.transforms(), field(at, "transforms"), out);
+}
+
+void flatten(const sensor_msgs::msg::CompressedImage& m, const std::string& at, Leaves& out) {
+  flatten(m.header(), field(at, "header"), out);
+  out.add(field(at, "format"), m.format());
+  flatten_bytes(m.data(), field(at, "data"), out);
+}
+
+void flatten(const visualization_msgs::msg::UVCoordinate& m, const std::string& at, Leaves& out) {
+  out.add(field(at, "u"), m.u());
+  out.add(field(at, "v"), m.v());
+}
+
+void flatten(const visualization_msgs::msg::MeshFile& m, const std::string& at, Leaves& out) {
+  out.add(field(at, "filename"), m.filename());
+  flatten_bytes(m.data(), field(at, "data"), out);
+}
+
+void flatten(const visualization_msgs::msg::Marker& m, const std::string& at, Leaves& out) {
+  flatten(m.header(), field(at, "header"), out);
+  out.add(field(at, "ns"), m.ns());
+  out.add(field(at, "id"), m.id());
+  out.add(field(at, "type"), m.type());
+  out.add(field(at, "action"), m.action());
+  flatten(m.pose(), field(at, "pose"), out);
+  flatten(m.scale(), field(at, "scale"), out);
+  flatten(m.color(), field(at, "color"), out);
+  flatten(m.lifetime(), field(at, "lifetime"), out);
+  out.add(field(at, "frame_locked"), m.frame_locked());
+  flatten_sequence(m.points(), field(at, "points"), out);
+  flatten_sequence(m.colors(), field(at, "colors"), out);
+  out.add(field(at, "texture_resource"), m.texture_resource());
+  flatten(m.texture(), field(at, "texture"), out);
+  flatten_sequence(m.uv_coordinates(), field(at, "uv_coordinates"), out);
+  out.add(field(at, "text"), m.text());
+  out.add(field(at, "mesh_resource"), m.mesh_resource());
+  flatten(m.mesh_file(), field(at, "mesh_file"), out);
+  out.add(field(at, "mesh_use_embedded_materials"), m.mesh_use_embedded_materials());
+}
+
+void flatten(const visualization_msgs::msg::MarkerArray& m, const std::string& at, Leaves& out) {
+  flatten_sequence(m.markers(), field(at, "markers"), out);
 }
 
 }  // namespace uwb::interop

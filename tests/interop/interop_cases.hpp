@@ -16,6 +16,8 @@
 #include <uwb_msgs/msg/RangeArrayPubSubTypes.h>
 #include <uwb_msgs/msg/RangePubSubTypes.h>
 #include <uwb_msgs/msg/TagFixPubSubTypes.h>
+#include <tf2_msgs/msg/TFMessagePubSubTypes.h>
+#include <visualization_msgs/msg/MarkerArrayPubSubTypes.h>
 
 #include "cyclone_types.hpp"
 #include "uwb/dds/topics.hpp"
@@ -55,6 +57,12 @@ UWB_INTEROP_CASE(TagPose, geometry_msgs::msg::PoseWithCovarianceStampedPubSubTyp
                  geometry_msgs_msg_dds__PoseWithCovarianceStamped_,
                  "geometry_msgs::msg::dds_::PoseWithCovarianceStamped_", dds::tag_pose_topic(0x00a3),
                  dds::kTagPoseProfile, false);
+// ROS 2's own /tf and RViz types, with the profiles of the topics we publish them on.
+UWB_INTEROP_CASE(Tf, tf2_msgs::msg::TFMessagePubSubType, tf2_msgs_msg_dds__TFMessage_,
+                 "tf2_msgs::msg::dds_::TFMessage_", dds::kTf.ros_name, dds::kTf.profile, false);
+UWB_INTEROP_CASE(AnchorMarkers, visualization_msgs::msg::MarkerArrayPubSubType,
+                 visualization_msgs_msg_dds__MarkerArray_, "visualization_msgs::msg::dds_::MarkerArray_",
+                 dds::kAnchorMarkers.ros_name, dds::kAnchorMarkers.profile, true);
 
 #undef UWB_INTEROP_CASE
 

@@ -34,16 +34,24 @@ struct CaseList {
   static constexpr int size = sizeof...(Cs);
 };
 using Cases = CaseList<Range, RangeArray, CalibrationCommand, CalibrationStatus, Anchor, AnchorMap,
-                       TagFix, TagPose>;
+                       TagFix, TagPose, Tf, AnchorMarkers>;
 
 // Each test runs in a process of its own (gtest_discover_tests) beside others (ctest -j), so each
-// gets a domain id of its own: 30 + 3 * case + test kind, inside the 30..90 kept for interop.
+// gets a domain id of its own: 30 + 3 * case + test kind for the first eight cases (30..53), then
+// 60 + 3 * (case - 8) + test kind, past the 54..59 of tests/support/domains.hpp (ros2_client_test),
+// inside the 30..69 kept for interop.
 enum TestKind { kFastToCyclone = 0, kCycloneToFast = 1, kLateJoiner = 2 };
 constexpr int kFirstDomain = 30;
-static_assert(kFirstDomain + 3 * Cases::size - 1 <= 90, "interop domain ids must stay in 30..90");
+constexpr int kCasesBeforeGap = 8;
+constexpr int kFirstDomainAfterGap = 60;
+static_assert(kFirstDomain + 3 * kCasesBeforeGap - 1 < 54, "the first cases' domains must end before 54");
+static_assert(kFirstDomainAfterGap + 3 * (Cases::size - kCasesBeforeGap) - 1 <= 69,
+              "interop domain ids must stay in 30..69");
 template <typename Case>
 int domain_for(TestKind kind) {
-  return kFirstDomain + 3 * Cases::index<Case> + kind;
+  constexpr int index = Cases::index<Case>;
+  return index < kCasesBeforeGap ? kFirstDomain + 3 * index + kind
+                                 : kFirstDomainAfterGap + 3 * (index - kCasesBeforeGap) + kind;
 }
 
 template <typename T>
@@ -213,6 +221,9 @@ UWB_INTEROP_TESTS(AnchorMap)
 UWB_INTEROP_LATCHED_TEST(AnchorMap)
 UWB_INTEROP_TESTS(TagFix)
 UWB_INTEROP_TESTS(TagPose)
+UWB_INTEROP_TESTS(Tf)
+UWB_INTEROP_TESTS(AnchorMarkers)
+UWB_INTEROP_LATCHED_TEST(AnchorMarkers)
 
 }  // namespace
 }  // namespace uwb::interop

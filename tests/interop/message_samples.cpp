@@ -1,7 +1,9 @@
 #include "message_samples.hpp"
 
 #include <cmath>
+#include <cstdint>
 #include <string>
+#include <vector>
 
 namespace uwb::interop {
 namespace {
@@ -79,6 +81,65 @@ void fill(uwb_msgs::msg::Anchor& m, Values& v) {
   m.range_offset_variance(v.f64() * 1.0e-3);
 }
 
+void fill(geometry_msgs::msg::Vector3& m, Values& v) {
+  m.x(-v.f64());
+  m.y(v.f64());
+  m.z(-v.f64());
+}
+
+void fill(std_msgs::msg::ColorRGBA& m, Values& v) {
+  m.r(v.f32());
+  m.g(v.f32());
+  m.b(v.f32());
+  m.a(v.f32());
+}
+
+void fill(std::vector<uint8_t>& bytes, Values& v) {
+  bytes.resize(5);
+  for (uint8_t& b : bytes) b = v.u8();
+  bytes[1] = 0xff;  // a byte beyond ASCII
+}
+
+void fill(geometry_msgs::msg::TransformStamped& m, Values& v) {
+  fill(m.header(), v);
+  m.child_frame_id(v.str("net\xc3\xbc/anchor"));
+  fill(m.transform().translation(), v);
+  fill(m.transform().rotation(), v);
+}
+
+// Every field set, whatever the marker type would use: the layout is what is tested.
+void fill(visualization_msgs::msg::Marker& m, Values& v) {
+  fill(m.header(), v);
+  m.ns(v.str("anchor_covariance"));
+  m.id(v.i32());
+  m.type(visualization_msgs::msg::Marker_Constants::TRIANGLE_LIST);
+  m.action(visualization_msgs::msg::Marker_Constants::DELETE);
+  fill(m.pose(), v);
+  fill(m.scale(), v);
+  fill(m.color(), v);
+  m.lifetime().sec(v.i32());
+  m.lifetime().nanosec(v.u32());
+  m.frame_locked(true);
+  m.points().resize(3);
+  for (auto& p : m.points()) fill(p, v);
+  m.colors().resize(2);
+  for (auto& c : m.colors()) fill(c, v);
+  m.texture_resource(v.str("embedded://tex"));
+  fill(m.texture().header(), v);
+  m.texture().format(v.str("png"));
+  fill(m.texture().data(), v);
+  m.uv_coordinates().resize(3);
+  for (auto& uv : m.uv_coordinates()) {
+    uv.u(v.f32());
+    uv.v(v.f32());
+  }
+  m.text(v.str("anchor \xc3\xbc"));
+  m.mesh_resource(v.str("embedded://mesh"));
+  m.mesh_file().filename(v.str("mesh.stl"));
+  fill(m.mesh_file().data(), v);
+  m.mesh_use_embedded_materials(true);
+}
+
 }  // namespace
 
 void fill_sample(geometry_msgs::msg::PoseWithCovarianceStamped& m, int seed) {
@@ -142,6 +203,18 @@ void fill_sample(uwb_msgs::msg::TagFix& m, int seed) {
   m.calibration_id(v.u32());
   m.anchors_used(static_cast<uint8_t>(3 + v.u8() % 5));
   m.residual_rms(v.f32());
+}
+
+void fill_sample(tf2_msgs::msg::TFMessage& m, int seed) {
+  Values v(seed);
+  m.transforms().resize(3);
+  for (auto& t : m.transforms()) fill(t, v);
+}
+
+void fill_sample(visualization_msgs::msg::MarkerArray& m, int seed) {
+  Values v(seed);
+  m.markers().resize(3);
+  for (auto& marker : m.markers()) fill(marker, v);
 }
 
 }  // namespace uwb::interop

@@ -16,6 +16,8 @@ void fill_sample(uwb_msgs::msg::CalibrationStatus& m, int seed);
 void fill_sample(uwb_msgs::msg::Anchor& m, int seed);
 void fill_sample(uwb_msgs::msg::AnchorMap& m, int seed);
 void fill_sample(uwb_msgs::msg::TagFix& m, int seed);
+void fill_sample(tf2_msgs::msg::TFMessage& m, int seed);
+void fill_sample(visualization_msgs::msg::MarkerArray& m, int seed);
 
 template <typename Message>
 Message make_sample(int seed) {

@@ -6,6 +6,10 @@
 //    truth; a ROS 2 default-QoS (volatile) reader gets nothing old and receives the next map;
 //  - the localizer uses that map: tag ranges from the client give TagFix and the standard
 //    geometry_msgs/PoseWithCovarianceStamped at ROS 2 default and SensorData readers, near the truth;
+//  - a tf2 listener that joins late gets the anchors' frames on /tf (refreshed at tf.max_rate_hz) and
+//    each tag's frame with its fixes; an RViz that joins late gets the map's markers (spheres, id
+//    labels, 2-sigma covariance ellipsoids, fixed anchors apart), every field checked against the map
+//    and the fixes published;
 //  - which ROS 2 QoS presets match which of our endpoints, and the policy that blocks the others.
 #include <gtest/gtest.h>
 
@@ -14,6 +18,7 @@
 #include <uwb_msgs/msg/RangeArray.h>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include <algorithm>
 #include <chrono>
@@ -35,6 +40,9 @@
 #include "round_messages.hpp"
 #include "uwb/dds/stamp.hpp"
 #include "uwb/dds/topics.hpp"
+#include "uwb/viz/anchor_markers.hpp"
+#include "uwb/viz/covariance_ellipsoid.hpp"
+#include "uwb/viz/frames.hpp"
 
 namespace uwb::interop {
 namespace {
@@ -49,6 +57,9 @@ using CRanges = uwb_msgs_msg_dds__RangeArray_;
 using CMap = uwb_msgs_msg_dds__AnchorMap_;
 using CFix = uwb_msgs_msg_dds__TagFix_;
 using CPose = geometry_msgs_msg_dds__PoseWithCovarianceStamped_;
+using CTf = tf2_msgs_msg_dds__TFMessage_;
+using CMarkers = visualization_msgs_msg_dds__MarkerArray_;
+using CMarker = visualization_msgs_msg_dds__Marker_;
 
 // Already in the paper's gauge: anchor 1 at the origin, anchor 2 on +x, anchor 3 at +y.
 const std::vector<Eigen::Vector3d> kTruth = {{0, 0, 0}, {8, 0, 0}, {6, 7, 0}, {-1, 6, 0}, {3, 10, 0}};
@@ -339,6 +350,228 @@ TEST(Ros2CycloneClient, LocalizerUsesTheMapAndDefaultAndSensorDataReadersGetFixe
   EXPECT_TRUE(deployment.stop()) << deployment.output();
 }
 
+std::string text_of(const char* s) { return s == nullptr ? std::string() : std::string(s); }
+
+bool same_stamp(const builtin_interfaces_msg_dds__Time_& a, const builtin_interfaces_msg_dds__Time_& b) {
+  return a.sec == b.sec && a.nanosec == b.nanosec;
+}
+
+// 2-D, anchors 1 and 2 fixed at their true positions (so the map is in the truth's frame and the
+// markers show fixed and free anchors), /tf at kTfRateHz.
+constexpr double kTfRateHz = 20.0;
+std::string viz_deployment_yaml(int domain_id) {
+  std::ostringstream yaml;
+  yaml << "domain_id: " << domain_id << "\nnetwork: " << kNetwork << "\nanchors:\n";
+  for (size_t i = 0; i < kTruth.size(); ++i) {
+    yaml << "  - {id: " << i + 1;
+    if (i < 2) yaml << ", position: [" << kTruth[i].x() << ", " << kTruth[i].y() << ", 0], fixed: true";
+    yaml << "}\n";
+  }
+  yaml << "calibrator: {dimensions: 2, period_s: 0, round_timeout_s: 5}\n"
+       << "localizer: {dimensions: 2, tag_height: 0.0}\n"
+       << "tf: {anchors: true, tags: true, max_rate_hz: " << kTfRateHz << "}\n";
+  return yaml.str();
+}
+
+void expect_color(const std_msgs_msg_dds__ColorRGBA_& c, const viz::Rgba& want, float alpha) {
+  EXPECT_FLOAT_EQ(c.r, want.r);
+  EXPECT_FLOAT_EQ(c.g, want.g);
+  EXPECT_FLOAT_EQ(c.b, want.b);
+  EXPECT_FLOAT_EQ(c.a, alpha);
+}
+
+// What every marker of the map carries: its namespace and id, ADD, the map's header, frame-locked,
+// forever, and nothing in the fields RViz's sphere and text markers do not use.
+void expect_marker_of(const CMarker& m, const char* ns, uint16_t id, int32_t type, const CMap& map) {
+  namespace mk = visualization_msgs::msg::Marker_Constants;
+  EXPECT_EQ(text_of(m.ns), ns);
+  EXPECT_EQ(m.id, id);
+  EXPECT_EQ(m.type, type);
+  EXPECT_EQ(m.action, mk::ADD);
+  EXPECT_EQ(text_of(m.header.frame_id), kNetwork);
+  EXPECT_TRUE(same_stamp(m.header.stamp, map.header.stamp)) << "markers carry the stamp of the map they show";
+  EXPECT_TRUE(m.frame_locked);
+  EXPECT_EQ(m.lifetime.sec, 0);
+  EXPECT_EQ(m.lifetime.nanosec, 0u);
+  EXPECT_EQ(m.points._length, 0u);
+  EXPECT_EQ(m.colors._length, 0u);
+  EXPECT_EQ(m.uv_coordinates._length, 0u);
+  EXPECT_EQ(text_of(m.texture_resource), "");
+  EXPECT_EQ(text_of(m.mesh_resource), "");
+  EXPECT_EQ(m.mesh_file.data._length, 0u);
+  EXPECT_FALSE(m.mesh_use_embedded_materials);
+}
+
+// The ellipsoid's axes give the anchor's covariance back: R diag((scale / 4)^2) R^T (2 sigma each
+// side), but for axes raised to the minimum diameter.
+void expect_ellipsoid_of(const CMarker& m, const double (&covariance)[9]) {
+  const auto& q = m.pose.orientation;
+  const Eigen::Quaterniond rotation(q.w, q.x, q.y, q.z);
+  EXPECT_NEAR(rotation.norm(), 1.0, 1e-9);
+  const Eigen::Vector3d sigma = Eigen::Vector3d(m.scale.x, m.scale.y, m.scale.z) / (2.0 * viz::kEllipsoidSigmas);
+  const Eigen::Matrix3d shown = rotation.toRotationMatrix() * sigma.cwiseProduct(sigma).asDiagonal() *
+                                rotation.toRotationMatrix().transpose();
+  const Eigen::Matrix<double, 3, 3, Eigen::RowMajor> published(covariance);
+  const double floor_sigma = viz::kMinEllipsoidDiameterM / (2.0 * viz::kEllipsoidSigmas);
+  EXPECT_LE((shown - published).cwiseAbs().maxCoeff(), floor_sigma * floor_sigma + 1e-12)
+      << "ellipsoid\n" << shown << "\nanchor covariance\n" << published;
+  EXPECT_GT(published.trace(), 0.0) << "a free anchor has a covariance";
+}
+
+// Per anchor of the map, in its order: the sphere, the id label, the covariance ellipsoid.
+void expect_markers_show(const CMarkers& markers, const CMap& map) {
+  namespace mk = visualization_msgs::msg::Marker_Constants;
+  ASSERT_EQ(markers.markers._length, 3 * map.anchors._length) << "three markers per anchor, no DELETE";
+  for (uint32_t i = 0; i < map.anchors._length; ++i) {
+    const auto& a = map.anchors._buffer[i];
+    SCOPED_TRACE("anchor " + std::to_string(a.id));
+    const viz::Rgba& color = a.is_fixed ? viz::kFixedColor : viz::kFreeColor;
+    EXPECT_EQ(a.is_fixed, a.id <= 2) << "anchors 1 and 2 are fixed";
+    const CMarker& sphere = markers.markers._buffer[3 * i];
+    expect_marker_of(sphere, viz::kAnchorNamespace, a.id, mk::SPHERE, map);
+    EXPECT_EQ(sphere.pose.position.x, a.position.x);
+    EXPECT_EQ(sphere.pose.position.y, a.position.y);
+    EXPECT_EQ(sphere.pose.position.z, a.position.z);
+    EXPECT_EQ(sphere.pose.orientation.w, 1.0);
+    EXPECT_EQ(sphere.scale.x, viz::kAnchorDiameterM);
+    EXPECT_EQ(sphere.scale.y, viz::kAnchorDiameterM);
+    EXPECT_EQ(sphere.scale.z, viz::kAnchorDiameterM);
+    expect_color(sphere.color, color, 1.0f);
+    const CMarker& label = markers.markers._buffer[3 * i + 1];
+    expect_marker_of(label, viz::kLabelNamespace, a.id, mk::TEXT_VIEW_FACING, map);
+    EXPECT_EQ(text_of(label.text), std::to_string(a.id));
+    EXPECT_EQ(label.pose.position.x, a.position.x);
+    EXPECT_DOUBLE_EQ(label.pose.position.z, a.position.z + viz::kLabelLiftM);
+    EXPECT_EQ(label.scale.z, viz::kLabelHeightM);
+    expect_color(label.color, viz::kLabelColor, 1.0f);
+    const CMarker& ellipsoid = markers.markers._buffer[3 * i + 2];
+    expect_marker_of(ellipsoid, viz::kCovarianceNamespace, a.id, mk::SPHERE, map);
+    EXPECT_EQ(ellipsoid.pose.position.x, a.position.x);
+    EXPECT_EQ(ellipsoid.pose.position.y, a.position.y);
+    expect_color(ellipsoid.color, color, viz::kCovarianceAlpha);
+    if (!a.is_fixed) expect_ellipsoid_of(ellipsoid, a.covariance);
+  }
+}
+
+// One transform from the map frame to `child`, at `p`, not rotated.
+void expect_translation(const geometry_msgs_msg_dds__TransformStamped_& t, const std::string& child,
+                        const geometry_msgs_msg_dds__Point_& p) {
+  EXPECT_EQ(text_of(t.header.frame_id), kNetwork);
+  EXPECT_EQ(text_of(t.child_frame_id), child);
+  EXPECT_EQ(t.transform.translation.x, p.x);
+  EXPECT_EQ(t.transform.translation.y, p.y);
+  EXPECT_EQ(t.transform.translation.z, p.z);
+  EXPECT_EQ(t.transform.rotation.x, 0.0);
+  EXPECT_EQ(t.transform.rotation.y, 0.0);
+  EXPECT_EQ(t.transform.rotation.z, 0.0);
+  EXPECT_EQ(t.transform.rotation.w, 1.0);
+}
+
+bool is_anchor_frames(const CTf& tf) {
+  return tf.transforms._length > 0 && text_of(tf.transforms._buffer[0].child_frame_id).find("/anchor_") != std::string::npos;
+}
+
+// The anchors' frames: one per anchor of the map, at its position, stamped when sent (now).
+void expect_anchor_frames(const CTf& tf, const CMap& map) {
+  ASSERT_EQ(tf.transforms._length, map.anchors._length);
+  const double now_s = std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+  for (uint32_t i = 0; i < map.anchors._length; ++i) {
+    const auto& t = tf.transforms._buffer[i];
+    const auto& a = map.anchors._buffer[i];
+    expect_translation(t, viz::anchor_frame(kNetwork, a.id), a.position);
+    EXPECT_TRUE(same_stamp(t.header.stamp, tf.transforms._buffer[0].header.stamp));
+    EXPECT_NEAR(t.header.stamp.sec + 1e-9 * t.header.stamp.nanosec, now_s, 2.0) << "stamped when sent";
+  }
+}
+
+// Tag updates one at a time, spaced beyond the rate limit: each fix's frame on /tf, stamped with the
+// fix, at its position, and no tag frame without its fix.
+void expect_tag_frames_match_fixes(CalibrationClient& client, CycloneReader<CFix>& fixes, CycloneReader<CTf>& tf,
+                                   const Ros2Deployment& deployment) {
+  constexpr uint16_t kTag = 0x1a01;
+  constexpr size_t kUpdates = 10;
+  const Eigen::Vector3d truth(3.0, 4.0, 0.0);
+  std::mt19937_64 rng(99);
+  std::vector<CycloneSample<CFix>> got;
+  std::vector<CycloneSample<CTf>> tag_frames;
+  // Anchor frames keep coming: take what is there, for `wait` at most.
+  const auto drain_tf = [&](std::chrono::milliseconds wait) {
+    const auto until = std::chrono::steady_clock::now() + wait;
+    do {
+      while (auto f = tf.take(0ms))
+        if (!is_anchor_frames(f->get())) tag_frames.push_back(std::move(*f));
+      std::this_thread::sleep_for(5ms);
+    } while (std::chrono::steady_clock::now() < until);
+  };
+  for (size_t i = 0; i < 3 * kUpdates && got.size() < kUpdates; ++i) {
+    client.rounds.write(cyclone_copy<CRanges>(tag_ranges(kTag, truth, 0.05, rng), uwb_msgs_msg_dds__RangeArray__desc));
+    if (auto f = fixes.take(300ms)) got.push_back(std::move(*f));
+    std::this_thread::sleep_for(std::chrono::milliseconds(static_cast<int>(1500.0 / kTfRateHz)));
+    drain_tf(0ms);
+  }
+  drain_tf(300ms);
+  while (auto f = fixes.take(100ms)) got.push_back(std::move(*f));
+  ASSERT_GE(got.size(), kUpdates) << deployment.output();
+  EXPECT_GE(tag_frames.size(), kUpdates / 2) << "of " << got.size() << " fixes spaced 1.5 periods apart";
+  EXPECT_LE(tag_frames.size(), got.size());
+  for (const auto& frame : tag_frames) {
+    ASSERT_EQ(frame.get().transforms._length, 1u);
+    const auto& t = frame.get().transforms._buffer[0];
+    const auto fix = std::find_if(got.begin(), got.end(),
+                                  [&](const CycloneSample<CFix>& f) { return same_stamp(f.get().header.stamp, t.header.stamp); });
+    ASSERT_NE(fix, got.end()) << "a tag frame stamped " << t.header.stamp.sec << "." << t.header.stamp.nanosec
+                              << " without a fix of that stamp";
+    EXPECT_EQ(fix->get().tag, kTag);
+    expect_translation(t, viz::tag_frame(kNetwork, kTag), fix->get().position);
+  }
+}
+
+TEST(Ros2CycloneClient, LateTfListenerAndRvizGetTheAnchorsAndTagsAsPublished) {
+  const int domain = test::domain::kRos2ClientTfAndMarkers;
+  Ros2Deployment deployment(domain, viz_deployment_yaml(domain), {true, true});
+  ASSERT_TRUE(deployment.wait_until_running(kDiscoveryTimeout)) << deployment.output();
+  CycloneParticipant cyclone(static_cast<uint32_t>(domain));
+  ASSERT_TRUE(discovered(cyclone, deployment));
+  CalibrationClient client(cyclone);
+  CycloneReader<CFix> fixes(cyclone, uwb_msgs_msg_dds__TagFix__desc, wire(dds::kTags), RosQos::kDefault);
+  ASSERT_TRUE(wait_until(kMatchTimeout, [&] {
+    return client.matched() && client.rounds.matched_readers() == 2 && fixes.matched_writers() == 1;
+  })) << deployment.output();
+  std::mt19937_64 rng(1818);
+  ASSERT_TRUE(client.calibrate(41, 1, rng)) << deployment.output();
+
+  // Joined after the map: a latched map reader, RViz's marker subscription (transient local), a tf2 listener.
+  CycloneReader<CMap> latched(cyclone, uwb_msgs_msg_dds__AnchorMap__desc, wire(dds::kAnchors), RosQos::kLatched);
+  CycloneReader<CMarkers> rviz(cyclone, visualization_msgs_msg_dds__MarkerArray__desc, wire(dds::kAnchorMarkers),
+                               RosQos::kLatched);
+  CycloneReader<CTf> tf(cyclone, tf2_msgs_msg_dds__TFMessage__desc, wire(dds::kTf), RosQos::kTfListener);
+  ASSERT_EQ(wire(dds::kTf), "rt/tf");
+  ASSERT_EQ(wire(dds::kAnchorMarkers), "rt/uwb/anchors/markers");
+  std::optional<CycloneSample<CMap>> map = latched.take(kStepTimeout);
+  ASSERT_TRUE(map.has_value()) << deployment.output();
+  std::optional<CycloneSample<CMarkers>> markers = rviz.take(kStepTimeout);
+  ASSERT_TRUE(markers.has_value()) << "the late RViz (matched " << rviz.matched_writers() << " writers) got no markers\n"
+                                   << deployment.output();
+  expect_markers_show(markers->get(), map->get());
+
+  // The anchors' frames come again and again (tf2 does not extrapolate), at most kTfRateHz a second.
+  std::optional<CycloneSample<CTf>> frames = take_until(tf, kStepTimeout, is_anchor_frames);
+  ASSERT_TRUE(frames.has_value()) << "the late tf2 listener (matched " << tf.matched_writers()
+                                  << " writers) got no anchor frames\n" << deployment.output();
+  expect_anchor_frames(frames->get(), map->get());
+  int refreshed = 0;
+  const auto second = std::chrono::steady_clock::now() + 1s;
+  while (std::chrono::steady_clock::now() < second)
+    if (auto f = tf.take(20ms); f && is_anchor_frames(f->get())) ++refreshed;
+  EXPECT_GE(refreshed, 3) << "anchor frames in one second";
+  EXPECT_LE(refreshed, static_cast<int>(kTfRateHz) + 2) << "anchor frames in one second";
+  EXPECT_EQ(tf.matched_writers(), 2u) << "the calibrator's and the localizer's /tf writers";
+
+  expect_tag_frames_match_fixes(client, fixes, tf, deployment);
+  EXPECT_FALSE(rviz.take(200ms).has_value()) << "one map, one marker array";
+  EXPECT_TRUE(deployment.stop()) << deployment.output();
+}
+
 // Which ROS 2 QoS presets match our processes' endpoints, and which policy blocks the others.
 struct MatchCase {
   const char* what;
@@ -368,6 +601,8 @@ TEST(Ros2CycloneClient, QosMatchingOfRos2PresetsWithOurEndpoints) {
   const auto* const status = &uwb_msgs_msg_dds__CalibrationStatus__desc;
   const auto* const anchors = &uwb_msgs_msg_dds__AnchorMap__desc;
   const auto* const tags = &uwb_msgs_msg_dds__TagFix__desc;
+  const auto* const tf = &tf2_msgs_msg_dds__TFMessage__desc;
+  const auto* const markers = &visualization_msgs_msg_dds__MarkerArray__desc;
   constexpr uint32_t R = DDS_RELIABILITY_QOS_POLICY_ID;
   constexpr uint32_t D = DDS_DURABILITY_QOS_POLICY_ID;
   const std::vector<MatchCase> cases = {
@@ -385,6 +620,12 @@ TEST(Ros2CycloneClient, QosMatchingOfRos2PresetsWithOurEndpoints) {
       {"localizer TagFix writer", tags, wire(dds::kTags), K::kReader, RosQos::kLatched, 0, 1, {D}},
       {"calibrator command writer", command, wire(dds::kCalibrationCommand), K::kReader, RosQos::kDefault, 1, 0, {}},
       {"calibrator command writer", command, wire(dds::kCalibrationCommand), K::kReader, RosQos::kLatched, 0, 1, {D}},
+      // tf2 listeners match both /tf writers (volatile, as tf2 expects); a transient-local /tf reader
+      // is refused. RViz gets the markers with either durability, the latest map's only when latched.
+      {"calibrator and localizer /tf writers", tf, wire(dds::kTf), K::kReader, RosQos::kTfListener, 2, 0, {}},
+      {"calibrator and localizer /tf writers", tf, wire(dds::kTf), K::kReader, RosQos::kLatched, 0, 2, {D}},
+      {"calibrator marker writer", markers, wire(dds::kAnchorMarkers), K::kReader, RosQos::kDefault, 1, 0, {}},
+      {"calibrator marker writer", markers, wire(dds::kAnchorMarkers), K::kReader, RosQos::kLatched, 1, 0, {}},
       // Our readers are all reliable: a best-effort (SensorData) ROS 2 writer reaches none of them.
       {"calibrator and localizer range readers", ranges, wire(dds::kRanges), K::kWriter, RosQos::kDefault, 2, 0, {}},
       {"calibrator and localizer range readers", ranges, wire(dds::kRanges), K::kWriter, RosQos::kSensorData, 0, 2, {R}},

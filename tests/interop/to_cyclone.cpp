@@ -48,6 +48,35 @@ void copy_sequence(const std::vector<Element>& in, Sequence& out) {
   for (uint32_t i = 0; i < n; ++i) to_cyclone(in[i], out._buffer[i]);
 }
 
+// A Cyclone sequence<uint8> from a std::vector<uint8_t>.
+template <typename Sequence>
+void copy_bytes(const std::vector<uint8_t>& in, Sequence& out) {
+  const auto n = static_cast<uint32_t>(in.size());
+  out._buffer = static_cast<uint8_t*>(dds_alloc(std::max<std::size_t>(1, n)));
+  out._maximum = n;
+  out._length = n;
+  out._release = true;
+  std::copy(in.begin(), in.end(), out._buffer);
+}
+
+void copy(const geometry_msgs::msg::Vector3& in, geometry_msgs_msg_dds__Vector3_& out) {
+  out.x = in.x();
+  out.y = in.y();
+  out.z = in.z();
+}
+
+void copy(const geometry_msgs::msg::Pose& in, geometry_msgs_msg_dds__Pose_& out) {
+  copy(in.position(), out.position);
+  copy(in.orientation(), out.orientation);
+}
+
+void copy(const std_msgs::msg::ColorRGBA& in, std_msgs_msg_dds__ColorRGBA_& out) {
+  out.r = in.r();
+  out.g = in.g();
+  out.b = in.b();
+  out.a = in.a();
+}
+
 }  // namespace
 
 void to_cyclone(const geometry_msgs::msg::PoseWithCovarianceStamped& in,
@@ -115,6 +144,56 @@ void to_cyclone(const uwb_msgs::msg::TagFix& in, uwb_msgs_msg_dds__TagFix_& out)
   out.calibration_id = in.calibration_id();
   out.anchors_used = in.anchors_used();
   out.residual_rms = in.residual_rms();
+}
+
+void to_cyclone(const geometry_msgs::msg::Point& in, geometry_msgs_msg_dds__Point_& out) { copy(in, out); }
+
+void to_cyclone(const std_msgs::msg::ColorRGBA& in, std_msgs_msg_dds__ColorRGBA_& out) { copy(in, out); }
+
+void to_cyclone(const visualization_msgs::msg::UVCoordinate& in, visualization_msgs_msg_dds__UVCoordinate_& out) {
+  out.u = in.u();
+  out.v = in.v();
+}
+
+void to_cyclone(const geometry_msgs::msg::TransformStamped& in, geometry_msgs_msg_dds__TransformStamped_& out) {
+  copy(in.header(), out.header);
+  out.child_frame_id = dds_string_dup(in.child_frame_id().c_str());
+  copy(in.transform().translation(), out.transform.translation);
+  copy(in.transform().rotation(), out.transform.rotation);
+}
+
+void to_cyclone(const tf2_msgs::msg::TFMessage& in, tf2_msgs_msg_dds__TFMessage_& out) {
+  copy_sequence(in.transforms(), out.transforms);
+}
+
+void to_cyclone(const visualization_msgs::msg::Marker& in, visualization_msgs_msg_dds__Marker_& out) {
+  copy(in.header(), out.header);
+  out.ns = dds_string_dup(in.ns().c_str());
+  out.id = in.id();
+  out.type = in.type();
+  out.action = in.action();
+  copy(in.pose(), out.pose);
+  copy(in.scale(), out.scale);
+  copy(in.color(), out.color);
+  out.lifetime.sec = in.lifetime().sec();
+  out.lifetime.nanosec = in.lifetime().nanosec();
+  out.frame_locked = in.frame_locked();
+  copy_sequence(in.points(), out.points);
+  copy_sequence(in.colors(), out.colors);
+  out.texture_resource = dds_string_dup(in.texture_resource().c_str());
+  copy(in.texture().header(), out.texture.header);
+  out.texture.format = dds_string_dup(in.texture().format().c_str());
+  copy_bytes(in.texture().data(), out.texture.data);
+  copy_sequence(in.uv_coordinates(), out.uv_coordinates);
+  out.text = dds_string_dup(in.text().c_str());
+  out.mesh_resource = dds_string_dup(in.mesh_resource().c_str());
+  out.mesh_file.filename = dds_string_dup(in.mesh_file().filename().c_str());
+  copy_bytes(in.mesh_file().data(), out.mesh_file.data);
+  out.mesh_use_embedded_materials = in.mesh_use_embedded_materials();
+}
+
+void to_cyclone(const visualization_msgs::msg::MarkerArray& in, visualization_msgs_msg_dds__MarkerArray_& out) {
+  copy_sequence(in.markers(), out.markers);
 }
 
 }  // namespace uwb::interop

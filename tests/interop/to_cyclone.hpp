@@ -18,5 +18,13 @@ void to_cyclone(const uwb_msgs::msg::CalibrationStatus& in, uwb_msgs_msg_dds__Ca
 void to_cyclone(const uwb_msgs::msg::Anchor& in, uwb_msgs_msg_dds__Anchor_& out);
 void to_cyclone(const uwb_msgs::msg::AnchorMap& in, uwb_msgs_msg_dds__AnchorMap_& out);
 void to_cyclone(const uwb_msgs::msg::TagFix& in, uwb_msgs_msg_dds__TagFix_& out);
+// /tf and the RViz markers, and the elements of their sequences.
+void to_cyclone(const tf2_msgs::msg::TFMessage& in, tf2_msgs_msg_dds__TFMessage_& out);
+void to_cyclone(const visualization_msgs::msg::MarkerArray& in, visualization_msgs_msg_dds__MarkerArray_& out);
+void to_cyclone(const geometry_msgs::msg::TransformStamped& in, geometry_msgs_msg_dds__TransformStamped_& out);
+void to_cyclone(const visualization_msgs::msg::Marker& in, visualization_msgs_msg_dds__Marker_& out);
+void to_cyclone(const geometry_msgs::msg::Point& in, geometry_msgs_msg_dds__Point_& out);
+void to_cyclone(const std_msgs::msg::ColorRGBA& in, std_msgs_msg_dds__ColorRGBA_& out);
+void to_cyclone(const visualization_msgs::msg::UVCoordinate& in, visualization_msgs_msg_dds__UVCoordinate_& out);
 
 }  // namespace uwb::interop

@@ -50,10 +50,11 @@ inline constexpr int kSecurityUnauthenticated = 161;
 inline constexpr int kSecurityLocalizerCommand = 162;
 inline constexpr int kSecurityCaptureOn = 163;
 inline constexpr int kSecurityCaptureOff = 164;
-// tests/interop/ros2_client_test (54-56; 30-53 are uwb_interop_test's formula in tests/interop).
+// tests/interop/ros2_client_test (54-59; 30-53 and 60-69 are uwb_interop_test's formula in tests/interop).
 inline constexpr int kRos2ClientCalibration = 54;
 inline constexpr int kRos2ClientLocalization = 55;
 inline constexpr int kRos2ClientQosMatching = 56;
+inline constexpr int kRos2ClientTfAndMarkers = 58;  // /tf and /uwb/anchors/markers from the real processes
 // bench/pipeline and bench/calibration (bench range 91-99): their default domains; the lever runs
 // of scripts/bench.sh use kBenchPipelineLevers.
 inline constexpr int kBenchPipeline = 91;
