@@ -115,6 +115,15 @@ localizer:
   tag_height: 1.0
   # use_propagated_map: true  # (default) also fix against /uwb/anchors/propagated
 
+# tf2 and RViz: the calibrator puts the anchors on /tf (<network>/anchor_<id> below <network>, the
+# current map's frames max_rate_hz times a second) and every map on /uwb/anchors/markers (RViz:
+# MarkerArray, durability transient local); the localizer puts each tag's fix on /tf
+# (<network>/tag_<hex4>, at most max_rate_hz per tag). Defaults shown; `tf: false` turns both off.
+# tf:
+#   anchors: true
+#   tags: true
+#   max_rate_hz: 10
+
 # ---- Odometry between calibrations (not used by this demo: uwb_sim publishes no odometry) -------
 # Give each anchor its robot's nav_msgs/msg/Odometry topic and the calibrator propagates the map
 # between calibrations (/uwb/anchors/propagated) and requests a round when the propagated
