@@ -98,9 +98,17 @@ std::shared_ptr<fdds::Topic> Participant::topic(const std::string& wire_name, fd
       throw std::runtime_error("cannot register type " + type_name);
   }
   fdds::Topic* raw = participant_->create_topic(wire_name, type_name, fdds::TOPIC_QOS_DEFAULT);
-  if (raw == nullptr)
+  if (raw == nullptr) {
+    // The application's own topic of this name and type: shared, never deleted here.
+    auto* theirs = dynamic_cast<fdds::Topic*>(participant_->lookup_topicdescription(wire_name));
+    if (theirs != nullptr && theirs->get_type_name() == type_name) {
+      std::shared_ptr<fdds::Topic> shared(theirs, [](fdds::Topic*) {});
+      topics_[wire_name] = shared;
+      return shared;
+    }
     throw std::runtime_error("cannot create topic " + wire_name + " of type " + type_name +
                              " (another part of the application may own it with another type)");
+  }
   fdds::DomainParticipant* p = participant_;
   std::shared_ptr<fdds::Topic> topic(raw, [p](fdds::Topic* t) { p->delete_topic(t); });
   topics_[wire_name] = topic;

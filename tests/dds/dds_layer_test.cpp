@@ -9,6 +9,7 @@
 
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
@@ -16,7 +17,9 @@
 #include <uwb_msgs/msg/CalibrationCommandPubSubTypes.h>
 #include <uwb_msgs/msg/CalibrationStatusPubSubTypes.h>
 #include <uwb_msgs/msg/RangeArrayPubSubTypes.h>
+#include <tf2_msgs/msg/TFMessagePubSubTypes.h>
 #include <uwb_msgs/msg/TagFixPubSubTypes.h>
+#include <visualization_msgs/msg/MarkerArrayPubSubTypes.h>
 
 #include "domains.hpp"
 #include "process.hpp"
@@ -27,6 +30,7 @@ namespace {
 using namespace std::chrono_literals;
 namespace fdds = eprosima::fastdds::dds;
 namespace msg = uwb_msgs::msg;
+using eprosima::fastrtps::types::ReturnCode_t;
 
 uwb::dds::ParticipantOptions options() {
   uwb::dds::ParticipantOptions o;
@@ -70,6 +74,47 @@ TEST(DdsLayer, WritersHaveTheContractsQos) {
                                                       {fdds::TRANSIENT_LOCAL_DURABILITY_QOS, 1});
   expect_writer_qos<msg::AnchorMapPubSubType>(p, uwb::dds::kAnchors, {fdds::TRANSIENT_LOCAL_DURABILITY_QOS, 1});
   expect_writer_qos<msg::TagFixPubSubType>(p, uwb::dds::kTags, {fdds::VOLATILE_DURABILITY_QOS, 100});
+  // tf2 listeners' QoS; markers latched for a late RViz.
+  expect_writer_qos<tf2_msgs::msg::TFMessagePubSubType>(p, uwb::dds::kTf, {fdds::VOLATILE_DURABILITY_QOS, 100});
+  expect_writer_qos<visualization_msgs::msg::MarkerArrayPubSubType>(p, uwb::dds::kAnchorMarkers,
+                                                                    {fdds::TRANSIENT_LOCAL_DURABILITY_QOS, 1});
+  EXPECT_EQ(uwb::dds::wire_topic_name(uwb::dds::kTf.ros_name), "rt/tf");
+  tf2_msgs::msg::TFMessagePubSubType tf;
+  EXPECT_STREQ(tf.getName(), "tf2_msgs::msg::dds_::TFMessage_");
+  visualization_msgs::msg::MarkerArrayPubSubType markers;
+  EXPECT_STREQ(markers.getName(), "visualization_msgs::msg::dds_::MarkerArray_");
+}
+
+// An application that attaches our nodes may have rt/tf already (its own tf2 broadcaster): a node's
+// writer shares that topic and leaves it to the application; a topic of another type is refused.
+TEST(DdsLayer, AnApplicationsOwnTopicOfTheSameTypeIsSharedAndLeftToIt) {
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  fdds::DomainParticipant* app = factory->create_participant(uwb::test::domain::kDdsLayer, fdds::PARTICIPANT_QOS_DEFAULT);
+  ASSERT_NE(app, nullptr);
+  fdds::TypeSupport type(new tf2_msgs::msg::TFMessagePubSubType());
+  ASSERT_EQ(type.register_type(app), ReturnCode_t::RETCODE_OK);
+  fdds::Topic* theirs = app->create_topic("rt/tf", type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+  ASSERT_NE(theirs, nullptr);
+  fdds::Topic* other = app->create_topic("rt/uwb/anchors/markers", type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+  ASSERT_NE(other, nullptr);
+  {
+    uwb::dds::Participant attached(app);
+    uwb::dds::Writer<tf2_msgs::msg::TFMessagePubSubType> writer(attached, uwb::dds::kTf);
+    EXPECT_EQ(writer.raw()->get_topic(), theirs);
+    tf2_msgs::msg::TFMessage m;
+    m.transforms().resize(1);
+    EXPECT_TRUE(writer.publish(m));
+    try {
+      uwb::dds::Writer<visualization_msgs::msg::MarkerArrayPubSubType> markers(attached, uwb::dds::kAnchorMarkers);
+      ADD_FAILURE() << "a writer on the application's topic of another type";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("cannot create topic rt/uwb/anchors/markers"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_NE(app->lookup_topicdescription("rt/tf"), nullptr) << "the application's topic stays";
+  EXPECT_EQ(app->delete_topic(theirs), ReturnCode_t::RETCODE_OK);
+  EXPECT_EQ(app->delete_topic(other), ReturnCode_t::RETCODE_OK);
+  EXPECT_EQ(factory->delete_participant(app), ReturnCode_t::RETCODE_OK);
 }
 
 TEST(DdsLayer, TransientLocalWritersHeartbeatFastForLateJoiners) {

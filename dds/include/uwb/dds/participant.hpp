@@ -46,7 +46,9 @@ class Participant {
   eprosima::fastdds::dds::DomainParticipant* get() const { return participant_; }
   int domain_id() const;
 
-  // Registers `type` (once per name) and returns the shared topic for `wire_name`.
+  // Registers `type` (once per name) and returns the shared topic for `wire_name`. When the
+  // application already has a topic of that name and type on an attached participant (rt/tf of its
+  // own tf2 broadcaster, say), that one is used and left to the application.
   std::shared_ptr<eprosima::fastdds::dds::Topic> topic(const std::string& wire_name,
                                                        eprosima::fastdds::dds::TypeSupport type);
 
