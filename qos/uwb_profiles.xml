@@ -358,7 +358,9 @@
           <kind>VOLATILE</kind>
         </durability>
       </qos>
-      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+      <!-- Not preallocated: fastddsgen bounds TFMessage at 100 transforms of 255-character frame
+           names, and 100 such samples would take 6 MB for messages of a few hundred bytes. -->
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_writer>
     <!-- /tf: volatile, keep last 100 -->
     <data_reader profile_name="tf_reader">

@@ -117,6 +117,39 @@ TEST(DdsLayer, AnApplicationsOwnTopicOfTheSameTypeIsSharedAndLeftToIt) {
   EXPECT_EQ(factory->delete_participant(app), ReturnCode_t::RETCODE_OK);
 }
 
+// More markers than fastddsgen's bound of 100 elements per sequence (100 anchors: 300 markers,
+// about 50 kB) still go out whole.
+TEST(DdsLayer, MarkerArraysBeyondTheGeneratedBoundGoOutWhole) {
+  uwb::dds::Participant p(options());
+  uwb::dds::Writer<visualization_msgs::msg::MarkerArrayPubSubType> w(p, uwb::dds::kAnchorMarkers);
+  visualization_msgs::msg::MarkerArray sent;
+  sent.markers().resize(300);
+  for (size_t i = 0; i < sent.markers().size(); ++i) {
+    sent.markers()[i].id(static_cast<int32_t>(i));
+    sent.markers()[i].ns("anchor_covariance");
+    sent.markers()[i].header().frame_id("site1");
+  }
+  ASSERT_TRUE(w.publish(sent));
+  std::mutex mu;
+  std::vector<size_t> got;
+  uwb::dds::Reader<visualization_msgs::msg::MarkerArrayPubSubType> r(
+      p, uwb::dds::kAnchorMarkers, [&](const visualization_msgs::msg::MarkerArray& m) {
+        std::lock_guard<std::mutex> l(mu);
+        got.push_back(m.markers().size());
+        if (m.markers().size() == 300) {
+          EXPECT_EQ(m.markers()[299].id(), 299);
+        }
+      });
+  ASSERT_TRUE(uwb::test::eventually(
+      [&] {
+        std::lock_guard<std::mutex> l(mu);
+        return !got.empty();
+      },
+      5s));
+  std::lock_guard<std::mutex> l(mu);
+  EXPECT_EQ(got.front(), 300u);
+}
+
 TEST(DdsLayer, TransientLocalWritersHeartbeatFastForLateJoiners) {
   uwb::dds::Participant p(options());
   uwb::dds::Writer<msg::AnchorMapPubSubType> w(p, uwb::dds::kAnchors);
