@@ -14,8 +14,10 @@
 #                             #   key.pem, permissions.p7s
 #   identities:               # optional: participant name -> identity; these are the defaults:
 #     uwb_bridge: bridge          # publishes /uwb/ranges, reads /uwb/calibration/command
-#     uwb_calibrator: calibrator  # reads ranges and commands; publishes maps, status, its periodic START
-#     uwb_localizer: localizer    # reads maps and ranges; publishes /uwb/tags and the per-tag poses
+#     uwb_calibrator: calibrator  # reads ranges and commands; publishes maps, markers, status, its
+#                                 #   periodic START and the anchors' /tf frames
+#     uwb_localizer: localizer    # reads maps and ranges; publishes /uwb/tags, the per-tag poses and
+#                                 #   the tags' /tf frames
 #     uwb_ctl: operator           # publishes commands; may read every topic (uwb_ctl echo ...)
 #     uwb_launch: monitor         # the demo monitor: reads maps, fixes, status and commands
 #   # an identity may also be given as files:
@@ -32,7 +34,8 @@
 # grant (e.g. the localizer cannot publish /uwb/calibration/command). Every participant of the
 # domain must then run with security: a stock ROS 2 node needs SROS2 keys from the same CA.
 # Odometry topics (anchors[].odometry_topic) lie outside rt/uwb/*: the calibrator may read rt/*odom*
-# (make_security.sh --odometry "rt/robot1/odom ..." grants other names).
+# (make_security.sh --odometry "rt/robot1/odom ..." grants other names). rt/tf too: the calibrator
+# and the localizer may publish it, the operator read it; it is encrypted like every topic.
 
 security:
   keys: /tmp/uwb-demo/security
