@@ -162,10 +162,11 @@ EOF
 identity bridge "$RANGES $DIAGNOSTICS" "$COMMAND"
 # The calibrator reads ranges, commands, the robots' odometry and the bridges' health (the cause of
 # a round that never came); publishes maps (and the propagated map, the RViz markers), status, its own
-# periodic START, and the anchors' frames on /tf.
-identity calibrator "$STATUS $ANCHORS $COMMAND $TF" "$RANGES $COMMAND $ODOMETRY $DIAGNOSTICS"
-# The localizer reads maps and tag ranges, publishes fixes, the per-tag pose topics and the tags' frames.
-identity localizer "$TAGS $TF" "$ANCHORS $RANGES"
+# periodic START, its health and the anchors' frames on /tf.
+identity calibrator "$STATUS $ANCHORS $COMMAND $DIAGNOSTICS $TF" "$RANGES $COMMAND $ODOMETRY $DIAGNOSTICS"
+# The localizer reads maps and tag ranges, publishes fixes, the per-tag pose topics, its health and the
+# tags' frames.
+identity localizer "$TAGS $DIAGNOSTICS $TF" "$ANCHORS $RANGES"
 # The operator (uwb_ctl) sends commands and may watch every topic (uwb_ctl echo ...).
 identity operator "$COMMAND" "rt/uwb/* $DIAGNOSTICS $TF"
 # uwb_launch's demo monitor only watches maps, fixes, status and commands.

@@ -10,6 +10,7 @@ uwb_add_if_present(bridge)
 uwb_add_if_present(sim)
 uwb_add_if_present(study)
 uwb_add_if_present(propagation)
+uwb_add_if_present(bag)            # rosbag2 bags (uwb::bag alone; with DDS also uwb_ctl record/play/recalibrate)
 if(UWB_WITH_DDS)
   uwb_add_if_present(dds)
   uwb_add_if_present(viz)          # maps and fixes as /tf transforms and RViz markers

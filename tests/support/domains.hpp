@@ -22,6 +22,8 @@ inline constexpr int kBridgeReplug = 133;
 inline constexpr int kDemoShort = 140;
 inline constexpr int kLaunchSupervisor = 141;  // tests/integration/launch_*
 inline constexpr int kCtl = 142;               // tests/integration/ctl_* (192: a domain with nothing on it)
+inline constexpr int kBagRecordLive = 143;     // tests/bag/record_play_test.cpp: the live run, recorded
+inline constexpr int kBagReplay = 144;         // ... and the bag played into a fresh calibrator and localizer
 inline constexpr int kExecutables = 150;
 inline constexpr int kInstall = 151;  // tests/install/CMakeLists.txt passes it
 inline constexpr int kInProcess = 152;
@@ -54,6 +56,7 @@ inline constexpr int kSecurityCaptureOff = 164;
 inline constexpr int kRos2ClientCalibration = 54;
 inline constexpr int kRos2ClientLocalization = 55;
 inline constexpr int kRos2ClientQosMatching = 56;
+inline constexpr int kRos2ClientDiagnostics = 57;  // tests/interop/ros2_diagnostics_test
 inline constexpr int kRos2ClientTfAndMarkers = 58;  // /tf and /uwb/anchors/markers from the real processes
 // bench/pipeline and bench/calibration (bench range 91-99): their default domains; the lever runs
 // of scripts/bench.sh use kBenchPipelineLevers.

@@ -6,9 +6,9 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
-#include "diagnostics_message.hpp"
 #include "uwb/bridge/from_deployment.hpp"
 #include "uwb/bridge/pans_shell_session.hpp"
+#include "uwb/dds/diagnostics.hpp"
 #include "uwb/dds/stamp.hpp"
 #include "uwb/dds/topics.hpp"
 
@@ -86,16 +86,18 @@ void BridgeNode::publish_diagnostics_if_due(bridge::TimePoint now) {
   if (!diagnostics_due_ && now < last_diagnostics_ + std::chrono::seconds(1)) return;
   diagnostics_due_ = false;
   last_diagnostics_ = now;
-  std::vector<bridge::HealthReport> reports;
+  std::vector<dds::Diagnostic> entries;
   for (const Device& d : devices_) {
     bridge::DeviceFacts f;
     f.status = d.status;
     f.origin = &d == origin_;
     if (d.last_range) f.last_range_age_s = std::chrono::duration<double>(now - *d.last_range).count();
     f.last_start = d.last_start;
-    reports.push_back(bridge::device_health(d.settings, f));
+    bridge::HealthReport r = bridge::device_health(d.settings, f);
+    entries.push_back({static_cast<uint8_t>(r.level), std::move(r.name), std::move(r.message),
+                       std::move(r.hardware_id), std::move(r.values)});
   }
-  if (!diagnostics_writer_.publish(diagnostics_message(reports, network_))) {
+  if (!diagnostics_writer_.publish(dds::to_diagnostic_array(entries, network_))) {
     std::lock_guard<std::mutex> lock(mutex_);
     ++stats_.publish_failures;
   }
@@ -131,6 +133,7 @@ void BridgeNode::start_round(uint32_t request) {
     ++stats_.starts_repeated;
     return;
   }
+  const uint32_t running = last_request_;
   last_request_ = request;
   const bridge::StartResult r = origin_->runner->start_round(Clock::now());
   const std::string& port = origin_->settings.port;
@@ -145,10 +148,10 @@ void BridgeNode::start_round(uint32_t request) {
                                       "(within {:g} s)", request, port,
                                       std::chrono::duration<double>(origin_->settings.round_timeout).count());
     spdlog::warn("{}", origin_->last_start);
-  } else {
+  } else {  // Busy: the round of the request before is running (or held); its matrix serves both
     ++stats_.starts_refused;
-    origin_->last_start = fmt::format("request {}: not written: {}", request, bridge::to_string(r));
-    spdlog::warn("request {}: START not sent to {}: {}", request, port, bridge::to_string(r));
+    origin_->last_start = fmt::format("request {}: joins the round of request {}, already running", request, running);
+    spdlog::info("request {}: START not written to {}: {}", request, port, bridge::to_string(r));
   }
 }
 

@@ -6,7 +6,9 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include "uwb/calibrator_node/calibrator_health.hpp"
 #include "uwb/calibrator_node/map_message.hpp"
+#include "uwb/calibrator_node/round_pairs.hpp"
 #include "uwb/dds/convert.hpp"
 #include "uwb/dds/stamp.hpp"
 #include "uwb/dds/topics.hpp"
@@ -63,9 +65,12 @@ CalibratorNode::CalibratorNode(dds::Participant& participant, const config::Depl
                                      std::chrono::duration<double>(deployment_.calibrator.period_s - 1.0));
   }
   timer_ = std::thread([this] { run_timer(); });
+  diagnostics_ = std::make_unique<dds::DiagnosticsPublisher>(participant, deployment_.network,
+                                                             [this] { return diagnostics(); });
 }
 
 CalibratorNode::~CalibratorNode() {
+  diagnostics_.reset();
   {
     std::lock_guard<std::mutex> lock(mutex_);
     stopping_ = true;
@@ -137,6 +142,9 @@ void CalibratorNode::on_command(const msg::CalibrationCommand& c) {
   ++stats_.commands;
   if (c.command() == cmd::START) {
     if (already_taken(c.request_id())) return;
+    // A periodic START (request 0: ours, or the odometry trigger) joins the round being measured;
+    // it never supersedes an operator's request.
+    if (c.request_id() == 0 && phase_ != Phase::Idle) return;
     const uint16_t mpp = c.measurements_per_pair() != 0 ? c.measurements_per_pair()
                                                         : deployment_.calibrator.measurements_per_pair;
     if (phase_ == Phase::Measuring && request_id_ != c.request_id()) {
@@ -202,22 +210,6 @@ void CalibratorNode::start_request(uint32_t request_id, uint16_t mpp, std::uniqu
 
 namespace {
 
-// The inter-anchor ranges of a round as the calibration library takes them.
-std::vector<calibration::PairRange> pairs_of(const msg::RangeArray& round) {
-  std::vector<calibration::PairRange> pairs;
-  for (const msg::Range& r : round.ranges()) {
-    if (r.kind() != msg::Range_Constants::KIND_ANCHOR_ANCHOR) continue;
-    calibration::PairRange p;
-    p.from = r.initiator();
-    p.to = r.responder();
-    p.distance_m = r.distance();
-    p.stddev_m = r.stddev();
-    p.samples = std::max<uint32_t>(1, r.samples());
-    pairs.push_back(p);
-  }
-  return pairs;
-}
-
 // What DONE says: the pairs discounted as NLOS, the range offsets, the solver's notes.
 std::string done_note(const calibration::Result& result) {
   std::string note;
@@ -253,7 +245,7 @@ bool CalibratorNode::take_round_stamp(const msg::RangeArray& round) {
 
 void CalibratorNode::on_round(const msg::RangeArray& round) {
   if (round.round() == 0) return;  // streamed tag ranges: the localizer's
-  const std::vector<calibration::PairRange> pairs = pairs_of(round);
+  const std::vector<calibration::PairRange> pairs = round_pairs(round);
   if (pairs.empty()) return;
 
   std::unique_lock<std::mutex> lock(mutex_);
@@ -407,6 +399,25 @@ void CalibratorNode::publish_status(uint32_t request_id, uint8_t state, float pr
   s.progress(progress);
   s.message(message);
   status_writer_.publish(s);
+  if (state == st::FAILED || state == st::DONE) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    last_failure_ = state == st::FAILED ? message : "";
+  }
+}
+
+std::vector<dds::Diagnostic> CalibratorNode::diagnostics() {
+  CalibratorFacts f;
+  f.network = deployment_.network;
+  f.period_s = deployment_.calibrator.period_s;
+  f.now_s = std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    f.phase = phase_ == Phase::Idle ? "idle" : phase_ == Phase::Measuring ? "measuring" : "solving";
+    f.stats = stats_;
+    f.map = last_map_;
+    f.last_failure = last_failure_;
+  }
+  return {calibrator_health(f)};
 }
 
 void CalibratorNode::publish_map(const StoredMap& map) {
