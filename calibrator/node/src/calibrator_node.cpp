@@ -64,9 +64,10 @@ CalibratorNode::CalibratorNode(dds::Participant& participant, const config::Depl
     last_round_ = Clock::now() - std::chrono::duration_cast<Clock::duration>(
                                      std::chrono::duration<double>(deployment_.calibrator.period_s - 1.0));
   }
-  timer_ = std::thread([this] { run_timer(); });
+  // Before the timer thread: a writer that cannot be created throws while nothing runs yet.
   diagnostics_ = std::make_unique<dds::DiagnosticsPublisher>(participant, deployment_.network,
                                                              [this] { return diagnostics(); });
+  timer_ = std::thread([this] { run_timer(); });
 }
 
 CalibratorNode::~CalibratorNode() {
