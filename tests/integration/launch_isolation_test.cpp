@@ -13,7 +13,6 @@
 #include <fstream>
 #include <map>
 #include <mutex>
-#include <regex>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -147,9 +146,11 @@ TEST(LaunchIsolation, OriginUnpluggedJustBeforeStart) {
 
 // The run folder uwb_launch printed ("logs in /tmp/uwb_launch_<pid>/logs").
 std::string run_folder(const std::string& launch_out) {
-  std::smatch m;
-  if (!std::regex_search(launch_out, m, std::regex("logs in (\\S+)/logs"))) return "";
-  return m[1];
+  const std::string lead = "logs in ";
+  const size_t at = launch_out.find(lead);
+  if (at == std::string::npos) return "";
+  const size_t end = launch_out.find("/logs", at + lead.size());
+  return end == std::string::npos ? "" : launch_out.substr(at + lead.size(), end - at - lead.size());
 }
 
 // Every log of a finished launch; none may say a port was in use.
