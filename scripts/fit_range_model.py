@@ -81,6 +81,38 @@ def lias():
     return tags, anchors, np.array(design), np.array(y), np.array(sd)
 
 
+def slope_with_se(design, y, x):
+    """Least-squares slope of y on x with the offsets of design beside it, and its standard error."""
+    a = np.column_stack([design, x])
+    coef = np.linalg.lstsq(a, y, rcond=None)[0]
+    e = y - a @ coef
+    dof = len(y) - np.linalg.matrix_rank(a)
+    cov = (e @ e / dof) * np.linalg.pinv(a.T @ a)
+    return coef[-1], math.sqrt(cov[-1, -1])
+
+
+def lias_distance_trend(tags):
+    """LIAS: per-tag offsets and a slope in the true distance (per-anchor offsets would absorb it:
+    the tags stand together, so each anchor is seen at one distance)."""
+    d = os.path.join(ROOT, "lias_static_pos4")
+    amap = {int(r[0]): np.array([float(v) for v in r[1:4]]) for r in rows(os.path.join(d, "map.txt"))}
+    truth = {int(r[0]): np.array([float(v) for v in r[2:5]]) for r in rows(os.path.join(d, "tags_truth.txt"))}
+    pairs = {}
+    for r in rows(os.path.join(d, "tags.txt")):
+        seq, tag, anchor = int(r[0]), int(r[1]), int(r[2])
+        true = np.linalg.norm(truth[seq] - amap[anchor])
+        pairs.setdefault((tag, anchor), []).append((float(r[3]) - true, true))
+    design, y, dist = [], [], []
+    for (t, _), v in sorted(pairs.items()):
+        v = np.array(v)
+        row = np.zeros(len(tags))
+        row[tags.index(t)] = 1.0
+        design.append(row)
+        y.append(np.median(v[:, 0]))
+        dist.append(np.median(v[:, 1]))
+    return slope_with_se(np.array(design), np.array(y), np.array(dist))
+
+
 def main():
     out = sys.argv[1] if len(sys.argv) > 1 else os.path.join(os.path.dirname(ROOT), "..", "..", "docs", "real_ranges")
     os.makedirs(out, exist_ok=True)
@@ -93,7 +125,8 @@ def main():
     print(f"  per-node offsets (LS): {np.round(o_ls, 3)}  mean {o_ls.mean():+.3f}  SD {o_ls.std(ddof=1):.3f}")
     print(f"  residual after offsets: RMS {math.sqrt(np.mean(e_ls ** 2)):.3f} m; robust core sigma {core_t:.3f} m")
     print(f"  sample SD within a pair: median {np.median(sd):.3f} m")
-    print(f"  residual vs distance: slope {np.polyfit(dist, e_ls, 1)[0] * 100:+.1f} cm/m")
+    k, k_se = slope_with_se(design, y, dist)
+    print(f"  residual vs distance (fit with the offsets): slope {k * 100:+.1f} +- {k_se * 100:.1f} cm/m")
     tags, anchors, d2, y2, sd2 = lias()
     o2_ls = np.linalg.lstsq(d2, y2, rcond=None)[0]
     e2_ls = y2 - d2 @ o2_ls
@@ -105,6 +138,8 @@ def main():
           f"(dof-corrected); robust core sigma {core_l:.3f} m")
     a_off = o2_ls[len(tags):] - o2_ls[len(tags):].mean()
     print(f"  anchor offsets about their mean: SD {a_off.std(ddof=1):.3f} m; sample SD within a pair: median {np.median(sd2):.3f} m")
+    k2, k2_se = lias_distance_trend(tags)
+    print(f"  residual vs distance (per-tag offsets beside it): slope {k2 * 100:+.1f} +- {k2_se * 100:.1f} cm/m")
     print(f"pooled core systematic sigma: {math.sqrt((core_t ** 2 + core_l ** 2) / 2):.3f} m; "
           f"offset spread: {math.sqrt((o_ls.std(ddof=1) ** 2 + a_off.std(ddof=1) ** 2) / 2):.3f} m")
 

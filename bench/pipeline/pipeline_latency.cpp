@@ -91,8 +91,10 @@ int run_echo(int domain, const std::string& kind) {
     return 0;
   }
   uwb::dds::Writer<msg::RangeArrayPubSubType> pong(p, "/bench/pong", "ranges");
+  // As the nodes' non-blocking readers take their samples: in the listener (dds::Delivery).
   uwb::dds::Reader<msg::RangeArrayPubSubType> ping(p, "/bench/ping", "ranges",
-                                                   [&](const msg::RangeArray& r) { pong.publish(r); });
+                                                   [&](const msg::RangeArray& r) { pong.publish(r); },
+                                                   uwb::dds::Delivery::InListener);
   while (uwb::app::sleep_unless_stopped(200ms)) {
   }
   return 0;
@@ -197,12 +199,14 @@ int main(int argc, char** argv) {
     }
     arrivals.record(seq);
   };
-  // The application's side as the project's nodes read: uwb::dds::Reader (a worker thread takes
-  // the samples); later a plain listener instead (the hand-off lever, on the subscriber's hop).
-  auto fixes = std::make_unique<uwb::dds::Reader<msg::TagFixPubSubType>>(p, uwb::dds::kTags, on_fix);
+  // The application's side as the project's non-blocking readers read: uwb::dds::Reader in the
+  // listener; later a plain Fast DDS listener instead (the same hop without our layer).
+  auto fixes = std::make_unique<uwb::dds::Reader<msg::TagFixPubSubType>>(p, uwb::dds::kTags, on_fix,
+                                                                        uwb::dds::Delivery::InListener);
   uwb::dds::Writer<msg::RangeArrayPubSubType> ping(p, "/bench/ping", "ranges");
   uwb::dds::Reader<msg::RangeArrayPubSubType> pong(p, "/bench/pong", "ranges",
-                                                   [&](const msg::RangeArray& r) { arrivals.record(r.round()); });
+                                                   [&](const msg::RangeArray& r) { arrivals.record(r.round()); },
+                                                   uwb::dds::Delivery::InListener);
   uwb::bench::RawRangeWriter raw_ping(p, "/bench/raw_ping");
   uwb::bench::RawReader<msg::RangeArrayPubSubType> raw_pong(p, "/bench/raw_pong", "ranges",
                                                             [&](const msg::RangeArray& r) { arrivals.record(r.round()); });

@@ -24,6 +24,7 @@
 #include "commands.hpp"
 #include "message_format.hpp"
 #include "uwb/app/cli.hpp"
+#include "uwb/dds/diagnostics.hpp"
 #include "uwb/dds/reader.hpp"
 #include "uwb/dds/stamp.hpp"
 #include "uwb/dds/status_text.hpp"
@@ -58,18 +59,12 @@ struct Observed {
 };
 
 void on_diagnostics(Observed& o, const diagnostic_msgs::msg::DiagnosticArray& d) {
-  for (const auto& s : d.status()) {
-    bool origin = false;
-    std::string last_start;
-    for (const auto& kv : s.values()) {
-      if (kv.key() == "origin") origin = kv.value() == "true";
-      if (kv.key() == "last_start") last_start = kv.value();
-    }
-    if (!origin) continue;
+  for (const dds::Diagnostic& s : dds::from_diagnostic_array(d)) {
+    if (s.value("origin") != "true") continue;
     std::lock_guard<std::mutex> l(o.mutex);
     o.origin_bridge_seen = true;
-    o.origin_last_start = last_start;
-    o.origin_summary = s.hardware_id() + ": " + s.message();
+    o.origin_last_start = s.value("last_start");
+    o.origin_summary = s.hardware_id + ": " + s.message;
   }
 }
 

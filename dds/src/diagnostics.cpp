@@ -27,6 +27,21 @@ diagnostic_msgs::msg::DiagnosticArray to_diagnostic_array(const std::vector<Diag
   return out;
 }
 
+std::vector<Diagnostic> from_diagnostic_array(const diagnostic_msgs::msg::DiagnosticArray& array) {
+  std::vector<Diagnostic> out;
+  out.reserve(array.status().size());
+  for (const auto& s : array.status()) {
+    Diagnostic d;
+    d.level = s.level();
+    d.name = s.name();
+    d.message = s.message();
+    d.hardware_id = s.hardware_id();
+    for (const auto& kv : s.values()) d.values.emplace_back(kv.key(), kv.value());
+    out.push_back(std::move(d));
+  }
+  return out;
+}
+
 DiagnosticsPublisher::DiagnosticsPublisher(Participant& participant, std::string frame_id, Collect collect,
                                            std::chrono::milliseconds period)
     : writer_(participant, kDiagnostics), frame_id_(std::move(frame_id)), collect_(std::move(collect)),

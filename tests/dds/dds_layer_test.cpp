@@ -1,8 +1,10 @@
 // The thin DDS layer: entities come from the XML profiles with the contract's QoS, samples
 // round-trip, transient local reaches late joiners, topics are shared between nodes.
 #include <atomic>
+#include <memory>
 #include <mutex>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -23,6 +25,7 @@
 
 #include "domains.hpp"
 #include "process.hpp"
+#include "uwb/dds/diagnostics.hpp"
 #include "uwb/dds/reader.hpp"
 #include "uwb/dds/writer.hpp"
 
@@ -234,6 +237,105 @@ TEST(DdsLayer, AHandlerThatBlocksDoesNotLoseReliableSamples) {
     ASSERT_TRUE(w.publish(a));
   }
   EXPECT_TRUE(uwb::test::eventually([&] { return count.load() == 50; }, 5s)) << count.load();
+}
+
+TEST(DdsLayer, AReaderInTheListenerGetsEverySampleInOrderOneAtATime) {
+  uwb::dds::Participant p(options());
+  std::atomic<int> inside{0}, overlaps{0};
+  std::mutex mu;
+  std::vector<uint32_t> rounds;
+  uwb::dds::Reader<msg::RangeArrayPubSubType> r(
+      p, uwb::dds::kRanges,
+      [&](const msg::RangeArray& a) {
+        if (inside.fetch_add(1) != 0) ++overlaps;
+        {
+          std::lock_guard<std::mutex> l(mu);
+          rounds.push_back(a.round());
+        }
+        inside.fetch_sub(1);
+      },
+      uwb::dds::Delivery::InListener);
+  uwb::dds::Writer<msg::RangeArrayPubSubType> w(p, uwb::dds::kRanges);
+  ASSERT_TRUE(uwb::test::eventually([&] { return w.matched_readers() == 1; }, 5s));
+  for (uint32_t i = 1; i <= 50; ++i) {
+    msg::RangeArray a;
+    a.round(i);
+    a.ranges().resize(i % 7);  // the reused message shrinks and grows
+    ASSERT_TRUE(w.publish(a));
+  }
+  ASSERT_TRUE(uwb::test::eventually([&] { return r.received() == 50; }, 5s)) << r.received();
+  std::lock_guard<std::mutex> l(mu);
+  ASSERT_EQ(rounds.size(), 50u);
+  for (uint32_t i = 0; i < 50; ++i) EXPECT_EQ(rounds[i], i + 1);
+  EXPECT_EQ(overlaps.load(), 0);
+}
+
+TEST(DdsLayer, AReaderInTheListenerReachesLateForTransientLocal) {
+  uwb::dds::Participant p(options());
+  uwb::dds::Writer<msg::AnchorMapPubSubType> w(p, uwb::dds::kAnchors);
+  msg::AnchorMap m;
+  m.calibration_id(7);
+  ASSERT_TRUE(w.publish(m));
+  std::atomic<uint32_t> got{0};
+  uwb::dds::Reader<msg::AnchorMapPubSubType> r(
+      p, uwb::dds::kAnchors, [&](const msg::AnchorMap& x) { got = x.calibration_id(); },
+      uwb::dds::Delivery::InListener);
+  EXPECT_TRUE(uwb::test::eventually([&] { return got.load() == 7u; }, 5s));
+}
+
+TEST(DdsLayer, AReaderInTheListenerCallsNothingOnceDestroyed) {
+  // A writer keeps publishing while readers come and go: a handler that ran after its reader's
+  // destructor returned would touch freed memory (ASan) or count a late call.
+  uwb::dds::Participant p(options());
+  uwb::dds::Writer<msg::RangeArrayPubSubType> w(p, uwb::dds::kRanges);
+  std::atomic<bool> stop{false};
+  std::thread writer([&] {
+    msg::RangeArray a;
+    for (uint32_t i = 1; !stop; ++i) {
+      a.round(i);
+      w.publish(a);
+      std::this_thread::sleep_for(100us);
+    }
+  });
+  std::atomic<int> late{0};
+  uint64_t delivered = 0;
+  for (int k = 0; k < 10; ++k) {
+    auto alive = std::make_unique<std::atomic<bool>>(true);
+    std::atomic<bool>* flag = alive.get();
+    {
+      uwb::dds::Reader<msg::RangeArrayPubSubType> r(
+          p, uwb::dds::kRanges, [flag, &late](const msg::RangeArray&) { if (!flag->load()) ++late; },
+          uwb::dds::Delivery::InListener);
+      uwb::test::eventually([&] { return r.received() > 20; }, 2s);
+      delivered += r.received();
+    }
+    alive->store(false);
+    std::this_thread::sleep_for(5ms);
+  }
+  stop = true;
+  writer.join();
+  EXPECT_EQ(late.load(), 0);
+  EXPECT_GT(delivered, 200u);
+}
+
+TEST(DdsLayer, DiagnosticsConvertBothWaysAndValuesAreFoundByKey) {
+  uwb::dds::Diagnostic d;
+  d.level = uwb::dds::Diagnostic::Error;
+  d.name = "uwb_bridge: net0";
+  d.message = "missing: /dev/ttyACM0";
+  d.hardware_id = "/dev/ttyACM0";
+  d.add("origin", "true");
+  d.add("last_start", "request 7: held");
+  const auto back = uwb::dds::from_diagnostic_array(uwb::dds::to_diagnostic_array({d, {}}, "net0"));
+  ASSERT_EQ(back.size(), 2u);
+  EXPECT_EQ(back[0].level, d.level);
+  EXPECT_EQ(back[0].name, d.name);
+  EXPECT_EQ(back[0].message, d.message);
+  EXPECT_EQ(back[0].hardware_id, d.hardware_id);
+  EXPECT_EQ(back[0].values, d.values);
+  EXPECT_EQ(back[0].value("last_start"), "request 7: held");
+  EXPECT_EQ(back[0].value("connected", "true"), "true");
+  EXPECT_TRUE(back[1].values.empty());
 }
 
 TEST(DdsLayer, UnknownParticipantProfileIsRefusedWithItsName) {

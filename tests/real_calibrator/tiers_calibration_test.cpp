@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <map>
+
+#include <Eigen/QR>
 
 #include "tiers_data.hpp"
 #include "uwb/calibration/calibrator.hpp"
@@ -75,6 +78,52 @@ TEST(TiersReal, TheRoundIsAnsweredAndBeatsLeastSquaresWithACommonBias) {
     EXPECT_LT(a.range_offset, 0.4) << a.id;
     EXPECT_GT(a.range_offset_variance, 0.0) << a.id;
   }
+}
+
+// Each node's range offset as a bridge's devices[].range_offset would hold it if it had been
+// measured: here fitted with the motion-capture truth (least squares over the round's pairs).
+std::map<std::uint16_t, double> measured_offsets(const TiersSet& set) {
+  std::map<std::uint16_t, int> column;
+  for (const auto& a : set.anchors) column.emplace(a.id, static_cast<int>(column.size()));
+  Eigen::MatrixXd design = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(set.round.size()),
+                                                 static_cast<Eigen::Index>(column.size()));
+  Eigen::VectorXd excess(static_cast<Eigen::Index>(set.round.size()));
+  for (std::size_t k = 0; k < set.round.size(); ++k) {
+    const auto& r = set.round[k];
+    const auto row = static_cast<Eigen::Index>(k);
+    design(row, column.at(r.from)) = design(row, column.at(r.to)) = 1.0;
+    excess(row) = r.distance_m - (set.truth.at(r.from) - set.truth.at(r.to)).norm();
+  }
+  const Eigen::VectorXd o = design.colPivHouseholderQr().solve(excess);
+  std::map<std::uint16_t, double> out;
+  for (const auto& [id, c] : column) out[id] = o(c);
+  return out;
+}
+
+TEST(TiersReal, WithTheDevicesOffsetsMeasuredTheRoundIsWithinTheGoal) {
+  // What limits the default: the offset all ranges share is poorly determined by a round of free
+  // anchors (its SD, from the calibrator's covariance, is printed) and trades for the map's size.
+  // With each device's offset measured beforehand (devices[].range_offset, subtracted by the
+  // bridge) and estimate_bias off, the same robust solver meets the 0.11 m.
+  const auto& set = tiers();
+  const Result model = calibration::calibrate(set.anchors, set.round, deployment_default());
+  ASSERT_TRUE(model.ok) << model.reason;
+  const auto offsets = measured_offsets(set);
+  std::vector<calibration::PairRange> corrected = set.round;
+  for (auto& r : corrected) r.distance_m -= offsets.at(r.from) + offsets.at(r.to);
+  Options known = deployment_default();
+  known.estimate_bias = false;
+  const Result r = calibration::calibrate(set.anchors, corrected, known);
+  ASSERT_TRUE(r.ok) << r.reason;
+  std::printf("TIERS round: common bias estimated %+.3f m (sd %.3f m); the devices' mean offset against the "
+              "truth %+.3f m a pair\n  with measured device offsets: %.3f m (default, offsets estimated: %.3f m)\n",
+              model.bias_m, model.bias_stddev_m, 2.0 * [&] {
+                double sum = 0.0;
+                for (const auto& [id, o] : offsets) sum += o;
+                return sum / static_cast<double>(offsets.size());
+              }(), error_of(r), error_of(model));
+  EXPECT_GT(model.bias_stddev_m, 0.04);  // the round alone cannot pin the common offset
+  EXPECT_LE(error_of(r), 0.11);
 }
 
 TEST(TiersReal, EveryTwoSecondWindowIsAnsweredAndConsecutiveMapsAgree) {

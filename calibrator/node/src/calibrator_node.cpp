@@ -55,7 +55,10 @@ CalibratorNode::CalibratorNode(dds::Participant& participant, const config::Depl
       odometry_(deployment.uses_odometry() ? std::make_unique<OdometryLink>(participant, deployment, &viz_) : nullptr),
       command_reader_(participant, dds::kCalibrationCommand,
                       [this](const msg::CalibrationCommand& c) { on_command(c); }),
-      range_reader_(participant, dds::kRanges, [this](const msg::RangeArray& r) { on_round(r); }),
+      // On the receive thread: most of what comes is streamed tag ranges, dropped at once; a round
+      // is solved (CPU only, <= 20 ms at 64 anchors) and its state written to the page cache.
+      range_reader_(participant, dds::kRanges, [this](const msg::RangeArray& r) { on_round(r); },
+                    dds::Delivery::InListener),
       diagnostics_reader_(participant, dds::kDiagnostics,
                           [this](const diagnostic_msgs::msg::DiagnosticArray& d) { on_diagnostics(d); }) {
   restore_state();
@@ -189,11 +192,7 @@ bool CalibratorNode::already_taken(uint32_t request_id) {
 void CalibratorNode::on_diagnostics(const diagnostic_msgs::msg::DiagnosticArray& diagnostics) {
   const auto now = Clock::now();
   std::lock_guard<std::mutex> lock(mutex_);
-  for (const auto& s : diagnostics.status()) {
-    OriginDeviceWatch::Values values;
-    for (const auto& kv : s.values()) values[kv.key()] = kv.value();
-    origin_watch_.on_status(s.level(), s.message(), s.hardware_id(), values, now);
-  }
+  for (const dds::Diagnostic& status : dds::from_diagnostic_array(diagnostics)) origin_watch_.on_status(status, now);
 }
 
 void CalibratorNode::start_request(uint32_t request_id, uint16_t mpp, std::unique_lock<std::mutex>& lock) {

@@ -100,9 +100,13 @@ LocalizerNode::LocalizerNode(dds::Participant& participant, const config::Deploy
       anchor_offsets_(learn_anchor_offsets_ ? anchor_offset_options(deployment)
                                             : localization::AnchorOffsetOptions{}),
       fix_writer_(participant, dds::kTags),
+      pose_writers_(participant),
       tag_tf_(deployment.tf.tags ? std::make_unique<TagTf>(participant, deployment) : nullptr),
       map_reader_(participant, dds::kAnchors, [this](const msg::AnchorMap& m) { on_map(m, false); }),
-      range_reader_(participant, dds::kRanges, [this](const msg::RangeArray& r) { on_ranges(r); }) {
+      // On the receive thread: a fix is a few microseconds of CPU and non-blocking writes, and the
+      // hand-off to a worker would cost more than the fix (issue #19).
+      range_reader_(participant, dds::kRanges, [this](const msg::RangeArray& r) { on_ranges(r); },
+                    dds::Delivery::InListener) {
   if (const char* why = localization::validate_options(solver_.options()))
     throw std::invalid_argument(std::string("localizer options: ") + why);
   if (const char* why = localization::validate_anchor_offset_options(anchor_offsets_.options()))
@@ -353,17 +357,11 @@ void LocalizerNode::publish_fix(uint16_t tag, const builtin_interfaces::msg::Tim
   // Orientation is not measured: marked unknown with -1 on its diagonal (the sensor_msgs convention).
   cov[21] = cov[28] = cov[35] = -1.0;
 
-  dds::Writer<geometry_msgs::msg::PoseWithCovarianceStampedPubSubType>* writer = nullptr;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    auto& slot = pose_writers_[tag];
-    if (!slot)
-      slot = std::make_unique<dds::Writer<geometry_msgs::msg::PoseWithCovarianceStampedPubSubType>>(
-          participant_, dds::tag_pose_topic(tag), dds::kTagPoseProfile);
-    writer = slot.get();
     ++stats_.fixes;
   }
-  writer->publish(pose);
+  pose_writers_.publish(tag, pose);
   if (tag_tf_) tag_tf_->on_fix(tag, stamp, fix.position);
 }
 

@@ -1,9 +1,9 @@
 // /diagnostics (diagnostic_msgs/msg/DiagnosticArray, the ROS 2 convention rqt_robot_monitor and the
 // diagnostic aggregators read): each participant says once a second how it is doing.
 //
-// Diagnostic is one DiagnosticStatus as plain data, so that what a node reports can be computed
-// (and tested) without DDS; DiagnosticsPublisher asks its node for them once a period, on a thread
-// of its own, and publishes them as one DiagnosticArray.
+// Diagnostic (diagnostic.hpp) is one DiagnosticStatus as plain data, so that what a node reports
+// can be computed (and tested) without DDS; DiagnosticsPublisher asks its node for them once a
+// period, on a thread of its own, and publishes them as one DiagnosticArray.
 #pragma once
 
 #include <chrono>
@@ -13,28 +13,19 @@
 #include <mutex>
 #include <string>
 #include <thread>
-#include <utility>
 #include <vector>
 
 #include <diagnostic_msgs/msg/DiagnosticArrayPubSubTypes.h>
 
+#include "uwb/dds/diagnostic.hpp"
 #include "uwb/dds/writer.hpp"
 
 namespace uwb::dds {
 
-struct Diagnostic {
-  enum Level : uint8_t { Ok = 0, Warn = 1, Error = 2, Stale = 3 };  // DiagnosticStatus's constants
-  uint8_t level = Ok;
-  std::string name;         // "uwb_calibrator: demo"
-  std::string message;      // one line: why this level
-  std::string hardware_id;  // a device path, or the network
-  std::vector<std::pair<std::string, std::string>> values;
-
-  void add(const char* key, std::string value) { values.emplace_back(key, std::move(value)); }
-};
-
 diagnostic_msgs::msg::DiagnosticArray to_diagnostic_array(const std::vector<Diagnostic>& entries,
                                                           const std::string& frame_id);
+// Another node's report, back as plain data (each status with its values in their order).
+std::vector<Diagnostic> from_diagnostic_array(const diagnostic_msgs::msg::DiagnosticArray& array);
 
 class DiagnosticsPublisher {
  public:

@@ -1,8 +1,16 @@
 // A typed DataReader on its own Subscriber, created from the XML profile "<profile>_reader".
 //
-// The DDS listener thread only wakes a worker thread of the reader's own; the worker takes the
-// samples and calls the handler, so a handler may block (solve, write to a device) without
-// stalling Fast DDS. Samples wait in the reader's history (the profile's depth) meanwhile.
+// Two ways to deliver a sample (Delivery), chosen per reader by what its handler does:
+// - Worker (the default): the DDS listener thread only wakes a worker thread of the reader's own;
+//   the worker takes the samples and calls the handler, so a handler may block (solve a round,
+//   write to a device, wait on a lock held for long) without stalling Fast DDS. Samples wait in
+//   the reader's history (the profile's depth) meanwhile. Costs a thread wake-up per burst.
+// - InListener: Fast DDS's receive thread takes the samples and calls the handler itself, each
+//   deserialised into one reused message (no second queue, no hand-off). For handlers that never
+//   block: while one runs, nothing else arrives on that transport. A writer in the same process
+//   delivers on its own thread (Fast DDS's intra-process delivery): its write() returns after the
+//   handler did.
+// Either way the handler is never called twice at once, and not after the destructor began.
 #pragma once
 
 #include <atomic>
@@ -24,14 +32,20 @@
 
 namespace uwb::dds {
 
+enum class Delivery {
+  Worker,      // on a thread of the reader's own: the handler may block
+  InListener,  // on Fast DDS's receive thread: the handler must not block
+};
+
 template <typename PubSubType>
 class Reader : private eprosima::fastdds::dds::DataReaderListener {
  public:
   using Message = typename PubSubType::type;
   using Handler = std::function<void(const Message&)>;
 
-  Reader(Participant& participant, const std::string& ros_name, const std::string& profile, Handler handler)
-      : participant_(participant), handler_(std::move(handler)) {
+  Reader(Participant& participant, const std::string& ros_name, const std::string& profile, Handler handler,
+         Delivery delivery = Delivery::Worker)
+      : participant_(participant), handler_(std::move(handler)), delivery_(delivery) {
     namespace fdds = eprosima::fastdds::dds;
     topic_ = participant.topic(wire_topic_name(ros_name), fdds::TypeSupport(new PubSubType()));
     subscriber_ = participant.get()->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
@@ -46,14 +60,14 @@ class Reader : private eprosima::fastdds::dds::DataReaderListener {
       throw std::runtime_error("cannot create the reader of " + ros_name + " from QoS profile '" +
                                profile + "_reader' (is it in the XML profiles?)");
     }
-    worker_ = std::thread([this] { run(); });
+    if (delivery_ == Delivery::Worker) worker_ = std::thread([this] { run(); });
   }
-  Reader(Participant& participant, const TopicSpec& spec, Handler handler)
-      : Reader(participant, spec.ros_name, spec.profile, std::move(handler)) {}
+  Reader(Participant& participant, const TopicSpec& spec, Handler handler, Delivery delivery = Delivery::Worker)
+      : Reader(participant, spec.ros_name, spec.profile, std::move(handler), delivery) {}
 
   ~Reader() override {
     reader_->set_listener(nullptr);
-    stop_worker();
+    stop_worker();  // InListener: waits for a handler in progress (mutex_), and no other starts
     subscriber_->delete_datareader(reader_);
     participant_.get()->delete_subscriber(subscriber_);
   }
@@ -69,7 +83,13 @@ class Reader : private eprosima::fastdds::dds::DataReaderListener {
   uint64_t received() const { return received_.load(); }
 
  private:
-  void on_data_available(eprosima::fastdds::dds::DataReader*) override {
+  void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
+    if (delivery_ == Delivery::InListener) {
+      // reader, not reader_: this may run before the constructor has stored reader_.
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (!stopping_) take_all(reader, listener_msg_);
+      return;
+    }
     {
       std::lock_guard<std::mutex> lock(mutex_);
       pending_ = true;
@@ -77,20 +97,24 @@ class Reader : private eprosima::fastdds::dds::DataReaderListener {
     wake_.notify_one();
   }
 
+  void take_all(eprosima::fastdds::dds::DataReader* reader, Message& msg) {
+    eprosima::fastdds::dds::SampleInfo info;
+    while (reader->take_next_sample(&msg, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      ++received_;
+      handler_(msg);
+    }
+  }
+
   void run() {
     Message msg;
-    eprosima::fastdds::dds::SampleInfo info;
     std::unique_lock<std::mutex> lock(mutex_);
     while (true) {
       wake_.wait(lock, [this] { return pending_ || stopping_; });
       if (stopping_) return;
       pending_ = false;
       lock.unlock();
-      while (reader_->take_next_sample(&msg, &info) == ReturnCode_t::RETCODE_OK) {
-        if (!info.valid_data) continue;
-        ++received_;
-        handler_(msg);
-      }
+      take_all(reader_, msg);
       lock.lock();
     }
   }
@@ -108,11 +132,13 @@ class Reader : private eprosima::fastdds::dds::DataReaderListener {
 
   Participant& participant_;
   Handler handler_;
+  const Delivery delivery_;
+  Message listener_msg_;  // InListener: every sample is taken into this one (its buffers reused)
   std::shared_ptr<eprosima::fastdds::dds::Topic> topic_;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
   eprosima::fastdds::dds::DataReader* reader_ = nullptr;
   std::thread worker_;
-  std::mutex mutex_;
+  std::mutex mutex_;  // Worker: guards pending_ and stopping_; InListener: held while handling
   std::condition_variable wake_;
   bool pending_ = false;
   bool stopping_ = false;

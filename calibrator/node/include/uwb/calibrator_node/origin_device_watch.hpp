@@ -2,36 +2,33 @@
 // never came fails with the cause an operator can act on: "no ranges within 10 s: the origin
 // anchor's bridge reports its device /dev/ttyACM0 not connected (missing: ...)". Only the calibrator
 // knows that the round is late, only the bridge knows why. Free of DDS: the node feeds it the
-// statuses of each DiagnosticArray.
+// statuses of each DiagnosticArray as plain data (dds::from_diagnostic_array).
 #pragma once
 
 #include <chrono>
 #include <cstdint>
-#include <map>
 #include <optional>
 #include <string>
+
+#include "uwb/dds/diagnostic.hpp"
 
 namespace uwb::calibrator_node {
 
 class OriginDeviceWatch {
  public:
   using Clock = std::chrono::steady_clock;
-  using Values = std::map<std::string, std::string>;
   // A report older than this is not quoted as the device's state (its bridge may be gone).
   static constexpr std::chrono::seconds kStale{3};
 
   // One DiagnosticStatus; only the one with origin=true (the bridge that writes START) is kept.
-  void on_status(uint8_t level, const std::string& message, const std::string& hardware_id, const Values& values,
-                 Clock::time_point now);
+  void on_status(const dds::Diagnostic& status, Clock::time_point now);
 
   // Why START got no round, as far as the bridge knows: text to append after "no ranges within N s: ".
   std::string cause(Clock::time_point now) const;
 
  private:
   struct Report {
-    uint8_t level = 0;
-    std::string message, hardware_id;
-    Values values;
+    dds::Diagnostic status;
     Clock::time_point at;
   };
   std::optional<Report> last_;

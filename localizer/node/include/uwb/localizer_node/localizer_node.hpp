@@ -31,6 +31,7 @@
 #include "uwb/localization/anchor_offset_learner.hpp"
 #include "uwb/localization/localizer.hpp"
 #include "uwb/localization/tag_offset_tracker.hpp"
+#include "uwb/localizer_node/tag_pose_writers.hpp"
 #include "uwb/localizer_node/tag_tf.hpp"
 
 namespace uwb::localizer_node {
@@ -96,11 +97,9 @@ class LocalizerNode {
   std::vector<uint16_t> map_anchor_ids_;             // of the learner's map, for the log
   std::atomic<uint64_t> anchor_offset_fixes_{0};     // Stats::anchor_offset_fixes
 
-  mutable std::mutex mutex_;  // guards map_, stats_ and pose_writers_
+  mutable std::mutex mutex_;  // guards map_, stats_, last_update_
   std::shared_ptr<const Map> map_;
   Stats stats_;
-  std::map<uint16_t, std::unique_ptr<dds::Writer<geometry_msgs::msg::PoseWithCovarianceStampedPubSubType>>>
-      pose_writers_;
   struct LastUpdate {
     double stamp_s = 0.0;                               // stamp of the last update taken
     std::vector<std::pair<uint16_t, float>> ranges;     // its (anchor, distance) pairs
@@ -108,6 +107,7 @@ class LocalizerNode {
   std::map<uint16_t, LastUpdate> last_update_;  // per tag
 
   dds::Writer<uwb_msgs::msg::TagFixPubSubType> fix_writer_;
+  TagPoseWriters pose_writers_;
   std::unique_ptr<TagTf> tag_tf_;  // with tf.tags: each fix on /tf
   // Readers last: they start calling back as soon as they exist, and stop first on destruction.
   dds::Reader<uwb_msgs::msg::AnchorMapPubSubType> map_reader_;
