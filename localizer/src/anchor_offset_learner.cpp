@@ -19,6 +19,9 @@ const char* validate_anchor_offset_options(const AnchorOffsetOptions& o) noexcep
   if (!(std::isfinite(o.process_sigma_m_per_sqrt_s) && o.process_sigma_m_per_sqrt_s >= 0.0)) {
     return "process_sigma_m_per_sqrt_s must be finite and >= 0";
   }
+  if (!(std::isfinite(o.refresh_period_s) && o.refresh_period_s >= 0.0)) {
+    return "refresh_period_s must be finite and >= 0";
+  }
   return nullptr;
 }
 
@@ -105,94 +108,105 @@ void AnchorOffsetLearner::reset() {
   // The prior: the map's own estimate of each offset when it made one (the learnt correction of
   // it is then N(0, its variance): the calibrator's estimate wins where it is the better one),
   // else the spread of device offsets about their common value.
-  closed_mean_ = Eigen::VectorXd::Zero(n);
-  closed_covariance_ = Eigen::MatrixXd::Zero(n, n);
+  closed_information_ = Eigen::MatrixXd::Zero(n, n);
+  closed_vector_ = Eigen::VectorXd::Zero(n);
   const double prior = options_.prior_sigma_m * options_.prior_sigma_m;
   for (int k = 0; k < n; ++k) {
     const double v = map_[k].range_offset_variance_m2;
-    closed_covariance_(k, k) = v > 0.0 ? v : prior;
+    closed_information_(k, k) = 1.0 / (v > 0.0 ? v : prior);
   }
   closed_stamp_set_ = false;
   open_.clear();
+  open_information_ = Eigen::MatrixXd::Zero(n, n);
+  open_vector_ = Eigen::VectorXd::Zero(n);
   seen_.assign(static_cast<std::size_t>(n), false);
   dirty_ = true;
+  refreshed_ = false;
   fixes_learnt_ = 0;
 }
 
-// Random walk of the offsets since the closed state's stamp: Sigma += q^2 dt I.
+// Random walk of the offsets since the closed state's stamp: Sigma += q^2 dt I (through the
+// covariance: the information form has no cheaper way; refresh() calls it, at most once a period).
 void AnchorOffsetLearner::grow_closed(double stamp_s) {
   if (!std::isfinite(stamp_s)) return;
-  if (closed_stamp_set_ && stamp_s > closed_stamp_s_) {
-    const double q = options_.process_sigma_m_per_sqrt_s;
-    closed_covariance_.diagonal().array() += q * q * (stamp_s - closed_stamp_s_);
+  const double q = options_.process_sigma_m_per_sqrt_s;
+  if (closed_stamp_set_ && stamp_s > closed_stamp_s_ && q > 0.0) {
+    const int n = static_cast<int>(map_.size());
+    const Eigen::MatrixXd identity = Eigen::MatrixXd::Identity(n, n);
+    const Eigen::LDLT<Eigen::MatrixXd> closed(closed_information_);
+    const Eigen::VectorXd mean = closed.solve(closed_vector_);
+    Eigen::MatrixXd covariance = closed.solve(identity);
+    covariance.diagonal().array() += q * q * (stamp_s - closed_stamp_s_);
+    closed_information_ = Eigen::LDLT<Eigen::MatrixXd>(covariance).solve(identity);
+    closed_vector_ = closed_information_ * mean;
   }
   if (!closed_stamp_set_ || stamp_s > closed_stamp_s_) closed_stamp_s_ = stamp_s;
   closed_stamp_set_ = true;
 }
 
-// A segment's information: its n fixes share the pairs' systematic errors, which make up the
-// share rho of each range's variance. The segment's mean residual has variance (rho + (1-rho)/n)
-// times one fix's, so its information is the fixes' mean information over that factor: it grows
-// like n while the white noise dominates and saturates at 1/rho fixes' worth (a tag standing
-// still does not learn an anchor's offset better than its own pair error allows).
-void AnchorOffsetLearner::segment_information(const Segment& s, Eigen::MatrixXd& info,
-                                              Eigen::VectorXd& vec) {
-  const double n = s.fixes;
-  const double rho = s.systematic_share / n;
-  const double scale = 1.0 / (n * (rho + (1.0 - rho) / n));
-  info = scale * s.information;
-  vec = scale * s.vector;
+// The segment's local index of a state slot, added (zero information) if new.
+int AnchorOffsetLearner::local_index(Segment& segment, int slot) {
+  const auto it = std::find(segment.slots.begin(), segment.slots.end(), slot);
+  if (it != segment.slots.end()) return static_cast<int>(it - segment.slots.begin());
+  const int k = static_cast<int>(segment.slots.size());
+  segment.slots.push_back(slot);
+  segment.information.conservativeResize(k + 1, k + 1);
+  segment.information.row(k).setZero();
+  segment.information.col(k).setZero();
+  segment.vector.conservativeResize(k + 1);
+  segment.vector[k] = 0.0;
+  return k;
 }
 
-// Folds a finished segment into the closed Gaussian (a Kalman update in information form).
-void AnchorOffsetLearner::close_segment(Segment& segment, double stamp_s) {
-  if (segment.fixes == 0) return;
-  grow_closed(stamp_s);
-  Eigen::MatrixXd info;
-  Eigen::VectorXd vec;
-  segment_information(segment, info, vec);
-  const Eigen::LDLT<Eigen::MatrixXd> prior(closed_covariance_);
-  const Eigen::MatrixXd prior_info = prior.solve(Eigen::MatrixXd::Identity(info.rows(), info.cols()));
-  const Eigen::MatrixXd posterior_info = prior_info + info;
-  const Eigen::LDLT<Eigen::MatrixXd> posterior(posterior_info);
-  closed_covariance_ = posterior.solve(Eigen::MatrixXd::Identity(info.rows(), info.cols()));
-  closed_mean_ = posterior.solve(prior_info * closed_mean_ + vec);
+// Adds sign x a segment's information to (info, vec). Its n fixes share the pairs' systematic
+// errors, which make up the share rho of each range's variance. The segment's mean residual has
+// variance (rho + (1-rho)/n) times one fix's, so its information is the fixes' mean information
+// over that factor: it grows like n while the white noise dominates and saturates at 1/rho
+// fixes' worth (a tag standing still does not learn an anchor's offset better than its own pair
+// error allows).
+void AnchorOffsetLearner::add_scaled(const Segment& s, double sign, Eigen::MatrixXd& info,
+                                     Eigen::VectorXd& vec) const {
+  if (s.fixes == 0) return;
+  const double n = s.fixes;
+  const double rho = s.systematic_share / n;
+  const double scale = sign / (n * (rho + (1.0 - rho) / n));
+  const int k = static_cast<int>(s.slots.size());
+  for (int a = 0; a < k; ++a) {
+    vec[s.slots[a]] += scale * s.vector[a];
+    for (int b = 0; b < k; ++b) info(s.slots[a], s.slots[b]) += scale * s.information(a, b);
+  }
+}
+
+// Folds a finished segment into the closed state (a Kalman update, in information form an addition).
+void AnchorOffsetLearner::close_segment(Segment& segment) {
+  add_scaled(segment, -1.0, open_information_, open_vector_);
+  add_scaled(segment, +1.0, closed_information_, closed_vector_);
   segment = Segment{};
 }
 
-// The estimate now: the closed Gaussian, grown to stamp_s, fused with every open segment; then
-// the gauge: C = I - 11^T / N keeps the deviations from the anchors' mean (mean C m, covariance
+// The estimate now: the closed state, grown to stamp_s, fused with every open segment; then the
+// gauge: C = I - 11^T / N keeps the deviations from the anchors' mean (mean C m, covariance
 // C Sigma C), the part every tag's own offset cannot absorb.
 void AnchorOffsetLearner::refresh(double stamp_s) {
   const int n = static_cast<int>(map_.size());
-  Eigen::MatrixXd covariance = closed_covariance_;
-  if (closed_stamp_set_ && std::isfinite(stamp_s) && stamp_s > closed_stamp_s_) {
-    const double q = options_.process_sigma_m_per_sqrt_s;
-    covariance.diagonal().array() += q * q * (stamp_s - closed_stamp_s_);
-  }
+  grow_closed(stamp_s);
   const Eigen::MatrixXd identity = Eigen::MatrixXd::Identity(n, n);
-  Eigen::MatrixXd info = Eigen::LDLT<Eigen::MatrixXd>(covariance).solve(identity);
-  Eigen::VectorXd vec = info * closed_mean_;
-  Eigen::MatrixXd segment_info;
-  Eigen::VectorXd segment_vec;
-  for (const auto& [tag, segment] : open_) {
-    if (segment.fixes == 0) continue;
-    segment_information(segment, segment_info, segment_vec);
-    info += segment_info;
-    vec += segment_vec;
-  }
-  const Eigen::LDLT<Eigen::MatrixXd> posterior(info);
+  const Eigen::LDLT<Eigen::MatrixXd> posterior(closed_information_ + open_information_);
   const Eigen::MatrixXd sigma = posterior.solve(identity);
-  const Eigen::VectorXd mean = posterior.solve(vec);
+  const Eigen::VectorXd mean = posterior.solve(closed_vector_ + open_vector_);
   const Eigen::MatrixXd centre = identity - Eigen::MatrixXd::Constant(n, n, 1.0 / n);
   mean_ = centre * mean;
   variance_ = (centre * sigma * centre).diagonal();
   dirty_ = false;
+  refreshed_ = true;
+  refreshed_s_ = stamp_s;
 }
 
 void AnchorOffsetLearner::apply(AnchorRange* ranges, std::size_t count, double stamp_s) {
   if (fixes_learnt_ == 0 || ranges == nullptr) return;
-  if (dirty_) refresh(stamp_s);
+  const bool due = !refreshed_ || !(stamp_s >= refreshed_s_) ||
+                   stamp_s - refreshed_s_ >= options_.refresh_period_s;
+  if (dirty_ && due) refresh(stamp_s);
   for (std::size_t k = 0; k < count; ++k) {
     const auto it = slot_.find(ranges[k].anchor_id);
     if (it == slot_.end() || !seen_[static_cast<std::size_t>(it->second)]) continue;
@@ -231,26 +245,30 @@ bool AnchorOffsetLearner::learn(std::uint16_t tag, double stamp_s, const AnchorR
   FixInformation f;
   if (!fix_information(ranges, n, fix, o, options_, map_offset, f)) return false;
   // The tag's segment: a new one (the old one closed into the state) once it moved far enough
-  // for its pair errors to be new ones.
-  const int size = static_cast<int>(map_.size());
+  // for its pair errors to be new ones. Its share of the open sum is taken out, grown, put back.
   Segment& segment = open_[tag];
   if (segment.fixes > 0 && (fix.position - segment.start).norm() > options_.segment_length_m) {
-    close_segment(segment, stamp_s);
+    close_segment(segment);
   }
   if (segment.fixes == 0) {
     segment.start = fix.position;
-    segment.information = Eigen::MatrixXd::Zero(size, size);
-    segment.vector = Eigen::VectorXd::Zero(size);
     if (!closed_stamp_set_) grow_closed(stamp_s);
   }
+  add_scaled(segment, -1.0, open_information_, open_vector_);
+  std::vector<int> local(count);
   for (int i = 0; i < n; ++i) {
     const int si = slots[static_cast<std::size_t>(i)];
     seen_[static_cast<std::size_t>(si)] = true;
-    segment.vector[si] += f.vector[i];
-    for (int k = 0; k < n; ++k) segment.information(si, slots[static_cast<std::size_t>(k)]) += f.information(i, k);
+    local[static_cast<std::size_t>(i)] = local_index(segment, si);
+  }
+  for (int i = 0; i < n; ++i) {
+    const int li = local[static_cast<std::size_t>(i)];
+    segment.vector[li] += f.vector[i];
+    for (int k = 0; k < n; ++k) segment.information(li, local[static_cast<std::size_t>(k)]) += f.information(i, k);
   }
   ++segment.fixes;
   segment.systematic_share += f.systematic_share;
+  add_scaled(segment, +1.0, open_information_, open_vector_);
   ++fixes_learnt_;
   dirty_ = true;
   return true;

@@ -30,7 +30,7 @@ void TagPoseWriters::publish(uint16_t tag, const Pose& pose) {
     }
     writer = it->second.get();
   }
-  writer->publish(pose);
+  writer->publish_if_read(pose);
 }
 
 void TagPoseWriters::run() {
@@ -59,7 +59,7 @@ void TagPoseWriters::run() {
           continue;
         }
       }
-      writer->publish(pose);
+      writer->publish_if_read(pose);
     }
     lock.lock();
   }

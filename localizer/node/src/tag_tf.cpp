@@ -11,6 +11,7 @@ TagTf::TagTf(dds::Participant& participant, const config::Deployment& deployment
     : network_(deployment.network), limiter_(deployment.tf.max_rate_hz), writer_(participant, dds::kTf) {}
 
 bool TagTf::on_fix(uint16_t tag, const builtin_interfaces::msg::Time& stamp, const Eigen::Vector3d& position) {
+  if (!writer_.has_readers()) return false;  // /tf is volatile: nobody would get it
   const double now_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
   {

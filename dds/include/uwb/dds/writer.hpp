@@ -1,12 +1,16 @@
 // A typed DataWriter on its own Publisher, created from the XML profile "<profile>_writer".
+// It counts its matched readers as discovery reports them, so that a writer of a volatile topic
+// can leave out what no reader would get (publish_if_read).
 #pragma once
 
+#include <atomic>
 #include <functional>
 #include <memory>
 #include <stdexcept>
 #include <string>
 
 #include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 
 #include "uwb/dds/participant.hpp"
@@ -15,7 +19,7 @@
 namespace uwb::dds {
 
 template <typename PubSubType>
-class Writer {
+class Writer : private eprosima::fastdds::dds::DataWriterListener {
  public:
   using Message = typename PubSubType::type;
 
@@ -38,9 +42,9 @@ class Writer {
         throw std::runtime_error("no QoS profile '" + profile + "_writer' for " + ros_name);
       }
       adjust(qos);
-      writer_ = publisher_->create_datawriter(topic_.get(), qos);
+      writer_ = publisher_->create_datawriter(topic_.get(), qos, this, kMatched);
     } else {
-      writer_ = publisher_->create_datawriter_with_profile(topic_.get(), profile + "_writer");
+      writer_ = publisher_->create_datawriter_with_profile(topic_.get(), profile + "_writer", this, kMatched);
     }
     if (writer_ == nullptr) {
       participant.get()->delete_publisher(publisher_);
@@ -51,7 +55,8 @@ class Writer {
   Writer(Participant& participant, const TopicSpec& spec)
       : Writer(participant, spec.ros_name, spec.profile) {}
 
-  ~Writer() {
+  ~Writer() override {
+    writer_->set_listener(nullptr);
     publisher_->delete_datawriter(writer_);
     participant_.get()->delete_publisher(publisher_);
   }
@@ -61,7 +66,13 @@ class Writer {
   // False when the sample could not be queued (e.g. history full of unacknowledged samples past
   // the reliability's max_blocking_time).
   bool publish(const Message& msg) { return writer_->write(const_cast<Message*>(&msg)); }
+  // For volatile topics only: writes when a reader is matched, else leaves the sample out and
+  // returns true (no reader would ever get it: volatile keeps nothing for late joiners). Saves
+  // the serialisation and the history of every sample nobody listens to (a pose per tag per fix).
+  bool publish_if_read(const Message& msg) { return matched_.load(std::memory_order_relaxed) <= 0 || publish(msg); }
 
+  // A reader is matched now (as the last discovery event said).
+  bool has_readers() const { return matched_.load(std::memory_order_relaxed) > 0; }
   int matched_readers() const {
     eprosima::fastdds::dds::PublicationMatchedStatus status;
     writer_->get_publication_matched_status(status);
@@ -71,10 +82,18 @@ class Writer {
   eprosima::fastdds::dds::DataWriter* raw() const { return writer_; }
 
  private:
+  static inline const eprosima::fastdds::dds::StatusMask kMatched =
+      eprosima::fastdds::dds::StatusMask::publication_matched();
+  void on_publication_matched(eprosima::fastdds::dds::DataWriter*,
+                              const eprosima::fastdds::dds::PublicationMatchedStatus& status) override {
+    matched_.store(status.current_count, std::memory_order_relaxed);
+  }
+
   Participant& participant_;
   std::shared_ptr<eprosima::fastdds::dds::Topic> topic_;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
+  std::atomic<int> matched_{0};
 };
 
 }  // namespace uwb::dds

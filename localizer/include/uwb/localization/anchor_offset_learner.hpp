@@ -47,6 +47,10 @@ struct AnchorOffsetOptions {
   // Random walk of the offsets, m per sqrt(s): antenna delays are device constants that drift
   // with temperature by a few mm; 0.0003 allows 1.8 cm per hour.
   double process_sigma_m_per_sqrt_s = 0.0003;
+  // How often (in the fixes' stamps) apply() solves for the offsets again: the solve is O(anchors^3)
+  // and offsets change slowly, so at 10 000 fixes/s it runs once a second, not once a fix. 0: every
+  // fix. estimate() always solves what has been learnt.
+  double refresh_period_s = 1.0;
 };
 
 // nullptr when usable, else a static one-line reason.
@@ -98,33 +102,40 @@ class AnchorOffsetLearner {
   std::uint64_t fixes_learnt() const noexcept { return fixes_learnt_; }
 
  private:
-  // Accumulated information of one tag's current segment (see learn()).
+  // Accumulated information of one tag's current segment (see learn()), over the slots it ranged.
   struct Segment {
     Eigen::Vector3d start = Eigen::Vector3d::Zero();
     int fixes = 0;
     double systematic_share = 0.0;  // sum over fixes of the mean systematic share of variance
-    Eigen::MatrixXd information;    // sum of the fixes' Lambda_t
-    Eigen::VectorXd vector;         // sum of the fixes' eta_t
+    std::vector<int> slots;         // the state's slots this segment touched (local index -> slot)
+    Eigen::MatrixXd information;    // sum of the fixes' Lambda_t, over `slots`
+    Eigen::VectorXd vector;         // sum of the fixes' eta_t, over `slots`
   };
 
   void reset();
-  void close_segment(Segment& segment, double stamp_s);
+  int local_index(Segment& segment, int slot);
+  void add_scaled(const Segment& segment, double sign, Eigen::MatrixXd& info, Eigen::VectorXd& vec) const;
+  void close_segment(Segment& segment);
   void grow_closed(double stamp_s);
   void refresh(double stamp_s);
-  static void segment_information(const Segment& s, Eigen::MatrixXd& info, Eigen::VectorXd& vec);
 
   AnchorOffsetOptions options_;
   std::vector<MapAnchor> map_;
   std::map<std::uint16_t, int> slot_;  // anchor id -> index into the state
-  // Prior and closed segments, as a Gaussian (mean, covariance) at closed_stamp_s_.
-  Eigen::VectorXd closed_mean_;
-  Eigen::MatrixXd closed_covariance_;
+  // Prior and closed segments in information form (Lambda, eta) at closed_stamp_s_; the open
+  // segments' information kept summed beside it, so a fix costs O(its ranges^2), not O(tags).
+  Eigen::MatrixXd closed_information_;
+  Eigen::VectorXd closed_vector_;
   double closed_stamp_s_ = 0.0;
   bool closed_stamp_set_ = false;
   std::map<std::uint16_t, Segment> open_;  // per tag
+  Eigen::MatrixXd open_information_;       // sum over open_ of each segment's scaled information
+  Eigen::VectorXd open_vector_;
   std::vector<bool> seen_;                 // per slot: some learnt fix ranged to it
   // The estimate (deviations), refreshed lazily.
   bool dirty_ = true;
+  bool refreshed_ = false;
+  double refreshed_s_ = 0.0;
   Eigen::VectorXd mean_;
   Eigen::VectorXd variance_;
   std::uint64_t fixes_learnt_ = 0;

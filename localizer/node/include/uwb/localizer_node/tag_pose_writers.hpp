@@ -3,7 +3,8 @@
 // Tags are known only once they range, and the fixes are made on Fast DDS's receive thread (the
 // range reader delivers in the listener), where no DDS entity may be created: Fast DDS 2.9 stops
 // there for good. So a tag's writer is made on a thread of this class's own, and the tag's first
-// poses wait for it there; after that, publish() writes at once on the caller's thread.
+// poses wait for it there; after that, publish() writes at once on the caller's thread. The
+// topics are volatile: a pose is written only while some reader is matched.
 #pragma once
 
 #include <condition_variable>
