@@ -17,9 +17,7 @@ namespace uwb::launch {
 namespace {
 namespace msg = uwb_msgs::msg;
 
-double now_s() {
-  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
-}
+using dds::wall_now_s;
 }  // namespace
 
 struct DemoMonitor::Impl {
@@ -28,7 +26,7 @@ struct DemoMonitor::Impl {
         maps(participant, dds::kAnchors,
              [this](const msg::AnchorMap& m) {
                SeenMap s;
-               s.received = now_s();
+               s.received = wall_now_s();
                s.stamp = dds::to_seconds(m.header().stamp());
                s.calibration_id = m.calibration_id();
                s.request_id = m.request_id();
@@ -44,7 +42,7 @@ struct DemoMonitor::Impl {
         fixes(participant, dds::kTags,
               [this](const msg::TagFix& f) {
                 SeenFix s;
-                s.received = now_s();
+                s.received = wall_now_s();
                 s.stamp = dds::to_seconds(f.header().stamp());
                 s.tag = f.tag();
                 s.position = dds::to_vector(f.position());
@@ -56,13 +54,13 @@ struct DemoMonitor::Impl {
               }),
         statuses(participant, dds::kCalibrationStatusLog,
                  [this](const msg::CalibrationStatus& st) {
-                   SeenStatus s{now_s(), dds::to_seconds(st.header().stamp()), st.request_id(), st.state(),
+                   SeenStatus s{wall_now_s(), dds::to_seconds(st.header().stamp()), st.request_id(), st.state(),
                                 st.progress(), st.message()};
                    std::lock_guard<std::mutex> l(mutex);
                    log.statuses.push_back(std::move(s));
                  }),
         commands(participant, dds::kCalibrationCommand, [this](const msg::CalibrationCommand& c) {
-          SeenCommand s{now_s(), dds::to_seconds(c.header().stamp()), c.command(), c.request_id()};
+          SeenCommand s{wall_now_s(), dds::to_seconds(c.header().stamp()), c.command(), c.request_id()};
           std::lock_guard<std::mutex> l(mutex);
           log.commands.push_back(s);
         }) {}

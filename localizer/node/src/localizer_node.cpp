@@ -47,10 +47,6 @@ std::string map_problem(const msg::AnchorMap& m) {
   return {};
 }
 
-double wall_now_s() {
-  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
-}
-
 }  // namespace
 
 localization::Options solver_options(const config::Deployment& deployment) {
@@ -275,7 +271,7 @@ void LocalizerNode::on_ranges(const msg::RangeArray& r) {
       stats_.duplicate_ranges += duplicate;
       if (stamp_s > 0.0) {
         LastUpdate& last = last_update_[tag];
-        const bool clock_stepped_back = last.stamp_s >= wall_now_s() + 5.0;
+        const bool clock_stepped_back = last.stamp_s >= dds::wall_now_s() + 5.0;
         const bool older = stamp_s < last.stamp_s;
         const bool repeated = stamp_s == last.stamp_s && signature == last.ranges;
         if ((older || repeated) && !clock_stepped_back) {
