@@ -61,7 +61,8 @@ macro(uwb_add_if_present dir)
 endmacro()
 
 # DDS-free libraries
-uwb_add_if_present(qos)            # deployment file loader (yaml-cpp) and QoS profiles
+uwb_add_if_present(qos)            # Fast DDS XML QoS profiles
+uwb_add_if_present(config)         # deployment file loader (yaml-cpp)
 uwb_add_if_present(app)            # what every executable shares: CLI, logging, signals
 uwb_add_if_present(calibrator)     # anchor self-calibration (Ceres)
 uwb_add_if_present(localizer)      # tag multilateration

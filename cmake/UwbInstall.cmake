@@ -29,7 +29,7 @@ install(TARGETS ${_uwb_targets} EXPORT uwb_autocalTargets
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
 # Public headers of every library folder.
-foreach(dir qos app dds viz calibrator localizer bridge sim propagation
+foreach(dir config app dds viz calibrator localizer bridge sim propagation
             calibrator/node localizer/node bridge/node)
   if(EXISTS ${PROJECT_SOURCE_DIR}/${dir}/include)
     install(DIRECTORY ${PROJECT_SOURCE_DIR}/${dir}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

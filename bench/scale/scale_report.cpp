@@ -109,8 +109,12 @@ void write_markdown(const ScaleResult& r, const std::string& file) {
                    r.per_tag_min_ratio);
   f << fmt::format("| tags short of due (by more than 1) | {} |\n", r.tags_short);
   f << fmt::format("| fixes missing from stamp gaps (> 1.5 periods) | {} |\n", r.fixes_missing_gaps);
-  f << fmt::format("| latency bridge read -> fix received, p50 / p99 / max | {:.2f} / {:.2f} / {:.1f} ms |\n\n",
+  f << fmt::format("| latency bridge read -> fix received, p50 / p99 / max | {:.2f} / {:.2f} / {:.1f} ms |\n",
                    r.latency.p50_ms, r.latency.p99_ms, r.latency.max_ms);
+  for (const ProcessSummary& p : r.processes)
+    if (p.name == "uwb_localizer" && r.fixes_delivered > 0)
+      f << fmt::format("| **uwb_localizer CPU per fix delivered** | **{:.1f} µs** |\n", 1e6 * p.cpu_s / r.fixes_delivered);
+  f << "\n";
   f << "| process | CPU % of one core | RSS start MiB | RSS end MiB | RSS max MiB | RSS slope MiB/min |\n"
        "|---|---:|---:|---:|---:|---:|\n";
   double cpu = 0, rss = 0;

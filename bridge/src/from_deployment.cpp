@@ -4,25 +4,12 @@
 
 namespace uwb::bridge {
 
-namespace {
-
-Protocol protocol_of(config::Protocol p) {
-  switch (p) {
-    case config::Protocol::TiersAutocal: return Protocol::TiersAutocal;
-    case config::Protocol::PansShell: return Protocol::PansShell;
-    case config::Protocol::PansTlv: return Protocol::PansTlv;
-  }
-  return Protocol::TiersAutocal;
-}
-
-}  // namespace
-
 DeviceSettings device_settings(const config::Deployment& d, const config::DeviceConfig& dev) {
   DeviceSettings s;
   s.port = dev.port;
   s.baud = dev.baud;
-  s.protocol = protocol_of(dev.protocol);
-  s.role = dev.role == config::Role::Tag ? DeviceRole::Tag : DeviceRole::Anchor;
+  s.protocol = dev.protocol;
+  s.role = dev.role;
   s.id = dev.id;
   s.correction = RangeCorrection{dev.range_scale, dev.range_offset};
   s.anchor_ids.reserve(d.anchors.size());

@@ -1,19 +1,7 @@
-// The strings of the bridge's enums (device kinds and states).
-#include "uwb/bridge/device_kind.hpp"
+// The strings of the bridge's enums (device states; device kinds: device_kind.hpp).
 #include "uwb/bridge/device_status.hpp"
 
 namespace uwb::bridge {
-
-const char* to_string(Protocol p) {
-  switch (p) {
-    case Protocol::TiersAutocal: return "tiers-autocal";
-    case Protocol::PansShell: return "pans-shell";
-    case Protocol::PansTlv: return "pans-tlv";
-  }
-  return "?";
-}
-
-const char* to_string(DeviceRole r) { return r == DeviceRole::Anchor ? "anchor" : "tag"; }
 
 const char* to_string(DeviceState s) {
   switch (s) {

@@ -19,7 +19,7 @@ LoadResult load_ranges(const AnchorRange* ranges, std::size_t count, const Optio
   for (std::size_t k = 0; k < count; ++k) {
     const AnchorRange& r = ranges[k];
     const bool valid =
-        std::isfinite(r.distance_m) && r.distance_m >= 0.0 && r.distance_m <= options.max_range_m &&
+        usable_distance(r.distance_m, options) &&
         std::isfinite(r.stddev_m) && r.stddev_m >= 0.0 && r.anchor_position.allFinite() &&
         r.anchor_covariance.allFinite() && (r.anchor_covariance.diagonal().array() >= 0.0).all() &&
         std::isfinite(r.range_offset_m) && std::isfinite(r.range_offset_variance_m2) &&

@@ -1,30 +1,30 @@
 # Monte Carlo accuracy / outlier / covariance tests (fixed seeds, ~1 s in RelWithAsserts) and the
 # degenerate-input tests.
 add_executable(test_localizer
-  test_accuracy.cpp
-  test_anchor_offset_learner.cpp
-  test_ambiguity.cpp
-  test_chi_square.cpp
-  test_concurrency.cpp
-  test_covariance.cpp
-  test_degenerate.cpp
-  test_offset.cpp
-  test_offset_monte_carlo.cpp
-  test_outliers.cpp
-  test_tag_offset_tracker.cpp
+  accuracy_test.cpp
+  anchor_offset_learner_test.cpp
+  ambiguity_test.cpp
+  chi_square_test.cpp
+  concurrency_test.cpp
+  covariance_test.cpp
+  degenerate_test.cpp
+  offset_test.cpp
+  offset_monte_carlo_test.cpp
+  outliers_test.cpp
+  tag_offset_tracker_test.cpp
 )
 target_link_libraries(test_localizer PRIVATE uwb::localization GTest::gtest_main Threads::Threads)
 uwb_warnings(test_localizer)
 gtest_discover_tests(test_localizer DISCOVERY_TIMEOUT 60)
 
 # Replaces global operator new to prove the hot path allocation-free: its own executable.
-add_executable(test_localizer_allocation test_allocation.cpp)
+add_executable(test_localizer_allocation allocation_test.cpp)
 target_link_libraries(test_localizer_allocation PRIVATE uwb::localization GTest::gtest_main)
 uwb_warnings(test_localizer_allocation)
 gtest_discover_tests(test_localizer_allocation DISCOVERY_TIMEOUT 60)
 
 # The localizer participant's DDS-free parts.
-add_executable(localizer_node_tests test_localizer_health.cpp)
+add_executable(localizer_node_tests localizer_health_test.cpp)
 target_link_libraries(localizer_node_tests PRIVATE uwb_localizer_node GTest::gtest_main)
 uwb_warnings(localizer_node_tests)
 gtest_discover_tests(localizer_node_tests DISCOVERY_TIMEOUT 60)

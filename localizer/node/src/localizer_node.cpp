@@ -237,8 +237,7 @@ void LocalizerNode::on_ranges(const msg::RangeArray& r) {
     uint64_t unknown = 0, invalid = 0, duplicate = 0;
     std::set<uint16_t> seen;
     for (const msg::Range* range : ranges) {
-      const float d = range->distance();
-      if (!std::isfinite(d) || d <= 0.0f || d > solver_.options().max_range_m) {
+      if (!localization::usable_distance(range->distance(), solver_.options())) {
         ++invalid;
         continue;
       }
@@ -284,7 +283,7 @@ void LocalizerNode::on_ranges(const msg::RangeArray& r) {
     }
     localization::Fix fix;
     const bool enough = input.size() >= 3;
-    if (enough) fix = solve_with_offset(tag, dds::to_seconds(stamp), input);
+    if (enough) fix = solve_with_offset(tag, dds::to_seconds(stamp), input);  // input: as solved
     {
       std::lock_guard<std::mutex> lock(mutex_);
       stats_.unknown_anchor_ranges += unknown;
@@ -298,27 +297,32 @@ void LocalizerNode::on_ranges(const msg::RangeArray& r) {
       continue;
     }
     publish_fix(tag, stamp, fix, map->calibration_id);
+    learn_from(tag, dds::to_seconds(stamp), input, fix);
   }
 }
 
 localization::Fix LocalizerNode::solve_with_offset(uint16_t tag, double stamp_s,
-                                                 const std::vector<localization::AnchorRange>& input) {
-  if (!(offsets_.options().initial_sigma_m > 0.0)) return solver_.solve(input);
+                                                 std::vector<localization::AnchorRange>& ranges) {
+  if (!(offsets_.options().initial_sigma_m > 0.0)) return solver_.solve(ranges);
   localization::OffsetPrior prior;
-  std::vector<localization::AnchorRange> ranges = input;
   {
     std::lock_guard<std::mutex> lock(offset_mutex_);
     prior = offsets_.prior(tag, stamp_s);
     // The learnt anchor offsets go onto the map's (with their variance) for this solve.
     if (learn_anchor_offsets_) anchor_offsets_.apply(ranges, stamp_s);
   }
-  const localization::Fix fix = solver_.solve(ranges, prior);
+  return solver_.solve(ranges, prior);
+}
+
+void LocalizerNode::learn_from(uint16_t tag, double stamp_s, const std::vector<localization::AnchorRange>& ranges,
+                               const localization::Fix& fix) {
+  if (!(offsets_.options().initial_sigma_m > 0.0)) return;
   std::lock_guard<std::mutex> lock(offset_mutex_);
   if (learn_anchor_offsets_ && anchor_offsets_.learn(tag, stamp_s, ranges, fix, solver_.options())) {
     anchor_offset_fixes_ = anchor_offsets_.fixes_learnt();
     log_anchor_offsets(stamp_s);
   }
-  if (!offsets_.update(tag, stamp_s, fix, solver_.options().dimensions)) return fix;
+  if (!offsets_.update(tag, stamp_s, fix, solver_.options().dimensions)) return;
   // Now and then per tag: what the tracker has learnt (the metres this tag's ranges read long).
   double& logged = offset_logged_s_[tag];
   if (stamp_s - logged >= kOffsetLogPeriodS || stamp_s < logged) {
@@ -327,7 +331,6 @@ localization::Fix LocalizerNode::solve_with_offset(uint16_t tag, double stamp_s,
     spdlog::info("tag {:04x}: range offset {:+.3f} m (sd {:.3f}) from {} updates", tag, state->mean_m,
                  std::sqrt(state->variance_m2), state->updates);
   }
-  return fix;
 }
 
 void LocalizerNode::publish_fix(uint16_t tag, const builtin_interfaces::msg::Time& stamp,

@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -67,7 +68,7 @@ struct Options {
   // be left out too.
   bool outliers_long_only = false;
   int max_iterations = 20;      // Gauss-Newton iterations per solve
-  double max_range_m = 1000.0;  // ranges above this (or negative, NaN, inf) are dropped
+  double max_range_m = 1000.0;  // ranges above this (or 0, negative, NaN, inf) are dropped: usable_distance()
   // Ambiguity test: the mirror image of the fix across the anchors' best-fit plane (3-D) / line
   // (2-D) is tried too (one cost evaluation gates it; it can only fit when the anchors are close
   // to that plane / line); a distinct consistent minimum there makes the fix ambiguous.
@@ -79,6 +80,12 @@ struct Options {
   // estimate; the likeliest member alone is metres off when it is the wrong one).
   bool refuse_ambiguous = true;
 };
+
+// The one rule for a measured distance the localizer takes (the node counts the others as
+// invalid before it looks the anchor up): finite, above 0, at most max_range_m.
+inline bool usable_distance(double distance_m, const Options& options) noexcept {
+  return std::isfinite(distance_m) && distance_m > 0.0 && distance_m <= options.max_range_m;
+}
 
 enum class FixStatus : std::uint8_t {
   kOk = 0,

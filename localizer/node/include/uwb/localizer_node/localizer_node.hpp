@@ -70,9 +70,11 @@ class LocalizerNode {
   void on_map(const uwb_msgs::msg::AnchorMap& msg, bool propagated);
   void on_ranges(const uwb_msgs::msg::RangeArray& msg);
   // Solves with the tag's offset prior from offsets_ and the anchors' learnt offsets from
-  // anchor_offsets_, and feeds the fix back to both.
-  localization::Fix solve_with_offset(uint16_t tag, double stamp_s,
-                                      const std::vector<localization::AnchorRange>& input);
+  // anchor_offsets_ (`ranges`: the input with those applied, as solved).
+  localization::Fix solve_with_offset(uint16_t tag, double stamp_s, std::vector<localization::AnchorRange>& ranges);
+  // Feeds a published fix back to both (after its TagFix is written: it does not change the fix).
+  void learn_from(uint16_t tag, double stamp_s, const std::vector<localization::AnchorRange>& ranges,
+                  const localization::Fix& fix);
   // Gives the anchor offset learner the map in use (it resets when the anchors or their offsets
   // changed). Called with mutex_ held; takes offset_mutex_ (always in that order).
   void set_learner_map(const std::vector<localization::AnchorOffsetLearner::MapAnchor>& anchors,

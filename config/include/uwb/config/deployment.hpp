@@ -13,6 +13,7 @@
 #include <Eigen/Core>
 #include <yaml-cpp/yaml.h>
 
+#include "uwb/bridge/device_kind.hpp"
 #include "uwb/config/security.hpp"
 
 namespace uwb::config {
@@ -31,11 +32,10 @@ struct AnchorConfig {
                                             // (e.g. /robot1/odom); empty = none
 };
 
-enum class Protocol { TiersAutocal, PansShell, PansTlv };
-enum class Role { Anchor, Tag };
-
-const char* to_string(Protocol p);
-const char* to_string(Role r);
+// A device's protocol and role: the bridge's enums (uwb/bridge/device_kind.hpp, header-only).
+using bridge::Protocol;
+using Role = bridge::DeviceRole;
+using bridge::to_string;
 
 struct DeviceConfig {
   std::string port;

@@ -229,17 +229,6 @@ TfConfig read_tf(const Reader& r, const YAML::Node& n) {
 
 }  // namespace
 
-const char* to_string(Protocol p) {
-  switch (p) {
-    case Protocol::TiersAutocal: return "tiers-autocal";
-    case Protocol::PansShell: return "pans-shell";
-    case Protocol::PansTlv: return "pans-tlv";
-  }
-  return "?";
-}
-
-const char* to_string(Role r) { return r == Role::Anchor ? "anchor" : "tag"; }
-
 bool Deployment::uses_odometry() const {
   for (const auto& a : anchors)
     if (!a.odometry_topic.empty()) return true;
