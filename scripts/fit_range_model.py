@@ -62,23 +62,28 @@ def tiers():
 
 
 def lias():
+    """Per (tag, anchor) pair: the median range error against the truth, its SD and the median
+    true distance; the design of per-tag plus per-anchor offsets."""
     d = os.path.join(ROOT, "lias_static_pos4")
     amap = {int(r[0]): np.array([float(v) for v in r[1:4]]) for r in rows(os.path.join(d, "map.txt"))}
     truth = {int(r[0]): np.array([float(v) for v in r[2:5]]) for r in rows(os.path.join(d, "tags_truth.txt"))}
     pairs = {}
     for r in rows(os.path.join(d, "tags.txt")):
         seq, tag, anchor = int(r[0]), int(r[1]), int(r[2])
-        pairs.setdefault((tag, anchor), []).append(float(r[3]) - np.linalg.norm(truth[seq] - amap[anchor]))
+        true = np.linalg.norm(truth[seq] - amap[anchor])
+        pairs.setdefault((tag, anchor), []).append((float(r[3]) - true, true))
     tags = sorted({t for t, _ in pairs})
     anchors = sorted(amap)
     design, y, sd, dist = [], [], [], []
     for (t, a), v in sorted(pairs.items()):
+        v = np.array(v)
         row = np.zeros(len(tags) + len(anchors))
         row[tags.index(t)] = row[len(tags) + anchors.index(a)] = 1.0
         design.append(row)
-        y.append(np.median(v))
-        sd.append(np.std(v))
-    return tags, anchors, np.array(design), np.array(y), np.array(sd)
+        y.append(np.median(v[:, 0]))
+        sd.append(np.std(v[:, 0]))
+        dist.append(np.median(v[:, 1]))
+    return tags, anchors, np.array(design), np.array(y), np.array(sd), np.array(dist)
 
 
 def slope_with_se(design, y, x):
@@ -89,28 +94,6 @@ def slope_with_se(design, y, x):
     dof = len(y) - np.linalg.matrix_rank(a)
     cov = (e @ e / dof) * np.linalg.pinv(a.T @ a)
     return coef[-1], math.sqrt(cov[-1, -1])
-
-
-def lias_distance_trend(tags):
-    """LIAS: per-tag offsets and a slope in the true distance (per-anchor offsets would absorb it:
-    the tags stand together, so each anchor is seen at one distance)."""
-    d = os.path.join(ROOT, "lias_static_pos4")
-    amap = {int(r[0]): np.array([float(v) for v in r[1:4]]) for r in rows(os.path.join(d, "map.txt"))}
-    truth = {int(r[0]): np.array([float(v) for v in r[2:5]]) for r in rows(os.path.join(d, "tags_truth.txt"))}
-    pairs = {}
-    for r in rows(os.path.join(d, "tags.txt")):
-        seq, tag, anchor = int(r[0]), int(r[1]), int(r[2])
-        true = np.linalg.norm(truth[seq] - amap[anchor])
-        pairs.setdefault((tag, anchor), []).append((float(r[3]) - true, true))
-    design, y, dist = [], [], []
-    for (t, _), v in sorted(pairs.items()):
-        v = np.array(v)
-        row = np.zeros(len(tags))
-        row[tags.index(t)] = 1.0
-        design.append(row)
-        y.append(np.median(v[:, 0]))
-        dist.append(np.median(v[:, 1]))
-    return slope_with_se(np.array(design), np.array(y), np.array(dist))
 
 
 def main():
@@ -127,7 +110,7 @@ def main():
     print(f"  sample SD within a pair: median {np.median(sd):.3f} m")
     k, k_se = slope_with_se(design, y, dist)
     print(f"  residual vs distance (fit with the offsets): slope {k * 100:+.1f} +- {k_se * 100:.1f} cm/m")
-    tags, anchors, d2, y2, sd2 = lias()
+    tags, anchors, d2, y2, sd2, dist2 = lias()
     o2_ls = np.linalg.lstsq(d2, y2, rcond=None)[0]
     e2_ls = y2 - d2 @ o2_ls
     _, e2, core_l = robust_fit(d2, y2)
@@ -138,7 +121,9 @@ def main():
           f"(dof-corrected); robust core sigma {core_l:.3f} m")
     a_off = o2_ls[len(tags):] - o2_ls[len(tags):].mean()
     print(f"  anchor offsets about their mean: SD {a_off.std(ddof=1):.3f} m; sample SD within a pair: median {np.median(sd2):.3f} m")
-    k2, k2_se = lias_distance_trend(tags)
+    # Per-tag offsets only beside the slope: per-anchor ones would absorb it (the tags stand
+    # together, so each anchor is seen at about one distance).
+    k2, k2_se = slope_with_se(d2[:, :len(tags)], y2, dist2)
     print(f"  residual vs distance (per-tag offsets beside it): slope {k2 * 100:+.1f} +- {k2_se * 100:.1f} cm/m")
     print(f"pooled core systematic sigma: {math.sqrt((core_t ** 2 + core_l ** 2) / 2):.3f} m; "
           f"offset spread: {math.sqrt((o_ls.std(ddof=1) ** 2 + a_off.std(ddof=1) ** 2) / 2):.3f} m")

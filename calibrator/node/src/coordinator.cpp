@@ -5,6 +5,8 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include "uwb/dds/wall_clock.hpp"
+
 namespace uwb::calibrator_node {
 
 namespace {
@@ -97,7 +99,7 @@ Coordinator::Actions Coordinator::on_round(uint32_t round, double stamp_s, doubl
   ++stats_.rounds;
   // Out of order or repeated: a round not after the last one taken would publish an older map as
   // the newest. A last stamp far ahead of the clock means the clock was stepped back: take it.
-  if (stamp_s > 0.0 && stamp_s <= last_round_stamp_s_ && last_round_stamp_s_ < wall_now_s + 5.0) {
+  if (stamp_s > 0.0 && stamp_s <= last_round_stamp_s_ && !dds::clock_set_back(last_round_stamp_s_, wall_now_s)) {
     ++stats_.stale_rounds;
     spdlog::warn("round {} dropped: stamped {:.3f}, not after the last round taken ({:.3f}): out of order or "
                  "repeated", round, stamp_s, last_round_stamp_s_);

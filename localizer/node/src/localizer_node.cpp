@@ -270,7 +270,7 @@ void LocalizerNode::on_ranges(const msg::RangeArray& r) {
       stats_.duplicate_ranges += duplicate;
       if (stamp_s > 0.0) {
         LastUpdate& last = last_update_[tag];
-        const bool clock_stepped_back = last.stamp_s >= dds::wall_now_s() + 5.0;
+        const bool clock_stepped_back = dds::clock_set_back(last.stamp_s, dds::wall_now_s());
         const bool older = stamp_s < last.stamp_s;
         const bool repeated = stamp_s == last.stamp_s && signature == last.ranges;
         if ((older || repeated) && !clock_stepped_back) {
