@@ -233,72 +233,88 @@ void LocalizerNode::on_ranges(const msg::RangeArray& r) {
   }
   std::vector<localization::AnchorRange> input;
   for (const auto& [tag, ranges] : by_tag) {
-    input.clear();
-    uint64_t unknown = 0, invalid = 0, duplicate = 0;
-    std::set<uint16_t> seen;
-    for (const msg::Range* range : ranges) {
-      if (!localization::usable_distance(range->distance(), solver_.options())) {
-        ++invalid;
-        continue;
-      }
-      if (!seen.insert(range->responder()).second) {
-        ++duplicate;
-        continue;
-      }
-      const auto it = map->anchors.find(range->responder());
-      if (it == map->anchors.end()) {
-        ++unknown;
-        continue;
-      }
-      localization::AnchorRange in = it->second;
-      in.distance_m = range->distance();
-      in.stddev_m = range->stddev();
-      input.push_back(in);
-    }
     const builtin_interfaces::msg::Time stamp =
         ranges.front()->stamp().sec() != 0 || ranges.front()->stamp().nanosec() != 0 ? ranges.front()->stamp()
                                                                                      : r.header().stamp();
-    {
-      // Out of order or repeated: an update before the tag's last one, or the same update again.
-      // Two different updates may share a stamp (a bridge stamps the lines of one read() alike).
-      // A last stamp far ahead of the clock means the clock was stepped back: start over.
-      const double stamp_s = dds::to_seconds(stamp);
-      std::vector<std::pair<uint16_t, float>> signature;
-      for (const msg::Range* range : ranges) signature.emplace_back(range->responder(), range->distance());
-      std::lock_guard<std::mutex> lock(mutex_);
-      stats_.invalid_ranges += invalid;
-      stats_.duplicate_ranges += duplicate;
-      if (stamp_s > 0.0) {
-        LastUpdate& last = last_update_[tag];
-        const bool clock_stepped_back = dds::clock_set_back(last.stamp_s, dds::wall_now_s());
-        const bool older = stamp_s < last.stamp_s;
-        const bool repeated = stamp_s == last.stamp_s && signature == last.ranges;
-        if ((older || repeated) && !clock_stepped_back) {
-          ++stats_.stale_updates;
-          continue;
-        }
-        last.stamp_s = stamp_s;
-        last.ranges = std::move(signature);
-      }
-    }
-    localization::Fix fix;
-    const bool enough = input.size() >= 3;
-    if (enough) fix = solve_with_offset(tag, dds::to_seconds(stamp), input);  // input: as solved
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      stats_.unknown_anchor_ranges += unknown;
-      if (!enough) ++stats_.too_few_anchors;
-      else if (!fix.ok) ++stats_.unsolved;
-      else if (fix.rejected_anchor_id) ++stats_.outliers_rejected;
-    }
-    if (!enough) continue;
-    if (!fix.ok) {
-      spdlog::debug("tag {:04x}: no fix: {}", tag, fix.reason);
+    on_tag_update(tag, ranges, stamp, *map, input);
+  }
+}
+
+// The map's view of the ranges: usable distances, one per anchor, to anchors of the map.
+LocalizerNode::RangeCounts LocalizerNode::collect_ranges(const std::vector<const msg::Range*>& ranges, const Map& map,
+                                                         std::vector<localization::AnchorRange>& input) const {
+  RangeCounts counts;
+  input.clear();
+  std::set<uint16_t> seen;
+  for (const msg::Range* range : ranges) {
+    if (!localization::usable_distance(range->distance(), solver_.options())) {
+      ++counts.invalid;
       continue;
     }
-    publish_fix(tag, stamp, fix, map->calibration_id);
-    learn_from(tag, dds::to_seconds(stamp), input, fix);
+    if (!seen.insert(range->responder()).second) {
+      ++counts.duplicate;
+      continue;
+    }
+    const auto it = map.anchors.find(range->responder());
+    if (it == map.anchors.end()) {
+      ++counts.unknown;
+      continue;
+    }
+    localization::AnchorRange in = it->second;
+    in.distance_m = range->distance();
+    in.stddev_m = range->stddev();
+    input.push_back(in);
   }
+  return counts;
+}
+
+// Out of order or repeated: an update before the tag's last one, or the same update again. Two
+// different updates may share a stamp (a bridge stamps the lines of one read() alike). A last
+// stamp far ahead of the clock means the clock was set back: start over. mutex_ held.
+bool LocalizerNode::take_stamp(uint16_t tag, double stamp_s, const std::vector<const msg::Range*>& ranges) {
+  if (!(stamp_s > 0.0)) return true;
+  std::vector<std::pair<uint16_t, float>> signature;
+  for (const msg::Range* range : ranges) signature.emplace_back(range->responder(), range->distance());
+  LastUpdate& last = last_update_[tag];
+  const bool older = stamp_s < last.stamp_s;
+  const bool repeated = stamp_s == last.stamp_s && signature == last.ranges;
+  if ((older || repeated) && !dds::clock_set_back(last.stamp_s, dds::wall_now_s())) {
+    ++stats_.stale_updates;
+    return false;
+  }
+  last.stamp_s = stamp_s;
+  last.ranges = std::move(signature);
+  return true;
+}
+
+void LocalizerNode::on_tag_update(uint16_t tag, const std::vector<const msg::Range*>& ranges,
+                                  const builtin_interfaces::msg::Time& stamp, const Map& map,
+                                  std::vector<localization::AnchorRange>& input) {
+  const RangeCounts counts = collect_ranges(ranges, map, input);
+  const double stamp_s = dds::to_seconds(stamp);
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stats_.invalid_ranges += counts.invalid;
+    stats_.duplicate_ranges += counts.duplicate;
+    if (!take_stamp(tag, stamp_s, ranges)) return;
+  }
+  localization::Fix fix;
+  const bool enough = input.size() >= 3;
+  if (enough) fix = solve_with_offset(tag, stamp_s, input);  // input: as solved
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stats_.unknown_anchor_ranges += counts.unknown;
+    if (!enough) ++stats_.too_few_anchors;
+    else if (!fix.ok) ++stats_.unsolved;
+    else if (fix.rejected_anchor_id) ++stats_.outliers_rejected;
+  }
+  if (!enough) return;
+  if (!fix.ok) {
+    spdlog::debug("tag {:04x}: no fix: {}", tag, fix.reason);
+    return;
+  }
+  publish_fix(tag, stamp, fix, map.calibration_id);
+  learn_from(tag, stamp_s, input, fix);
 }
 
 localization::Fix LocalizerNode::solve_with_offset(uint16_t tag, double stamp_s,

@@ -69,6 +69,15 @@ class LocalizerNode {
   struct Map;
   void on_map(const uwb_msgs::msg::AnchorMap& msg, bool propagated);
   void on_ranges(const uwb_msgs::msg::RangeArray& msg);
+  struct RangeCounts {
+    uint64_t invalid = 0, duplicate = 0, unknown = 0;
+  };
+  RangeCounts collect_ranges(const std::vector<const uwb_msgs::msg::Range*>& ranges, const Map& map,
+                             std::vector<localization::AnchorRange>& input) const;
+  bool take_stamp(uint16_t tag, double stamp_s, const std::vector<const uwb_msgs::msg::Range*>& ranges);
+  void on_tag_update(uint16_t tag, const std::vector<const uwb_msgs::msg::Range*>& ranges,
+                     const builtin_interfaces::msg::Time& stamp, const Map& map,
+                     std::vector<localization::AnchorRange>& input);
   // Solves with the tag's offset prior from offsets_ and the anchors' learnt offsets from
   // anchor_offsets_ (`ranges`: the input with those applied, as solved).
   localization::Fix solve_with_offset(uint16_t tag, double stamp_s, std::vector<localization::AnchorRange>& ranges);
