@@ -155,7 +155,6 @@ void CalibratorNode::on_diagnostics(const diagnostic_msgs::msg::DiagnosticArray&
   const std::vector<dds::Diagnostic> statuses = dds::from_diagnostic_array(diagnostics);
   locked([&] {
     for (const dds::Diagnostic& status : statuses) coordinator_.on_diagnostic(status, now);
-    return 0;
   });
 }
 

@@ -50,12 +50,11 @@ Coordinator::Actions Coordinator::on_start(uint32_t request_id, uint16_t measure
     out.statuses.push_back({request_id_, State::Failed, 0.0f, fmt::format("superseded by request {}", request_id)});
     ++stats_.failures;
   }
-  Actions started = start(request_id, mpp, now);
-  out.statuses.insert(out.statuses.end(), started.statuses.begin(), started.statuses.end());
+  start(request_id, mpp, now, out);
   return out;
 }
 
-Coordinator::Actions Coordinator::start(uint32_t request_id, uint16_t mpp, Clock::time_point now) {
+void Coordinator::start(uint32_t request_id, uint16_t mpp, Clock::time_point now, Actions& out) {
   phase_ = Phase::Measuring;
   request_id_ = request_id;
   measurements_per_pair_ = mpp;
@@ -63,7 +62,7 @@ Coordinator::Actions Coordinator::start(uint32_t request_id, uint16_t mpp, Clock
   last_progress_ = now;
   last_round_ = now;  // a period starts again from a request
   spdlog::info("request {}: measuring ({} measurements per pair)", request_id, mpp);
-  return {{{request_id, State::Measuring, 0.0f, ""}}, false, std::nullopt};
+  out.statuses.push_back({request_id, State::Measuring, 0.0f, ""});
 }
 
 bool Coordinator::already_taken(uint32_t request_id) {

@@ -24,8 +24,8 @@ void TagPoseWriters::publish(uint16_t tag, const Pose& pose) {
     std::lock_guard<std::mutex> lock(mutex_);
     const auto it = writers_.find(tag);
     if (it == writers_.end()) {
-      pending_.emplace_back(tag, pose);
-      wake_.notify_one();
+      // A writer made now has no reader matched yet: this pose would be left out by it anyway.
+      if (wanted_.insert(tag).second) wake_.notify_one();
       return;
     }
     writer = it->second.get();
@@ -36,32 +36,19 @@ void TagPoseWriters::publish(uint16_t tag, const Pose& pose) {
 void TagPoseWriters::run() {
   std::unique_lock<std::mutex> lock(mutex_);
   while (true) {
-    wake_.wait(lock, [this] { return stopping_ || !pending_.empty(); });
+    wake_.wait(lock, [this] { return stopping_ || !wanted_.empty(); });
     if (stopping_) return;
-    std::vector<std::pair<uint16_t, Pose>> poses;
-    poses.swap(pending_);
+    const uint16_t tag = *wanted_.begin();
     lock.unlock();
-    for (const auto& [tag, pose] : poses) {
-      PoseWriter* writer = nullptr;
-      {
-        std::lock_guard<std::mutex> find(mutex_);
-        const auto it = writers_.find(tag);
-        if (it != writers_.end()) writer = it->second.get();
-      }
-      if (writer == nullptr) {
-        try {
-          auto made = std::make_unique<PoseWriter>(participant_, dds::tag_pose_topic(tag), dds::kTagPoseProfile);
-          writer = made.get();
-          std::lock_guard<std::mutex> keep(mutex_);
-          writers_.emplace(tag, std::move(made));
-        } catch (const std::exception& e) {
-          spdlog::error("tag {:04x}: no pose writer: {}", tag, e.what());
-          continue;
-        }
-      }
-      writer->publish_if_read(pose);
+    std::unique_ptr<PoseWriter> made;
+    try {
+      made = std::make_unique<PoseWriter>(participant_, dds::tag_pose_topic(tag), dds::kTagPoseProfile);
+    } catch (const std::exception& e) {
+      spdlog::error("tag {:04x}: no pose writer: {}", tag, e.what());
     }
     lock.lock();
+    wanted_.erase(tag);
+    if (made) writers_.emplace(tag, std::move(made));
   }
 }
 

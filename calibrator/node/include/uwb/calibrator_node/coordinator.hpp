@@ -92,7 +92,7 @@ class Coordinator {
 
  private:
   bool already_taken(uint32_t request_id);
-  Actions start(uint32_t request_id, uint16_t measurements_per_pair, Clock::time_point now);
+  void start(uint32_t request_id, uint16_t measurements_per_pair, Clock::time_point now, Actions& out);
   void measuring_tick(Clock::time_point now, Actions& out);
   bool commands_settled(Clock::time_point now, int command_readers);
   double expected_round_s(uint16_t measurements_per_pair) const;

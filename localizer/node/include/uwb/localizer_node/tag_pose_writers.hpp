@@ -2,9 +2,10 @@
 //
 // Tags are known only once they range, and the fixes are made on Fast DDS's receive thread (the
 // range reader delivers in the listener), where no DDS entity may be created: Fast DDS 2.9 stops
-// there for good. So a tag's writer is made on a thread of this class's own, and the tag's first
-// poses wait for it there; after that, publish() writes at once on the caller's thread. The
-// topics are volatile: a pose is written only while some reader is matched.
+// there for good. So a tag's writer is made on a thread of this class's own; after that,
+// publish() writes at once on the caller's thread. The topics are volatile: a pose is written
+// only while some reader is matched, so the poses before the writer exists are left out, as a
+// writer made just then would leave them out too.
 #pragma once
 
 #include <condition_variable>
@@ -12,9 +13,8 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <set>
 #include <thread>
-#include <utility>
-#include <vector>
 
 #include <geometry_msgs/msg/PoseWithCovarianceStampedPubSubTypes.h>
 
@@ -40,10 +40,10 @@ class TagPoseWriters {
   void run();
 
   dds::Participant& participant_;
-  std::mutex mutex_;  // guards writers_ (entries are never removed: their pointers stay valid), pending_
+  std::mutex mutex_;  // guards writers_ (entries are never removed: their pointers stay valid), wanted_
   std::condition_variable wake_;
   std::map<uint16_t, std::unique_ptr<PoseWriter>> writers_;
-  std::vector<std::pair<uint16_t, Pose>> pending_;  // poses of tags whose writer is not made yet
+  std::set<uint16_t> wanted_;  // tags whose writer is not made yet
   bool stopping_ = false;
   std::thread thread_;  // last: starts when the rest exists
 };
