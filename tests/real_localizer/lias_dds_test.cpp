@@ -36,6 +36,7 @@ using namespace std::chrono_literals;
 namespace msg = uwb_msgs::msg;
 
 constexpr int kDomain = uwb::test::domain::kLocalizerRealRun;
+constexpr std::uint16_t kProbeTag = 0xfffe;  // not a tag of the run
 constexpr double kStampBaseS = 1000.0;  // recorded times start at 0; a zero stamp means "none"
 
 using Key = std::tuple<std::uint16_t, std::int32_t, std::uint32_t>;  // tag, sec, nanosec
@@ -103,17 +104,33 @@ TEST_P(LiasOverDds, EveryUpdateFixedAsInTheLibraryReplay) {
   ASSERT_TRUE(maps.publish(map_of(run)));
   std::mutex mutex;
   std::map<Key, msg::TagFix> fixes;
+  int probe_fixes = 0;
   dds::Reader<msg::TagFixPubSubType> reader(participant, dds::kTags, [&](const msg::TagFix& f) {
     std::lock_guard<std::mutex> lock(mutex);
-    fixes[Key{f.tag(), f.header().stamp().sec(), f.header().stamp().nanosec()}] = f;
+    if (f.tag() == kProbeTag) ++probe_fixes;
+    else fixes[Key{f.tag(), f.header().stamp().sec(), f.header().stamp().nanosec()}] = f;
   });
   test::Process localizer("uwb_localizer", {"--config", cfg}, dir.file("localizer.log"),
                           {{"ROS_DOMAIN_ID", std::to_string(domain)}});
   ASSERT_TRUE(test::eventually(
       [&] { return ranges.matched_readers() > 0 && reader.matched_writers() > 0; }, 10s))
       << localizer.output();
-  // The map comes from transient local history; wait for it before the run starts.
-  ASSERT_TRUE(test::eventually([&] { return localizer.output().find("anchor map 1") != std::string::npos; }, 10s))
+  // Both ends matched is not yet the whole path: the localizer's TagFix writer may match this
+  // reader later than this reader matched it, and fixes written before then never come back (the
+  // paced replay below would wait for them forever). A probe tag, stamped before the run, is sent
+  // until one of its fixes arrives; that also proves the map (transient local) has been taken.
+  TagUpdate probe = run.updates.front();
+  probe.tag = kProbeTag;
+  probe.stamp_s -= 100.0;
+  ASSERT_TRUE(test::eventually(
+      [&] {
+        probe.stamp_s += 0.01;  // a new update each time (a repeated one is dropped), before the run
+        ranges.publish(ranges_of(probe));
+        std::this_thread::sleep_for(50ms);
+        std::lock_guard<std::mutex> lock(mutex);
+        return probe_fixes > 0;
+      },
+      10s))
       << localizer.output();
   const auto count = [&] {
     std::lock_guard<std::mutex> lock(mutex);
@@ -127,12 +144,12 @@ TEST_P(LiasOverDds, EveryUpdateFixedAsInTheLibraryReplay) {
     ASSERT_TRUE(ranges.publish(ranges_of(u)));
     ++sent;
     if (sent > count() + 50) {
-      ASSERT_TRUE(test::eventually([&] { return count() + 10 >= sent; }, 10s)) << count() << " fixes of " << sent;
+      ASSERT_TRUE(test::eventually([&] { return count() + 10 >= sent; }, 10s)) << count() << " fixes of " << sent << "\n" << localizer.output();
     }
     std::this_thread::sleep_for(300us);
   }
   EXPECT_TRUE(test::eventually([&] { return count() >= run.updates.size(); }, 20s))
-      << count() << " fixes of " << run.updates.size();
+      << count() << " fixes of " << run.updates.size() << "\n" << localizer.output();
   EXPECT_EQ(localizer.stop(), 0);
 
   std::lock_guard<std::mutex> lock(mutex);
