@@ -17,6 +17,7 @@ add_library(uwb_calibration STATIC
   src/relocalization.cpp
   src/robust_search.cpp
   src/round_preparation.cpp
+  src/suspect_places.cpp
 )
 add_library(uwb::calibration ALIAS uwb_calibration)
 target_include_directories(uwb_calibration

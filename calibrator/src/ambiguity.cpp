@@ -93,6 +93,10 @@ std::string Calibrator::Impl::ambiguous_outlier(const std::vector<AnchorSpec>& a
   return {};
 }
 
+namespace {
+constexpr double kNegligibleGrowthM = 1e-3;  // a rival map that moves an anchor less names it not
+}  // namespace
+
 // Outliers the round suspects but cannot locate: the map is published, with each suspect
 // anchor's covariance grown by the alternative placement (rival map) or by the size of the
 // disagreement (an unchecked outlier), and a note that names them.
@@ -100,7 +104,7 @@ void Calibrator::Impl::grow_for_ambiguity(const std::vector<AnchorSpec>& anchors
   if (ambiguity.why.empty()) return;
   std::string who;
   for (std::size_t i = 0; i < ambiguity.growth.size() && i < out.anchors.size(); ++i) {
-    if (ambiguity.growth[i].trace() <= 0.0) continue;
+    if (std::sqrt(ambiguity.growth[i].trace()) < kNegligibleGrowthM) continue;
     out.anchors[i].covariance += ambiguity.growth[i];
     who += (who.empty() ? "" : ", ") + std::to_string(anchors[i].id) + " (+-" + fmt_m(std::sqrt(ambiguity.growth[i].trace())) + ")";
   }

@@ -5,7 +5,9 @@
 //                                      checks, the bias decision, the previous map by index
 //   start     (robust_search.cpp)      the previous map, else classical MDS
 //   search    (robust_search.cpp)      least squares -> Huber -> final loss, a retry from MDS,
-//                                      escapes of stuck anchors, consensus starts, rival maps
+//                                      escapes of stuck anchors, consensus starts (the previous
+//                                      map one of them), rival maps
+//             (suspect_places.cpp)     other places for the anchors with clear outliers
 //   paper     (round_preparation.cpp)  Method::Paper: trilateration and plain least squares
 //   summary   (map_summary.cpp)        symmetries and the geometry check, residuals, covariance,
 //                                      the anchors' estimates and range offsets
@@ -102,6 +104,11 @@ struct Calibrator::Impl {
   void refine_consensus_start(const std::vector<AnchorSpec>& anchors, const detail::Problem& p, Result& out);
   double choose_by_consensus(const std::vector<AnchorSpec>& anchors, const detail::Problem& p, double tol,
                              Result& out);
+  // Each suspect anchor at other places its ranges give, the map refined from each (suspect_places.cpp).
+  double try_suspect_places(const std::vector<AnchorSpec>& anchors, const detail::Problem& p, double tol,
+                            double best, Result& out);
+  // The anchors with a clear outlier at xv, most outliers first, into search.suspects.
+  void collect_suspects(const detail::Problem& p, const detail::LossSpec& loss, const Eigen::VectorXd& xv);
   // by_consensus: a move is kept when it lowers the consensus cost, else the robust cost.
   void escape_local_minima(const std::vector<AnchorSpec>& anchors, const detail::Problem& p,
                            const detail::LossSpec& loss, Eigen::VectorXd& xv, int& iterations, bool by_consensus);

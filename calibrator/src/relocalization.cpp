@@ -68,67 +68,75 @@ void sphere_candidates(const Eigen::Vector3d& c1, double r1, const Eigen::Vector
 
 }  // namespace
 
+void candidate_places(const FrameModel& frame, const std::vector<Measurement>& meas, const LossSpec& loss,
+                      double bias, int k, const std::vector<Eigen::Vector3d>& pos, RelocalizationWorkspace& ws) {
+  const std::size_t n = pos.size();
+  ws.by_anchor.assign(n, {});
+  for (std::size_t m = 0; m < meas.size(); ++m) {
+    ws.by_anchor[static_cast<std::size_t>(meas[m].i)].push_back(static_cast<int>(m));
+    ws.by_anchor[static_cast<std::size_t>(meas[m].j)].push_back(static_cast<int>(m));
+  }
+  const auto& mine = ws.by_anchor[static_cast<std::size_t>(k)];
+  std::vector<std::pair<double, int>> partners;  // (range, measurement index), nearest first
+  for (int idx : mine) partners.emplace_back(meas[static_cast<std::size_t>(idx)].d - bias, idx);
+  std::sort(partners.begin(), partners.end());
+  std::vector<char> used(n, 0);
+  std::vector<std::pair<int, double>> near;  // (partner anchor, horizontal or full radius), one per partner
+  for (const auto& [d, idx] : partners) {
+    const Measurement& m = meas[static_cast<std::size_t>(idx)];
+    const int other = m.i == k ? m.j : m.i;
+    if (used[static_cast<std::size_t>(other)]) continue;
+    used[static_cast<std::size_t>(other)] = 1;
+    double r = std::max(d, 0.0);
+    if (frame.dims == 2) {
+      const double dz = pos[static_cast<std::size_t>(k)].z() - pos[static_cast<std::size_t>(other)].z();
+      r = std::sqrt(std::max(r * r - dz * dz, 0.0));
+    }
+    near.emplace_back(other, r);
+    if (near.size() >= kMaxPartners) break;
+  }
+  std::vector<Eigen::Vector3d> places;
+  const double z = pos[static_cast<std::size_t>(k)].z();
+  for (std::size_t a = 0; a < near.size(); ++a)
+    for (std::size_t b = a + 1; b < near.size(); ++b) {
+      const auto& pa = pos[static_cast<std::size_t>(near[a].first)];
+      const auto& pb = pos[static_cast<std::size_t>(near[b].first)];
+      if (frame.dims == 2) {
+        circle_candidates(pa, near[a].second, pb, near[b].second, z, places);
+      } else {
+        for (std::size_t c = b + 1; c < near.size(); ++c)
+          sphere_candidates(pa, near[a].second, pb, near[b].second, pos[static_cast<std::size_t>(near[c].first)],
+                            near[c].second, places);
+      }
+    }
+  ws.candidates.clear();
+  for (const auto& c : places) ws.candidates.push_back({anchor_cost(meas, mine, loss, bias, k, c, pos), c});
+  std::stable_sort(ws.candidates.begin(), ws.candidates.end(),
+            [](const CandidatePlace& a, const CandidatePlace& b) { return a.cost < b.cost; });
+}
+
+namespace {
+
+double own_cost(const std::vector<Measurement>& meas, const LossSpec& loss, double bias, int k,
+                const std::vector<Eigen::Vector3d>& pos, const RelocalizationWorkspace& ws) {
+  return anchor_cost(meas, ws.by_anchor[static_cast<std::size_t>(k)], loss, bias, k, pos[static_cast<std::size_t>(k)],
+                     pos);
+}
+
+}  // namespace
+
 int relocalize_anchors(const FrameModel& frame, const std::vector<Measurement>& meas, const LossSpec& loss,
                        double bias, const std::vector<int>& suspects, std::vector<Eigen::Vector3d>& pos,
                        RelocalizationWorkspace& ws) {
-  const std::size_t n = pos.size();
-  ws.by_anchor.assign(n, {});
-  for (std::size_t k = 0; k < meas.size(); ++k) {
-    ws.by_anchor[static_cast<std::size_t>(meas[k].i)].push_back(static_cast<int>(k));
-    ws.by_anchor[static_cast<std::size_t>(meas[k].j)].push_back(static_cast<int>(k));
-  }
   int moved = 0;
-  std::vector<std::pair<double, int>> partners;  // (range, measurement index)
   for (int k : suspects) {
     if (frame.params[static_cast<std::size_t>(k)].nfree == 0 && !frame.fixed.empty()) continue;  // fixed
-    const auto& mine = ws.by_anchor[static_cast<std::size_t>(k)];
-    partners.clear();
-    std::vector<char> used(n, 0);
-    for (int idx : mine) {  // one range per partner, nearest first
-      const Measurement& m = meas[static_cast<std::size_t>(idx)];
-      partners.emplace_back(m.d - bias, idx);
-    }
-    std::sort(partners.begin(), partners.end());
-    std::vector<std::pair<int, double>> near;  // (partner anchor, horizontal or full radius)
-    for (const auto& [d, idx] : partners) {
-      const Measurement& m = meas[static_cast<std::size_t>(idx)];
-      const int other = m.i == k ? m.j : m.i;
-      if (used[static_cast<std::size_t>(other)]) continue;
-      used[static_cast<std::size_t>(other)] = 1;
-      double r = std::max(d, 0.0);
-      if (frame.dims == 2) {
-        const double dz = pos[static_cast<std::size_t>(k)].z() - pos[static_cast<std::size_t>(other)].z();
-        r = std::sqrt(std::max(r * r - dz * dz, 0.0));
-      }
-      near.emplace_back(other, r);
-      if (near.size() >= kMaxPartners) break;
-    }
-    ws.candidates.clear();
-    const double z = pos[static_cast<std::size_t>(k)].z();
-    for (std::size_t a = 0; a < near.size(); ++a)
-      for (std::size_t b = a + 1; b < near.size(); ++b) {
-        const auto& pa = pos[static_cast<std::size_t>(near[a].first)];
-        const auto& pb = pos[static_cast<std::size_t>(near[b].first)];
-        if (frame.dims == 2) {
-          circle_candidates(pa, near[a].second, pb, near[b].second, z, ws.candidates);
-        } else {
-          for (std::size_t c = b + 1; c < near.size(); ++c)
-            sphere_candidates(pa, near[a].second, pb, near[b].second, pos[static_cast<std::size_t>(near[c].first)],
-                              near[c].second, ws.candidates);
-        }
-      }
-    double best = anchor_cost(meas, mine, loss, bias, k, pos[static_cast<std::size_t>(k)], pos);
-    const double current = best;
-    Eigen::Vector3d best_p = pos[static_cast<std::size_t>(k)];
-    for (const auto& c : ws.candidates) {
-      const double cost = anchor_cost(meas, mine, loss, bias, k, c, pos);
-      if (cost < best) {
-        best = cost;
-        best_p = c;
-      }
-    }
-    if (best < current - 1.0 && (best_p - pos[static_cast<std::size_t>(k)]).norm() > 1e-3) {
-      pos[static_cast<std::size_t>(k)] = best_p;
+    candidate_places(frame, meas, loss, bias, k, pos, ws);
+    if (ws.candidates.empty()) continue;
+    const double current = own_cost(meas, loss, bias, k, pos, ws);
+    const CandidatePlace& best = ws.candidates.front();
+    if (best.cost < current - 1.0 && (best.position - pos[static_cast<std::size_t>(k)]).norm() > 1e-3) {
+      pos[static_cast<std::size_t>(k)] = best.position;
       ++moved;
     }
   }

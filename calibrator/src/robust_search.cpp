@@ -161,7 +161,12 @@ bool Calibrator::Impl::search_outliers(const std::vector<AnchorSpec>& anchors, c
     refine_consensus_start(anchors, p, out);
     return true;
   }
-  const double best = choose_by_consensus(anchors, p, tol, out);
+  if (round.prev_complete) {  // one more start: where the anchors were
+    search.configs.emplace_back();
+    for (const auto& q : round.prev) search.configs.back().push_back(*q);
+  }
+  double best = choose_by_consensus(anchors, p, tol, out);
+  best = try_suspect_places(anchors, p, tol, best, out);
   const std::string why = rival_map(anchors, p, final_loss(), summary.x, best, 2.0 * tol);
   if (!why.empty() && note_ambiguity(why)) {
     reason = why;
@@ -241,23 +246,10 @@ void Calibrator::Impl::escape_local_minima(const std::vector<AnchorSpec>& anchor
     return by_consensus ? consensus_cost(p, loss, v, search.solver) : robust_cost(p, loss, v, search.solver);
   };
   if (loss.kind == Loss::Trivial) return;
-  const std::size_t n = anchors.size();
   double cost = cost_of(xv);
   for (int pass = 0; pass < 3; ++pass) {
-    residuals_m(p, xv, search.res, search.solver);
-    search.suspect_count.assign(n, 0);
-    for (std::size_t k = 0; k < search.res.size(); ++k)
-      if (clear_outlier(loss, k)) {
-        ++search.suspect_count[static_cast<std::size_t>(round.set.list[k].i)];
-        ++search.suspect_count[static_cast<std::size_t>(round.set.list[k].j)];
-      }
-    search.suspects.clear();
-    for (std::size_t i = 0; i < n; ++i)
-      if (search.suspect_count[i] > 0) search.suspects.push_back(static_cast<int>(i));
+    collect_suspects(p, loss, xv);
     if (search.suspects.empty()) return;
-    std::stable_sort(search.suspects.begin(), search.suspects.end(), [&](int a, int b) {
-      return search.suspect_count[static_cast<std::size_t>(a)] > search.suspect_count[static_cast<std::size_t>(b)];
-    });
     bool improved = false;
     const std::vector<int> round_suspects = search.suspects;
     for (int k : round_suspects) {

@@ -32,7 +32,12 @@ TEST(Bias, SiteOffsetIsRecoveredAndPositionsReachTheBound) {
 
     const sim::Outcome ignored = sim::run_case(c, Options{});
     sim::print_outcome("Robust, bias -0.2 m, not estimated", c, ignored);
-    EXPECT_GT(ignored.ratio(), 2.0 * o.ratio());  // the offset, not the noise, dominates then
+    // Ignored, the offset makes most ranges disagree: such rounds are refused as ambiguous, and
+    // what is answered is far from the bound.
+    EXPECT_GT(ignored.refused, c.trials / 2);
+    if (ignored.solved > 0) {
+      EXPECT_GT(ignored.ratio(), 2.0 * o.ratio()) << ignored.first_refusal;
+    }
   }
 }
 

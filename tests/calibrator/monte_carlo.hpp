@@ -70,11 +70,60 @@ struct Outcome {
   int nlos_flagged = 0;       // NLOS pairs the loss discounted
   int refused_ambiguous = 0;  // refusals naming an ambiguous (unlocatable) outlier
   double sum_reported_trace = 0.0;  // trace of the reported covariances
+  // Against the bound of the ranges without the NLOS pairs (what an estimator told which pairs are
+  // NLOS, and dropping them, could reach at best), over the solved NLOS trials where that bound
+  // exists (the rest of the graph rigid):
+  int nlos_free_trials = 0;
+  double sum_sq_error_nlos_free = 0.0;
+  double sum_crlb_nlos_free = 0.0;
+  int gross = 0;  // ... trials with a squared error above 9 times that bound (3 sigma)
+  // Rounds published with an "ambiguous outlier" note (outliers suspected, not located), and how
+  // many of them have every anchor's error within 3 sigma of its reported (grown) covariance; the
+  // others' error against the outlier-free bound.
+  int flagged = 0;
+  int flagged_covered = 0;
+  double sum_sq_error_unflagged = 0.0;
+  double sum_crlb_unflagged = 0.0;
+  double unflagged_ratio() const { return std::sqrt(sum_sq_error_unflagged / sum_crlb_unflagged); }  double nlos_free_ratio() const { return std::sqrt(sum_sq_error_nlos_free / sum_crlb_nlos_free); }
   std::string first_refusal;
   double ratio() const { return std::sqrt(sum_sq_error / sum_crlb); }
   double rmse_per_anchor(int n) const { return std::sqrt(sum_sq_error / (solved * n)); }
   double crlb_per_anchor(int n) const { return std::sqrt(sum_crlb / (solved * n)); }
 };
+
+inline bool is_nlos_pair(const Round& round, std::uint16_t a, std::uint16_t b) {
+  for (const auto& p : round.nlos_pairs)
+    if ((p.first == a && p.second == b) || (p.first == b && p.second == a)) return true;
+  return false;
+}
+
+// Every anchor's error within 3 sigma of its reported covariance (|e|^2 <= 9 trace).
+inline bool covered(const Result& r, const std::vector<Eigen::Vector3d>& truth_frame) {
+  for (std::size_t i = 0; i < truth_frame.size(); ++i)
+    if ((r.anchors[i].position - truth_frame[i]).squaredNorm() > 9.0 * r.anchors[i].covariance.trace()) return false;
+  return true;
+}
+
+inline bool flagged_ambiguous(const Result& r) {
+  for (const auto& n : r.notes)
+    if (n.find("ambiguous outlier") != std::string::npos) return true;
+  return false;
+}
+
+inline void add_nlos_free(const std::vector<AnchorSpec>& anchors, const std::vector<Eigen::Vector3d>& truth,
+                          const std::vector<RangeSigma>& sigmas, const Round& round, int dims, const Options& options,
+                          const Result& r, const std::vector<Eigen::Vector3d>& truth_frame, Outcome& out) {
+  std::vector<RangeSigma> kept;
+  for (const auto& s : sigmas)
+    if (!is_nlos_pair(round, s.from, s.to)) kept.push_back(s);
+  const CrlbResult b = crlb(anchors, truth, kept, dims, options.estimate_bias);
+  if (!b.ok) return;
+  const double e = squared_error(r, truth_frame);
+  ++out.nlos_free_trials;
+  out.sum_sq_error_nlos_free += e;
+  out.sum_crlb_nlos_free += b.trace_m2;
+  if (e > 9.0 * b.trace_m2) ++out.gross;
+}
 
 inline Outcome run_case(const Case& c, const Options& options) {
   std::mt19937_64 rng(c.seed);
@@ -110,16 +159,22 @@ inline Outcome run_case(const Case& c, const Options& options) {
     ++out.solved;
     out.sum_sq_error += squared_error(r, truth_frame);
     out.sum_crlb += bound.trace_m2;
+    if (flagged_ambiguous(r)) {
+      ++out.flagged;
+      out.flagged_covered += covered(r, truth_frame);
+    } else {
+      out.sum_sq_error_unflagged += squared_error(r, truth_frame);
+      out.sum_crlb_unflagged += bound.trace_m2;
+    }
     for (const auto& a : r.anchors) out.sum_reported_trace += a.covariance.trace();
     if (r.bias_estimated) {
       out.sum_bias += r.bias_m;
       out.sum_sq_bias_error += (r.bias_m - c.noise.bias_m) * (r.bias_m - c.noise.bias_m);
       out.sum_bias_crlb += bound.bias_variance_m2;
     }
+    if (!round.nlos_pairs.empty()) add_nlos_free(anchors, truth, sigmas, round, c.dimensions, options, r, truth_frame, out);
     out.nlos_pairs += static_cast<int>(round.nlos_pairs.size());
-    for (const auto& p : round.nlos_pairs)
-      for (const auto& d : r.discounted)
-        if ((d.from == p.first && d.to == p.second) || (d.from == p.second && d.to == p.first)) ++out.nlos_flagged;
+    for (const auto& d : r.discounted) out.nlos_flagged += is_nlos_pair(round, d.from, d.to);
   }
   return out;
 }
@@ -129,6 +184,12 @@ inline void print_outcome(const char* label, const Case& c, const Outcome& o) {
               label, c.anchors, c.layout == Layout::Square ? "square" : "random", c.trials, o.solved, o.refused,
               o.rmse_per_anchor(c.anchors), o.crlb_per_anchor(c.anchors), o.ratio());
   if (o.nlos_pairs) std::printf("  NLOS pairs discounted %d/%d", o.nlos_flagged, o.nlos_pairs);
+  if (o.flagged)
+    std::printf("  flagged ambiguous %d (within 3 sigma of their grown covariance %d), the others at ratio=%.3f",
+                o.flagged, o.flagged_covered, o.unflagged_ratio());
+  if (o.nlos_free_trials)
+    std::printf("  against the NLOS-free bound (%d trials): ratio=%.3f, %d beyond 3 sigma", o.nlos_free_trials,
+                o.nlos_free_ratio(), o.gross);
   std::printf("\n");
   std::fflush(stdout);
 }

@@ -173,11 +173,14 @@ std::vector<PairRange> square8_with_nlos_at_anchor6(const std::vector<AnchorSpec
 
 TEST(Refusal, MostOfOneAnchorsRangesNlos) {
   // 4 of 7 disagree: the 3 that agree fix the anchor, but 3 NLOS ranges can agree on a wrong
-  // point as well; the round is refused and the reason names the anchor.
+  // point as well; the round is refused and the reason names the anchor (the rival map, found
+  // by trying the anchor where its other ranges put it, or the count of its disagreeing pairs).
   auto a = sim::anchor_specs(8);
   const Result r = calibrate(a, square8_with_nlos_at_anchor6(a, 4));
   expect_refused(r, "ambiguous outlier");
-  EXPECT_NE(r.reason.find("anchor 6: 4 of its 7 ranged pairs disagree"), std::string::npos) << r.reason;
+  const bool named = r.reason.find("place anchor 6 ") != std::string::npos ||
+                     r.reason.find("anchor 6: 4 of its 7 ranged pairs disagree") != std::string::npos;
+  EXPECT_TRUE(named) << r.reason;
   // 3 of 7: the other 4 outvote them; solved, the 3 reported.
   const Result ok = calibrate(a, square8_with_nlos_at_anchor6(a, 3));
   ASSERT_TRUE(ok.ok) << ok.reason;
