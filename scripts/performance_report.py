@@ -271,8 +271,11 @@ pipeline's last 5-10 %: the localizer's three writes per fix happen before the n
 p = load("bench_pipeline.json")
 if p:
     lines += ["## Pipeline latency (bench_pipeline)", "",
-              f"{p['samples']} samples per path at {p['rate_hz']:.0f} Hz over loopback, a RangeArray of 4 tag ranges "
-              f"({p['bytes']} bytes serialized). Every path is two hops between processes: the bench writes, another "
+              f"{p['samples']} samples per path over loopback, a RangeArray of 4 tag ranges "
+              f"({p['bytes']} bytes serialized). The raw, uwb::dds and pipeline paths take turns sample by sample "
+              f"(one sample every {1000.0 / p['rate_hz']:.1f} ms, the paths in rotation), so each sees the machine "
+              "as the others do; the floor runs before them and the pipeline with a plain subscriber after them, "
+              "each alone. Every path is two hops between processes: the bench writes, another "
               "process answers, the bench reads. *Pipeline*: the real `uwb_localizer` process turns the ranges into "
               "a TagFix. *uwb::dds echo*: a process that republishes the sample through `uwb::dds::Reader`/`Writer` "
               "(the pipeline's hand-offs without its work). *Raw Fast DDS*: plain DataReader listeners, the echo "

@@ -6,13 +6,16 @@
 //    back (bench_pipeline --echo raw), read here by a plain listener;
 //  - the uwb::dds layer: the same echo through uwb::dds::Reader/Writer (--echo uwb), i.e. the
 //    pipeline's two hops and hand-offs without the localizer's work.
-// Every path is two hops between processes; one-way = round trip / 2.
+// Every path is two hops between processes; one-way = round trip / 2. The raw, uwb::dds and
+// pipeline paths take turns sample by sample (measure_interleaved); the floor runs first (it
+// forks) and the pipeline with a plain listener last, each on its own.
 //
 //   bench_pipeline [--samples 10000] [--rate 1000] [--domain 91] [--json FILE]   (domain: tests/support/domains.hpp)
 #include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -142,6 +145,34 @@ std::vector<double> measure(int samples, double rate, Arrivals& arrivals, Send s
   return arrivals.latencies_us(sent);
 }
 
+// One path of an interleaved run: how to send its sample `seq`, where its answers are recorded.
+struct Path {
+  Arrivals* arrivals;
+  std::function<void(uint32_t)> send;
+};
+
+// `samples` on each path, the paths taking turns tick by tick at `rate` Hz (path k at ticks k,
+// k + n, k + 2n, ...): every path sees the machine as the others do, so the ratios between them do
+// not depend on where the scheduler happened to put the processes while one path ran alone (on a
+// 2-vCPU guest a wake-up costs 7-15 µs on one vCPU and 50-60 µs across). Latencies (µs) per path.
+std::vector<std::vector<double>> measure_interleaved(int samples, double rate, const std::vector<Path>& paths) {
+  std::vector<std::vector<Clock::time_point>> sent(paths.size(), std::vector<Clock::time_point>(static_cast<size_t>(samples)));
+  for (const Path& path : paths) path.arrivals->reset(samples);
+  const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / rate));
+  auto next = Clock::now();
+  for (int i = 0; i < samples; ++i)
+    for (size_t k = 0; k < paths.size(); ++k) {
+      std::this_thread::sleep_until(next);
+      next += period;
+      sent[k][static_cast<size_t>(i)] = Clock::now();
+      paths[k].send(static_cast<uint32_t>(i));
+    }
+  std::this_thread::sleep_for(500ms);
+  std::vector<std::vector<double>> out;
+  for (size_t k = 0; k < paths.size(); ++k) out.push_back(paths[k].arrivals->latencies_us(sent[k]));
+  return out;
+}
+
 std::vector<double> halved(std::vector<double> v) {
   for (double& x : v) x /= 2.0;
   return v;
@@ -156,7 +187,9 @@ int main(int argc, char** argv) {
   double rate = 1000;
   std::string echo, json;
   cli.add_option("--samples", samples, "samples per path")->check(CLI::PositiveNumber)->capture_default_str();
-  cli.add_option("--rate", rate, "samples per second")->check(CLI::PositiveNumber)->capture_default_str();
+  cli.add_option("--rate", rate, "samples per second (the interleaved paths share it)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   cli.add_option("--domain", domain, "DDS domain id")->capture_default_str();
   cli.add_option("--json", json, "write the results (with every sample) as JSON here");
   cli.add_option("--echo", echo, "run as an echo process: raw (plain Fast DDS listener) or uwb (uwb::dds)")
@@ -183,7 +216,7 @@ int main(int argc, char** argv) {
   uwb::test::Process uwb_echo(argv[0], {"--echo", "uwb", "--domain", std::to_string(domain)}, dir.file("uwb.log"), env);
 
   uwb::dds::Participant p(participant(domain, "bench_pipeline"));
-  Arrivals arrivals;
+  Arrivals raw_arrivals, uwb_arrivals, pipeline_arrivals;
   uwb::dds::Writer<msg::AnchorMapPubSubType> maps(p, uwb::dds::kAnchors);
   uwb::dds::Writer<msg::RangeArrayPubSubType> ranges(p, uwb::dds::kRanges);
   // The localizer keeps the ranges' stamp in the fix; the bench finds the sequence number by stamp.
@@ -197,7 +230,7 @@ int main(int argc, char** argv) {
       if (it == seq_of_stamp.end()) return;
       seq = it->second;
     }
-    arrivals.record(seq);
+    pipeline_arrivals.record(seq);
   };
   // The application's side as the project's non-blocking readers read: uwb::dds::Reader in the
   // listener; later a plain Fast DDS listener instead (the same hop without our layer).
@@ -205,11 +238,11 @@ int main(int argc, char** argv) {
                                                                         uwb::dds::Delivery::InListener);
   uwb::dds::Writer<msg::RangeArrayPubSubType> ping(p, "/bench/ping", "ranges");
   uwb::dds::Reader<msg::RangeArrayPubSubType> pong(p, "/bench/pong", "ranges",
-                                                   [&](const msg::RangeArray& r) { arrivals.record(r.round()); },
+                                                   [&](const msg::RangeArray& r) { uwb_arrivals.record(r.round()); },
                                                    uwb::dds::Delivery::InListener);
   uwb::bench::RawRangeWriter raw_ping(p, "/bench/raw_ping");
   uwb::bench::RawReader<msg::RangeArrayPubSubType> raw_pong(p, "/bench/raw_pong", "ranges",
-                                                            [&](const msg::RangeArray& r) { arrivals.record(r.round()); });
+                                                            [&](const msg::RangeArray& r) { raw_arrivals.record(r.round()); });
 
   msg::AnchorMap m;
   m.calibration_id(1);
@@ -238,8 +271,6 @@ int main(int argc, char** argv) {
     r.round(seq);  // the echo keeps it
     return r;
   };
-  const auto raw_rtt = measure(samples, rate, arrivals, [&](uint32_t seq) { raw_ping.write(echo_sample(seq)); });
-  const auto uwb_rtt = measure(samples, rate, arrivals, [&](uint32_t seq) { ping.publish(echo_sample(seq)); });
   auto send_ranges = [&](uint32_t seq) {
     msg::RangeArray r = tag_update(0x1A01, seq);
     {
@@ -248,7 +279,14 @@ int main(int argc, char** argv) {
     }
     ranges.publish(r);
   };
-  const auto pipeline = measure(samples, rate, arrivals, send_ranges);
+  const auto interleaved = measure_interleaved(
+      samples, rate,
+      {Path{&raw_arrivals, [&](uint32_t seq) { raw_ping.write(echo_sample(seq)); }},
+       Path{&uwb_arrivals, [&](uint32_t seq) { ping.publish(echo_sample(seq)); }},
+       Path{&pipeline_arrivals, send_ranges}});
+  const std::vector<double>&raw_rtt = interleaved[0], &uwb_rtt = interleaved[1], &pipeline = interleaved[2];
+  // The pipeline once more with a plain Fast DDS listener reading the fixes (on its own: the
+  // localizer's TagFix writer has one reader at a time).
   fixes.reset();
   uwb::bench::RawReader<msg::TagFixPubSubType> plain_fixes(p, uwb::dds::kTags.ros_name, uwb::dds::kTags.profile, on_fix);
   const auto match_until = Clock::now() + 10s;
@@ -257,7 +295,7 @@ int main(int argc, char** argv) {
     std::lock_guard<std::mutex> l(stamp_mu);
     seq_of_stamp.clear();
   }
-  const auto pipeline_plain = measure(samples, rate, arrivals, send_ranges);
+  const auto pipeline_plain = measure(samples, rate, pipeline_arrivals, send_ranges);
   localizer.stop();
   raw_echo.stop();
   uwb_echo.stop();
