@@ -128,6 +128,9 @@ TEST(CalibratorEndToEnd, StartMeasuresSolvesAndTimesOut) {
   // A collinear round: FAILED with a reason, and no new map.
   const size_t maps_before = h.map_snapshot().size();
   h.start(14);
+  // As a bridge would: the round after the START was taken (the round reader takes samples on the
+  // receive thread, the command reader on a worker, so an immediate round could overtake it).
+  ASSERT_TRUE(eventually([&] { return h.has_status(14, st::MEASURING); }, 5s)) << cal.output();
   std::vector<Eigen::Vector3d> line = {{0, 0, 0}, {2, 0, 0}, {4, 0, 0}, {6, 0, 0}, {8, 0, 0}};
   ASSERT_TRUE(h.rounds.publish(round_of(line, 2, 0.01, rng)));
   ASSERT_TRUE(eventually([&] { return h.has_status(14, st::FAILED); }, 5s)) << cal.output();
