@@ -228,6 +228,8 @@ int CalibrateRun::follow() {
     if (s && s->state() == st::DONE && !done_at) done_at = Clock::now();
     if (done_at && m) {
       std::printf("%s%s", nl(), format_map_table(*m).c_str());
+      // The DONE message: NLOS pairs, suspects and their grown covariance, the devices' offsets.
+      if (!s->message().empty()) std::printf("notes: %s\n", s->message().c_str());
       return 0;
     }
     if (done_at && Clock::now() - *done_at > 3s) {

@@ -104,6 +104,9 @@ TEST(Ctl, CalibrateEchoAndFailure) {
   }
   EXPECT_EQ(rows[0][1], 0.0);
   EXPECT_EQ(rows[1][2], 0.0);
+  // The DONE message follows the table (4 anchors cannot determine a range bias: it says so).
+  EXPECT_NE(out.find("\nnotes: estimate_bias ignored: the network cannot determine a range bias"), std::string::npos)
+      << out;
 
   // echo: the latched map and the last status, one line each.
   std::tie(status, out) = uwb::test::run("uwb_ctl", {"--domain", std::to_string(kDomain), "echo", "anchors",

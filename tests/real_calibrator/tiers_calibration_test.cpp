@@ -126,6 +126,46 @@ TEST(TiersReal, WithTheDevicesOffsetsMeasuredTheRoundIsWithinTheGoal) {
   EXPECT_LE(error_of(r), 0.11);
 }
 
+// The devices' offsets measured as a team would measure them: one survey round with every anchor
+// fixed at its surveyed position (here the motion capture), offsets estimated; the map's
+// range_offset of each anchor is what its devices[].range_offset then subtracts.
+std::map<std::uint16_t, double> surveyed_offsets(const TiersSet& set, const std::vector<calibration::PairRange>& round) {
+  std::vector<calibration::AnchorSpec> fixed = set.anchors;
+  for (auto& a : fixed) {
+    a.fixed = true;
+    a.position = set.truth.at(a.id);
+  }
+  const Result survey = calibration::calibrate(fixed, round, deployment_default());
+  EXPECT_TRUE(survey.ok) << survey.reason;
+  std::map<std::uint16_t, double> out;
+  for (const auto& a : survey.anchors) out[a.id] = a.range_offset;
+  return out;
+}
+
+TEST(TiersReal, OffsetsSurveyedOnceCarryToTheLaterWindows) {
+  const auto& set = tiers();
+  const auto offsets = surveyed_offsets(set, window_round(set, 0.0, 2.0));
+  Options known = deployment_default();
+  known.estimate_bias = false;
+  double sum_known = 0.0, sum_default = 0.0;
+  int windows = 0;
+  for (double t0 = 4.0; t0 + 2.0 <= 34.0; t0 += 2.0, ++windows) {
+    std::vector<calibration::PairRange> round = window_round(set, t0, 2.0);
+    const Result plain = calibration::calibrate(set.anchors, round, deployment_default());
+    for (auto& r : round) r.distance_m -= offsets.at(r.from) + offsets.at(r.to);
+    const Result r = calibration::calibrate(set.anchors, round, known);
+    ASSERT_TRUE(r.ok) << "window at " << t0 << " s: " << r.reason;
+    sum_known += error_of(r);
+    sum_default += error_of(plain);
+  }
+  std::printf("TIERS, offsets surveyed on the first 2 s, %d later windows of 2 s: mean error %.3f m "
+              "(offsets estimated each round: %.3f m)\n", windows, sum_known / windows, sum_default / windows);
+  // The robots stand still here, so the survey saw the same geometry as the later windows: its
+  // offsets also carry the pairs' own systematic errors, which a survey elsewhere would not.
+  EXPECT_LE(sum_known / windows, 0.11);
+  EXPECT_LT(sum_known, sum_default);
+}
+
 TEST(TiersReal, EveryTwoSecondWindowIsAnsweredAndConsecutiveMapsAgree) {
   const auto& set = tiers();
   calibration::Calibrator model(deployment_default());
