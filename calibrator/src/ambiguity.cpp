@@ -94,7 +94,7 @@ std::string Calibrator::Impl::ambiguous_outlier(const std::vector<AnchorSpec>& a
 }
 
 namespace {
-constexpr double kNegligibleGrowthM = 1e-3;  // a rival map that moves an anchor less names it not
+constexpr double kNegligibleGrowthM = 1e-3;  // an anchor moved less than this by the rival map is not named
 }  // namespace
 
 // Outliers the round suspects but cannot locate: the map is published, with each suspect

@@ -84,7 +84,8 @@ struct Outcome {
   int flagged_covered = 0;
   double sum_sq_error_unflagged = 0.0;
   double sum_crlb_unflagged = 0.0;
-  double unflagged_ratio() const { return std::sqrt(sum_sq_error_unflagged / sum_crlb_unflagged); }  double nlos_free_ratio() const { return std::sqrt(sum_sq_error_nlos_free / sum_crlb_nlos_free); }
+  double unflagged_ratio() const { return std::sqrt(sum_sq_error_unflagged / sum_crlb_unflagged); }
+  double nlos_free_ratio() const { return std::sqrt(sum_sq_error_nlos_free / sum_crlb_nlos_free); }
   std::string first_refusal;
   double ratio() const { return std::sqrt(sum_sq_error / sum_crlb); }
   double rmse_per_anchor(int n) const { return std::sqrt(sum_sq_error / (solved * n)); }
