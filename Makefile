@@ -32,6 +32,10 @@ test: build
 test-faults-kill: build
 	@ctest --test-dir $(BUILD) -R FaultsKill --output-on-failure
 
+# The sanitize test preset runs a failed test once more (repeat until-pass:2): under ASan every
+# process is several times slower, and with two tests at once a few multi-process runs miss their
+# timing (a round not measured within its 10 s, 46 of 50 live fixes); a sanitizer report aborts the
+# test (abort_on_error) and fails it both times.
 # new_delete_type_mismatch=0: Fast DDS 2.9's own StatisticsReaderImpl is deleted through its base
 # (reported inside libfastrtps at every participant deletion); leaks are not checked (LSan under
 # the DDS threads' static pools gives only library noise).
