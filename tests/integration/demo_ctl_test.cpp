@@ -1,4 +1,4 @@
-// uwb_ctl against the real uwb_calibrator process. The test plays the bridge: on a START it
+// uwb_ctl against the real uwb_calibrator process. The test plays the bridge: for a request it
 // publishes a round of noisy inter-anchor ranges of a known layout. `uwb_ctl calibrate` exits 0
 // and prints the map matching the layout; with no round it exits 1 with the calibrator's reason;
 // `echo anchors|status --count 1` print one line and exit 0; a bad topic is refused with exit 2.
@@ -6,6 +6,7 @@
 #include <atomic>
 #include <cmath>
 #include <random>
+#include <set>
 #include <sstream>
 #include <thread>
 #include <vector>
@@ -13,7 +14,7 @@
 #include <Eigen/Core>
 #include <gtest/gtest.h>
 
-#include <uwb_msgs/msg/CalibrationCommandPubSubTypes.h>
+#include <uwb_msgs/msg/CalibrationStatusPubSubTypes.h>
 #include <uwb_msgs/msg/RangeArrayPubSubTypes.h>
 
 #include "domains.hpp"
@@ -39,7 +40,11 @@ std::string deployment() {
          "calibrator:\n  dimensions: 2\n  period_s: 0\n  round_timeout_s: 1.0\n";
 }
 
-// Plays the bridge: answers the first `rounds_left` STARTs with a round.
+// Plays the bridge: answers the first `rounds_left` requests with a round, each when the
+// calibrator reports it MEASURING. (A real bridge answers the START itself; this one does not
+// report on /diagnostics, so uwb_ctl does not wait for it to match, and a freshly started
+// uwb_ctl's START could reach the calibrator and never this reader. The calibrator's status
+// writer was matched long before.)
 struct FakeBridge {
   FakeBridge()
       : participant([] {
@@ -49,12 +54,10 @@ struct FakeBridge {
           return o;
         }()),
         ranges(participant, uwb::dds::kRanges),
-        commands(participant, uwb::dds::kCalibrationCommand, [this](const msg::CalibrationCommand& c) {
-          if (c.command() != msg::CalibrationCommand_Constants::START || rounds_left.load() <= 0) return;
+        statuses(participant, uwb::dds::kCalibrationStatusLog, [this](const msg::CalibrationStatus& s) {
+          if (s.state() != msg::CalibrationStatus_Constants::MEASURING || s.request_id() == 0) return;
+          if (!answered.insert(s.request_id()).second || rounds_left.load() <= 0) return;
           --rounds_left;
-          // A real round takes a second: answering at once could reach the calibrator before the
-          // START itself does (two topics, no order between them), and be taken as unrequested.
-          std::this_thread::sleep_for(200ms);
           ranges.publish(round());
         }) {}
 
@@ -63,9 +66,10 @@ struct FakeBridge {
   std::mt19937_64 rng{11};
   uint32_t round_no = 0;
   std::atomic<int> rounds_left{0};
+  std::set<uint32_t> answered;  // request ids (the status reader's thread only)
   uwb::dds::Participant participant;
   uwb::dds::Writer<msg::RangeArrayPubSubType> ranges;
-  uwb::dds::Reader<msg::CalibrationCommandPubSubType> commands;
+  uwb::dds::Reader<msg::CalibrationStatusPubSubType> statuses;
 };
 
 // Rows "id x y z sx sy sz" of the printed map table.
