@@ -112,7 +112,7 @@ void candidate_places(const FrameModel& frame, const std::vector<Measurement>& m
   ws.candidates.clear();
   for (const auto& c : places) ws.candidates.push_back({anchor_cost(meas, mine, loss, bias, k, c, pos), c});
   std::stable_sort(ws.candidates.begin(), ws.candidates.end(),
-            [](const CandidatePlace& a, const CandidatePlace& b) { return a.cost < b.cost; });
+                   [](const CandidatePlace& a, const CandidatePlace& b) { return a.cost < b.cost; });
 }
 
 namespace {
