@@ -76,6 +76,8 @@ void candidate_places(const FrameModel& frame, const std::vector<Measurement>& m
     ws.by_anchor[static_cast<std::size_t>(meas[m].i)].push_back(static_cast<int>(m));
     ws.by_anchor[static_cast<std::size_t>(meas[m].j)].push_back(static_cast<int>(m));
   }
+  ws.candidates.clear();
+  if (frame.params[static_cast<std::size_t>(k)].nfree == 0 && !frame.fixed.empty()) return;  // fixed: stays
   const auto& mine = ws.by_anchor[static_cast<std::size_t>(k)];
   std::vector<std::pair<double, int>> partners;  // (range, measurement index), nearest first
   for (int idx : mine) partners.emplace_back(meas[static_cast<std::size_t>(idx)].d - bias, idx);
@@ -109,7 +111,6 @@ void candidate_places(const FrameModel& frame, const std::vector<Measurement>& m
                             near[c].second, places);
       }
     }
-  ws.candidates.clear();
   for (const auto& c : places) ws.candidates.push_back({anchor_cost(meas, mine, loss, bias, k, c, pos), c});
   std::stable_sort(ws.candidates.begin(), ws.candidates.end(),
                    [](const CandidatePlace& a, const CandidatePlace& b) { return a.cost < b.cost; });
@@ -130,7 +131,6 @@ int relocalize_anchors(const FrameModel& frame, const std::vector<Measurement>& 
                        RelocalizationWorkspace& ws) {
   int moved = 0;
   for (int k : suspects) {
-    if (frame.params[static_cast<std::size_t>(k)].nfree == 0 && !frame.fixed.empty()) continue;  // fixed
     candidate_places(frame, meas, loss, bias, k, pos, ws);
     if (ws.candidates.empty()) continue;
     const double current = own_cost(meas, loss, bias, k, pos, ws);

@@ -25,7 +25,8 @@ struct RelocalizationWorkspace {
 };
 
 // Every place where two of anchor k's range circles (2-D) or three of its spheres (3-D, among its
-// nearest partners) meet, the other anchors at `positions`, into ws.candidates, cheapest first.
+// nearest partners) meet, the other anchors at `positions`, into ws.candidates, cheapest first;
+// none for an anchor the frame fixes.
 void candidate_places(const FrameModel& frame, const std::vector<Measurement>& meas, const LossSpec& loss,
                       double bias, int k, const std::vector<Eigen::Vector3d>& positions, RelocalizationWorkspace& ws);
 

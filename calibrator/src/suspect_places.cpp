@@ -50,7 +50,6 @@ double Calibrator::Impl::try_suspect_places(const std::vector<AnchorSpec>& ancho
   const double bias = p.with_bias ? x_from(p.bias_index()) : 0.0;
   for (int k : suspects) {
     const std::size_t ku = static_cast<std::size_t>(k);
-    if (frame.params[ku].nfree == 0 && !frame.fixed.empty()) continue;  // a fixed anchor stays
     candidate_places(frame, round.set.list, bounded, bias, k, from, search.relo);
     std::vector<Eigen::Vector3d> tried{from[ku]};
     for (const CandidatePlace& place : search.relo.candidates) {

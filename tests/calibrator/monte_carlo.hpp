@@ -113,13 +113,12 @@ inline bool flagged_ambiguous(const Result& r) {
 
 inline void add_nlos_free(const std::vector<AnchorSpec>& anchors, const std::vector<Eigen::Vector3d>& truth,
                           const std::vector<RangeSigma>& sigmas, const Round& round, int dims, const Options& options,
-                          const Result& r, const std::vector<Eigen::Vector3d>& truth_frame, Outcome& out) {
+                          double e, Outcome& out) {  // e: the trial's squared error
   std::vector<RangeSigma> kept;
   for (const auto& s : sigmas)
     if (!is_nlos_pair(round, s.from, s.to)) kept.push_back(s);
   const CrlbResult b = crlb(anchors, truth, kept, dims, options.estimate_bias);
   if (!b.ok) return;
-  const double e = squared_error(r, truth_frame);
   ++out.nlos_free_trials;
   out.sum_sq_error_nlos_free += e;
   out.sum_crlb_nlos_free += b.trace_m2;
@@ -158,13 +157,14 @@ inline Outcome run_case(const Case& c, const Options& options) {
       continue;
     }
     ++out.solved;
-    out.sum_sq_error += squared_error(r, truth_frame);
+    const double e = squared_error(r, truth_frame);
+    out.sum_sq_error += e;
     out.sum_crlb += bound.trace_m2;
     if (flagged_ambiguous(r)) {
       ++out.flagged;
       out.flagged_covered += covered(r, truth_frame);
     } else {
-      out.sum_sq_error_unflagged += squared_error(r, truth_frame);
+      out.sum_sq_error_unflagged += e;
       out.sum_crlb_unflagged += bound.trace_m2;
     }
     for (const auto& a : r.anchors) out.sum_reported_trace += a.covariance.trace();
@@ -173,7 +173,7 @@ inline Outcome run_case(const Case& c, const Options& options) {
       out.sum_sq_bias_error += (r.bias_m - c.noise.bias_m) * (r.bias_m - c.noise.bias_m);
       out.sum_bias_crlb += bound.bias_variance_m2;
     }
-    if (!round.nlos_pairs.empty()) add_nlos_free(anchors, truth, sigmas, round, c.dimensions, options, r, truth_frame, out);
+    if (!round.nlos_pairs.empty()) add_nlos_free(anchors, truth, sigmas, round, c.dimensions, options, e, out);
     out.nlos_pairs += static_cast<int>(round.nlos_pairs.size());
     for (const auto& d : r.discounted) out.nlos_flagged += is_nlos_pair(round, d.from, d.to);
   }
