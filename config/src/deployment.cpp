@@ -83,6 +83,12 @@ AnchorConfig read_anchor(const Reader& r, const YAML::Node& n, const std::string
   if (n["position"]) a.position = r.vec3(n["position"], key + ".position");
   if (n["fixed"]) a.fixed = r.boolean(n["fixed"], key + ".fixed");
   if (a.fixed && !a.position) r.fail(key + ".position", "fixed anchor without a position [x, y, z]");
+  if (n["position_sigma_m"]) {
+    a.position_sigma_m = r.number(n["position_sigma_m"], key + ".position_sigma_m");
+    if (!(a.position_sigma_m > 0.0) || a.position_sigma_m > 100.0)
+      r.fail(key + ".position_sigma_m", "must be in (0, 100] metres");
+    if (!a.position) r.fail(key + ".position_sigma_m", "is the uncertainty of a position: give position [x, y, z]");
+  }
   if (n["odometry_topic"]) {
     a.odometry_topic = r.string(n["odometry_topic"], key + ".odometry_topic");
     if (a.odometry_topic.size() < 2 || a.odometry_topic[0] != '/')
@@ -156,6 +162,10 @@ CalibratorConfig read_calibrator(const Reader& r, const YAML::Node& n) {
   if (n["period_s"]) {
     c.period_s = r.number(n["period_s"], "calibrator.period_s");
     if (c.period_s < 0) r.fail("calibrator.period_s", "must be >= 0 (0 = only on command)");
+  }
+  if (n["refine_period_s"]) {
+    c.refine_period_s = r.number(n["refine_period_s"], "calibrator.refine_period_s");
+    if (c.refine_period_s < 0) r.fail("calibrator.refine_period_s", "must be >= 0 (0 = never refined from tags)");
   }
   if (n["state_file"]) c.state_file = r.path(n["state_file"], "calibrator.state_file");
   if (n["method"]) {

@@ -28,6 +28,9 @@ struct AnchorConfig {
   std::optional<double> height;             // known mounting height, metres
   std::optional<Eigen::Vector3d> position;  // known position, metres
   bool fixed = false;                       // the position pins the map frame
+  // A position without fixed: true is a survey (tape, drawing): a prior of this SD per axis,
+  // refined by rounds and by the tags' traffic. Ignored for fixed anchors.
+  double position_sigma_m = 0.3;
   std::string odometry_topic;               // ROS 2 topic of the carrying robot's nav_msgs/Odometry
                                             // (e.g. /robot1/odom); empty = none
 };
@@ -80,6 +83,8 @@ struct CalibratorConfig {
                                            // located; false: publish the best map, the suspect
                                            // anchors' covariance grown, and say so in DONE
   double period_s = 10.0;        // 0 = only on command
+  double refine_period_s = 5.0;  // at most this often, a map refined from the tags' streamed
+                                 // ranges; 0 = never refined from tags
   std::string state_file;        // empty = none; resolved against the deployment file's folder
   CalibrationMethod method = CalibrationMethod::Robust;
   double round_timeout_s = 10.0; // START without a round within this: FAILED "no ranges within N s"
