@@ -8,7 +8,10 @@ add_library(uwb_calibration STATIC
   src/frame_model.cpp
   src/geometry_checks.cpp
   src/graph_checks.cpp
+  src/map_adjustment.cpp
+  src/map_belief.cpp
   src/map_frame.cpp
+  src/map_refiner.cpp
   src/map_summary.cpp
   src/mds_configuration.cpp
   src/measurements.cpp
@@ -23,6 +26,7 @@ add_library(uwb::calibration ALIAS uwb_calibration)
 target_include_directories(uwb_calibration
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(uwb_calibration PUBLIC Eigen3::Eigen PRIVATE Ceres::ceres)
+# The refiner fixes tag updates with the localizer's solver (DDS-free as well).
+target_link_libraries(uwb_calibration PUBLIC Eigen3::Eigen PRIVATE Ceres::ceres uwb::localization)
 target_compile_features(uwb_calibration PUBLIC cxx_std_17)
 uwb_warnings(uwb_calibration)

@@ -2,6 +2,8 @@
 
 #include "calibrator_impl.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 namespace uwb::calibration {
@@ -47,6 +49,7 @@ Result refuse(Result r, std::string reason) {
   r.reason = std::move(reason);
   r.anchors.clear();
   r.discounted.clear();
+  r.joint_covariance.resize(0, 0);
   return r;
 }
 
@@ -69,6 +72,7 @@ Result Calibrator::Impl::run(const std::vector<AnchorSpec>& anchors, const std::
   if (!fill_anchors(anchors, out, reason)) return refuse(out, reason);
   if (round.with_bias) report_offsets(p, out);
   grow_for_ambiguity(anchors, out);
+  fill_joint_covariance(p, out);
   out.ok = true;
   return out;
 }
@@ -81,9 +85,55 @@ Calibrator& Calibrator::operator=(Calibrator&&) noexcept = default;
 const Options& Calibrator::options() const { return impl_->options; }
 void Calibrator::set_options(const Options& options) { impl_->options = options; }
 
+void Calibrator::Impl::index_carried(const std::vector<AnchorSpec>& anchors, const std::vector<CarriedOffset>* carried) {
+  round.carried.clear();
+  if (!carried || carried->empty()) return;
+  round.carried.assign(anchors.size(), CarriedPrior{});
+  for (const CarriedOffset& c : *carried)
+    for (std::size_t i = 0; i < anchors.size(); ++i)
+      if (anchors[i].id == c.id && c.variance_m2 > 0.0 && std::isfinite(c.mean_m) && std::isfinite(c.variance_m2))
+        round.carried[i] = CarriedPrior{true, c.mean_m, 1.0 / c.variance_m2};
+}
+
+// The device whose offset moved furthest from its carried value, beyond 4 sigma of what that
+// move may be (prior variance minus posterior variance, for a Gaussian update), or -1.
+int Calibrator::Impl::offset_step(const Result& r) const {
+  if (!r.ok || !r.bias_estimated || round.carried.empty()) return -1;
+  int worst = -1;
+  double worst_z = 4.0;
+  for (std::size_t i = 0; i < round.carried.size() && i < r.anchors.size(); ++i) {
+    if (!round.carried[i].known) continue;
+    const double prior_var = 1.0 / round.carried[i].inv_var;
+    const double var = std::max(prior_var - r.anchors[i].range_offset_variance, 1e-3 * prior_var);
+    const double z = std::fabs(r.anchors[i].range_offset - round.carried[i].mean) / std::sqrt(var);
+    if (z > worst_z) {
+      worst_z = z;
+      worst = static_cast<int>(i);
+    }
+  }
+  return worst;
+}
+
 Result Calibrator::calibrate(const std::vector<AnchorSpec>& anchors, const std::vector<PairRange>& ranges,
-                             const std::vector<AnchorPosition>* previous) {
-  return impl_->run(anchors, ranges, previous);
+                             const std::vector<AnchorPosition>* previous, const std::vector<CarriedOffset>* carried) {
+  impl_->index_carried(anchors, carried);
+  Result r = impl_->run(anchors, ranges, previous);
+  std::vector<std::string> notes;
+  std::vector<std::uint16_t> steps;
+  for (int pass = 0; pass < 2; ++pass) {
+    const int i = impl_->offset_step(r);
+    if (i < 0) break;
+    const CarriedPrior& cp = impl_->round.carried[static_cast<std::size_t>(i)];
+    notes.push_back("device " + std::to_string(anchors[static_cast<std::size_t>(i)].id) + ": range offset " +
+                    fmt_m(r.anchors[static_cast<std::size_t>(i)].range_offset) + " against " + fmt_m(cp.mean) +
+                    " carried (re-powered or swapped?): solved without the carried value");
+    steps.push_back(anchors[static_cast<std::size_t>(i)].id);
+    impl_->round.carried[static_cast<std::size_t>(i)].known = false;
+    r = impl_->run(anchors, ranges, previous);
+  }
+  r.offset_steps = steps;
+  r.notes.insert(r.notes.end(), notes.begin(), notes.end());
+  return r;
 }
 
 Result calibrate(const std::vector<AnchorSpec>& anchors, const std::vector<PairRange>& ranges,

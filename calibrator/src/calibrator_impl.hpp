@@ -46,6 +46,7 @@ struct Calibrator::Impl {
     std::vector<std::optional<Eigen::Vector3d>> prev;  // the previous map by anchor index; empty: none
     bool prev_complete = false;                        // ... and it has every anchor
     bool with_bias = false;
+    std::vector<detail::CarriedPrior> carried;  // by anchor index; empty: none (see calibrate())
     const std::vector<std::optional<Eigen::Vector3d>>* previous() const { return prev.empty() ? nullptr : &prev; }
   } round;
 
@@ -80,6 +81,10 @@ struct Calibrator::Impl {
 
   Result run(const std::vector<AnchorSpec>& anchors, const std::vector<PairRange>& ranges,
              const std::vector<AnchorPosition>* previous);
+  // Carried offsets (calibrate()): indexed once per call; a device whose carried offset the
+  // round contradicts is dropped from them and the round solved again (offset_steps).
+  void index_carried(const std::vector<AnchorSpec>& anchors, const std::vector<CarriedOffset>* carried);
+  int offset_step(const Result& r) const;
 
   // prepare
   bool prepare(const std::vector<AnchorSpec>& anchors, const std::vector<PairRange>& ranges,
@@ -128,6 +133,7 @@ struct Calibrator::Impl {
                   const detail::LossSpec& used_loss, std::string& reason);
   bool fill_anchors(const std::vector<AnchorSpec>& anchors, Result& out, std::string& reason);
   void report_offsets(const detail::Problem& p, Result& out) const;
+  void fill_joint_covariance(const detail::Problem& p, Result& out) const;
 
   // ambiguity
   std::string ambiguous_outlier(const std::vector<AnchorSpec>& anchors, const detail::Problem& p,

@@ -39,12 +39,34 @@ struct SolveReport {
   double cost = 0.0;
 };
 
+// A device's offset o_i = b / 2 + d_i carried from earlier maps: the pseudo-measurement
+// (o_i - mean) / sigma replaces d_i's prior N(0, offset_sigma^2) (already counted in the map it came
+// from). When every device carries one, sum d_i = 0 fixes the split between b and the d_i, which
+// no range and no carried offset sees.
+struct CarriedPrior {
+  bool known = false;
+  double mean = 0.0;
+  double inv_var = 0.0;
+};
+
 struct Problem {
   const FrameModel* frame = nullptr;
   const std::vector<Measurement>* meas = nullptr;
   bool with_bias = false;
   double offset_sigma = 0.0;  // > 0 (with with_bias): per-device offsets d_i are parameters too
+  const std::vector<CarriedPrior>* carried = nullptr;  // by anchor index (with with_bias); may be empty
   bool with_offsets() const { return with_bias && offset_sigma > 0.0; }
+  bool carries(int i) const {
+    return with_bias && carried && !carried->empty() && (*carried)[static_cast<std::size_t>(i)].known;
+  }
+  bool all_carried() const {
+    for (int i = 0; i < anchors(); ++i)
+      if (!carries(i)) return false;
+    return true;
+  }
+  double device_offset(const Eigen::VectorXd& x, int i) const {
+    return 0.5 * x(bias_index()) + (with_offsets() ? x(offset_index(i)) : 0.0);
+  }
   int anchors() const { return static_cast<int>(frame->params.size()); }
   int bias_index() const { return frame->nfree; }           // valid with with_bias
   int offset_index(int i) const { return frame->nfree + 1 + i; }  // valid with with_offsets()
@@ -56,13 +78,9 @@ struct Problem {
     if (with_offsets()) o += x(offset_index(m.i)) + x(offset_index(m.j));
     return o;
   }
-  // 1/2 sum (d_i / offset_sigma)^2: the prior's share of the cost.
-  double prior_cost(const Eigen::VectorXd& x) const {
-    if (!with_offsets()) return 0.0;
-    double c = 0.0;
-    for (int i = 0; i < anchors(); ++i) c += x(offset_index(i)) * x(offset_index(i));
-    return 0.5 * c / (offset_sigma * offset_sigma);
-  }
+  // The priors' share of the cost: 1/2 sum (d_i / offset_sigma)^2 over the devices without a
+  // carried offset, 1/2 sum (o_i - mean_i)^2 / var_i over those with one, and the split's gauge.
+  double prior_cost(const Eigen::VectorXd& x) const;
 };
 
 double robust_cost(const Problem& p, const LossSpec& loss, const Eigen::VectorXd& x, SolverWorkspace& ws);

@@ -160,4 +160,26 @@ void Calibrator::Impl::report_offsets(const Problem& p, Result& out) const {
   }
 }
 
+// The covariance over [positions, offsets] from the one over x (free coordinates, bias, devices'
+// shares): J cov J^T, J the map from x to positions (the frame's bases) and to each device's offset
+// (b / 2 + d_i). The diagonal blocks are then the anchors' own, which the ambiguity may have grown.
+void Calibrator::Impl::fill_joint_covariance(const Problem& p, Result& out) const {
+  const int n = p.anchors();
+  const int np = p.size();
+  Eigen::MatrixXd j = Eigen::MatrixXd::Zero(4 * n, np);
+  for (int i = 0; i < n; ++i) {
+    const AnchorParam& a = round.frame.params[static_cast<std::size_t>(i)];
+    if (a.nfree > 0) j.block(3 * i, a.offset, 3, a.nfree) = a.basis.leftCols(a.nfree);
+    if (p.with_bias) j(3 * n + i, p.bias_index()) = 0.5;
+    if (p.with_offsets()) j(3 * n + i, p.offset_index(i)) = 1.0;
+  }
+  out.joint_covariance = summary.cov.rows() == np ? Eigen::MatrixXd(j * summary.cov * j.transpose())
+                                                   : Eigen::MatrixXd::Zero(4 * n, 4 * n);
+  for (int i = 0; i < n; ++i) {
+    const AnchorEstimate& e = out.anchors[static_cast<std::size_t>(i)];
+    out.joint_covariance.block<3, 3>(3 * i, 3 * i) = e.covariance;
+    out.joint_covariance(3 * n + i, 3 * n + i) = e.range_offset_variance;
+  }
+}
+
 }  // namespace uwb::calibration

@@ -135,7 +135,8 @@ void Calibrator::Impl::index_previous(const std::vector<AnchorSpec>& anchors,
 }
 
 Problem Calibrator::Impl::problem() const {
-  return Problem{&round.frame, &round.set.list, round.with_bias, round.with_bias ? options.offset_sigma_m : 0.0};
+  return Problem{&round.frame, &round.set.list, round.with_bias, round.with_bias ? options.offset_sigma_m : 0.0,
+                 &round.carried};
 }
 
 bool Calibrator::Impl::paper_solve(const std::vector<AnchorSpec>& anchors, Result& out, std::string& reason) {

@@ -4,6 +4,7 @@ add_executable(calibrator_tests
   bias_test.cpp
   crlb_test.cpp
   frame_test.cpp
+  map_refiner_test.cpp
   mobile_test.cpp
   nlos_test.cpp
   refusal_test.cpp

@@ -20,6 +20,7 @@
 #include <uwb_msgs/msg/RangeArrayPubSubTypes.h>
 #include <uwb_msgs/msg/TagFixPubSubTypes.h>
 
+#include "dds_replay.hpp"
 #include "process.hpp"
 #include "real_data.hpp"
 #include "uwb/dds/convert.hpp"
@@ -37,18 +38,6 @@ namespace msg = uwb_msgs::msg;
 
 constexpr int kDomain = uwb::test::domain::kLocalizerRealRun;
 constexpr std::uint16_t kProbeTag = 0xfffe;  // not a tag of the run
-constexpr double kStampBaseS = 1000.0;  // recorded times start at 0; a zero stamp means "none"
-
-using Key = std::tuple<std::uint16_t, std::int32_t, std::uint32_t>;  // tag, sec, nanosec
-
-builtin_interfaces::msg::Time stamp_of(double t_s) {
-  const long long us = std::llround((kStampBaseS + t_s) * 1e6);
-  builtin_interfaces::msg::Time t;
-  t.sec(static_cast<std::int32_t>(us / 1000000));
-  t.nanosec(static_cast<std::uint32_t>(us % 1000000) * 1000u);
-  return t;
-}
-
 msg::AnchorMap map_of(const Run& run) {
   msg::AnchorMap m;
   m.header(dds::make_header("lias"));
@@ -61,23 +50,6 @@ msg::AnchorMap map_of(const Run& run) {
     m.anchors().push_back(a);
   }
   return m;
-}
-
-msg::RangeArray ranges_of(const TagUpdate& u) {
-  msg::RangeArray ra;
-  ra.header(dds::make_header("lias", stamp_of(u.stamp_s)));
-  for (const localization::AnchorRange& r : u.ranges) {
-    msg::Range out;
-    out.stamp(ra.header().stamp());
-    out.initiator(u.tag);
-    out.responder(r.anchor_id);
-    out.kind(msg::Range_Constants::KIND_ANCHOR_TAG);
-    out.distance(static_cast<float>(r.distance_m));
-    out.stddev(static_cast<float>(r.stddev_m));
-    out.samples(1);
-    ra.ranges().push_back(out);
-  }
-  return ra;
 }
 
 // The data set's localizer settings (3-D: tag_height also gives the default height prior).
@@ -103,12 +75,12 @@ TEST_P(LiasOverDds, EveryUpdateFixedAsInTheLibraryReplay) {
   dds::Writer<msg::RangeArrayPubSubType> ranges(participant, dds::kRanges);
   ASSERT_TRUE(maps.publish(map_of(run)));
   std::mutex mutex;
-  std::map<Key, msg::TagFix> fixes;
+  std::map<FixKey, msg::TagFix> fixes;
   int probe_fixes = 0;
   dds::Reader<msg::TagFixPubSubType> reader(participant, dds::kTags, [&](const msg::TagFix& f) {
     std::lock_guard<std::mutex> lock(mutex);
     if (f.tag() == kProbeTag) ++probe_fixes;
-    else fixes[Key{f.tag(), f.header().stamp().sec(), f.header().stamp().nanosec()}] = f;
+    else fixes[FixKey{f.tag(), f.header().stamp().sec(), f.header().stamp().nanosec()}] = f;
   });
   test::Process localizer("uwb_localizer", {"--config", cfg}, dir.file("localizer.log"),
                           {{"ROS_DOMAIN_ID", std::to_string(domain)}});
@@ -125,7 +97,7 @@ TEST_P(LiasOverDds, EveryUpdateFixedAsInTheLibraryReplay) {
   ASSERT_TRUE(test::eventually(
       [&] {
         probe.stamp_s += 0.01;  // a new update each time (a repeated one is dropped), before the run
-        ranges.publish(ranges_of(probe));
+        ranges.publish(ranges_of(probe, "lias"));
         std::this_thread::sleep_for(50ms);
         std::lock_guard<std::mutex> lock(mutex);
         return probe_fixes > 0;
@@ -141,7 +113,7 @@ TEST_P(LiasOverDds, EveryUpdateFixedAsInTheLibraryReplay) {
   // the localizer. Never more than 50 updates ahead of the fixes.
   std::size_t sent = 0;
   for (const TagUpdate& u : run.updates) {
-    ASSERT_TRUE(ranges.publish(ranges_of(u)));
+    ASSERT_TRUE(ranges.publish(ranges_of(u, "lias")));
     ++sent;
     if (sent > count() + 50) {
       ASSERT_TRUE(test::eventually([&] { return count() + 10 >= sent; }, 10s)) << count() << " fixes of " << sent << "\n" << localizer.output();
@@ -157,8 +129,7 @@ TEST_P(LiasOverDds, EveryUpdateFixedAsInTheLibraryReplay) {
   std::vector<double> horizontal;
   int covered[3] = {0, 0, 0}, matched = 0;
   for (const TagUpdate& u : run.updates) {
-    const builtin_interfaces::msg::Time t = stamp_of(u.stamp_s);
-    const auto it = fixes.find(Key{u.tag, t.sec(), t.nanosec()});
+    const auto it = fixes.find(key_of(u));
     if (it == fixes.end()) continue;
     ++matched;
     const Eigen::Vector3d error = dds::to_vector(it->second.position()) - u.truth;

@@ -43,7 +43,8 @@ Score replay(const Run& run, const ReplayConfig& config) {
   learner.set_map(map_of(run));
   const int dims = config.options.dimensions;
   Score score;
-  std::vector<double> horizontal, sigma_z;
+  std::vector<double> horizontal, sigma_z, late;
+  const std::size_t late_from = config.late_from ? config.late_from : 2 * run.updates.size() / 3;
   int covered[3] = {0, 0, 0};
   double offset_sum = 0.0;
   std::vector<localization::AnchorRange> ranges;
@@ -54,6 +55,8 @@ Score replay(const Run& run, const ReplayConfig& config) {
       const auto it = config.known_anchor_offsets.find(r.anchor_id);
       if (it != config.known_anchor_offsets.end()) r.range_offset_m += it->second;
     }
+    if (config.map_for)
+      if (const auto changed = config.map_for(index, u, ranges)) learner.set_map(*changed);
     if (config.learn_anchor_offsets) learner.apply(ranges, u.stamp_s);
     const localization::Fix fix = localizer.solve(ranges, prior_for(config, tracker, u));
     if (config.offset == TagOffset::kTracked) tracker.update(u.tag, u.stamp_s, fix, dims);
@@ -68,6 +71,7 @@ Score replay(const Run& run, const ReplayConfig& config) {
     offset_sum += fix.offset_m;
     const Eigen::Vector3d error = fix.position - u.truth;
     horizontal.push_back(error.head<2>().norm());
+    if (index >= late_from) late.push_back(error.head<2>().norm());
     sigma_z.push_back(std::sqrt(fix.covariance(2, 2)));
     for (int k = 0; k < dims; ++k) {
       covered[k] += std::fabs(error[k]) <= 3.0 * std::sqrt(fix.covariance(k, k)) ? 1 : 0;
@@ -75,6 +79,7 @@ Score replay(const Run& run, const ReplayConfig& config) {
   }
   const double n = std::max(1, score.fixed);
   for (double h : horizontal) score.mean_horizontal_m += h / n;
+  for (double h : late) score.mean_late_horizontal_m += h / std::max<double>(1.0, static_cast<double>(late.size()));
   score.median_horizontal_m = quantile(horizontal, 0.5);
   score.p95_horizontal_m = quantile(horizontal, 0.95);
   for (int k = 0; k < 3; ++k) score.coverage[k] = covered[k] / n;

@@ -3,7 +3,9 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "real_data.hpp"
 #include "uwb/localization/anchor_offset_learner.hpp"
@@ -30,6 +32,14 @@ struct ReplayConfig {
   std::function<bool(std::size_t, const TagUpdate&)> score;
   // Instead of learning: the anchors' offsets known (an oracle), added to every range's offset.
   std::map<std::uint16_t, double> known_anchor_offsets;
+  // A map that changes during the run (as the calibrator refines it): called before each update
+  // is solved, it may rewrite the ranges' anchor positions, covariances and offsets; when it
+  // returns the new map's offsets, the learner takes that map (as the node does on a new map).
+  using MapHook = std::function<std::optional<std::vector<localization::AnchorOffsetLearner::MapAnchor>>(
+      std::size_t, const TagUpdate&, std::vector<localization::AnchorRange>&)>;
+  MapHook map_for;
+  // Which updates the mean_last_third_m covers: those from this index on (0: the last third).
+  std::size_t late_from = 0;
 };
 
 struct Score {
@@ -37,6 +47,7 @@ struct Score {
   int fixed = 0;
   int left_out = 0;  // fixes that left at least one range out
   double mean_horizontal_m = 0.0;
+  double mean_late_horizontal_m = 0.0;   // over the updates from ReplayConfig::late_from
   double median_horizontal_m = 0.0;
   double p95_horizontal_m = 0.0;
   double coverage[3] = {0.0, 0.0, 0.0};  // share of fixes with |error| <= 3 sigma, per axis

@@ -10,6 +10,7 @@ inline constexpr int kLocalizerTwoAnchors = 111;
 inline constexpr int kLocalizerNoMapYet = 112;
 inline constexpr int kLocalizerRealRun = 113;  // tests/real_localizer/lias_dds_test.cpp (2-D)
 inline constexpr int kLocalizerRealRun3d = 114;
+inline constexpr int kTapedMapRealRun = 117;  // tests/real_localizer/lias_taped_dds_test.cpp
 inline constexpr int kCalibratorEndToEnd = 120;
 inline constexpr int kCalibratorStart = 121;
 inline constexpr int kCalibratorStateFile = 122;

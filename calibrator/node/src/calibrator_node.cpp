@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
@@ -58,6 +59,7 @@ CalibratorNode::CalibratorNode(dds::Participant& participant, const config::Depl
     : deployment_(deployment),
       specs_(anchor_specs(deployment)),
       solver_(calibration_options(deployment)),
+      refinement_(deployment),
       coordinator_(coordinator_options(deployment), Clock::now()),
       status_writer_(participant, dds::kCalibrationStatus),
       map_writer_(participant, dds::kAnchors),
@@ -102,7 +104,7 @@ std::optional<OdometryStats> CalibratorNode::odometry_stats() const {
 void CalibratorNode::restore_state() {
   const std::string& path = deployment_.calibrator.state_file;
   if (path.empty()) {
-    publish_status(0, st::IDLE, 0.0f, "");
+    publish_survey();
     return;
   }
   std::optional<StoredMap> stored;
@@ -135,10 +137,26 @@ void CalibratorNode::restore_state() {
     }
     publish_map(*stored);
     if (odometry_) odometry_->on_map(*stored);
+    refinement_.on_map(stored->anchors, nullptr);
     publish_status(stored->request_id, st::DONE, 1.0f, "restored from " + path);
   } else {
-    publish_status(0, st::IDLE, 0.0f, "");
+    publish_survey();
   }
+}
+
+// Every anchor has a position (fixed, or a survey with its sigma): that is the first map, so that
+// tags are fixed at once; rounds and the tags' ranges refine it.
+void CalibratorNode::publish_survey() {
+  const auto survey = survey_map(deployment_);
+  if (!survey) {
+    publish_status(0, st::IDLE, 0.0f, "");
+    return;
+  }
+  const StoredMap map = locked([&] { return accept_anchors(*survey, 0, 0.0); });
+  keep_and_publish(map);
+  refinement_.on_map(map.anchors, nullptr);
+  spdlog::info("map {} from the deployment's surveyed positions", map.calibration_id);
+  publish_status(0, st::IDLE, 0.0f, "map " + std::to_string(map.calibration_id) + " from the surveyed positions");
 }
 
 void CalibratorNode::on_command(const msg::CalibrationCommand& c) {
@@ -177,16 +195,61 @@ std::string done_note(const calibration::Result& result) {
 
 }  // namespace
 
+// Streamed tag ranges: one tag update per tag (initiator) in the sample, for the map's refinement.
+void CalibratorNode::on_tag_ranges(const msg::RangeArray& ranges) {
+  if (!refinement_.enabled()) return;
+  std::map<uint16_t, calibration::TagUpdate> by_tag;
+  for (const msg::Range& r : ranges.ranges()) {
+    if (r.kind() != msg::Range_Constants::KIND_ANCHOR_TAG) continue;
+    calibration::TagUpdate& u = by_tag[r.initiator()];
+    u.tag = r.initiator();
+    if (u.ranges.empty()) {
+      const bool stamped = r.stamp().sec() != 0 || r.stamp().nanosec() != 0;
+      u.stamp_s = dds::to_seconds(stamped ? r.stamp() : ranges.header().stamp());
+    }
+    u.ranges.push_back({r.responder(), r.distance(), r.stddev()});
+  }
+  for (const auto& [tag, update] : by_tag) refinement_.on_tag_update(update);
+}
+
+namespace {
+
+// The last map's device offsets as the next round's prior (calibrator.estimate_bias): their
+// variance grown by a random walk since the map (kOffsetWalk), and never below kOffsetFloor: a
+// round's offsets err by its pairs' systematic errors, which robots that stand still see again
+// in every round, so rounds of one geometry must not shrink them as if independent.
+constexpr double kOffsetWalkMPerSqrtS = 0.0005;
+constexpr double kOffsetFloorM = 0.02;
+
+std::vector<calibration::CarriedOffset> carried_offsets(const StoredMap& map, double now_s) {
+  std::vector<calibration::CarriedOffset> out;
+  const double dt = std::max(0.0, now_s - map.stamp_s);
+  for (const auto& a : map.anchors) {
+    if (!(a.range_offset_variance > 0.0)) continue;
+    const double var = a.range_offset_variance + kOffsetWalkMPerSqrtS * kOffsetWalkMPerSqrtS * dt;
+    out.push_back({a.id, a.range_offset, std::max(var, kOffsetFloorM * kOffsetFloorM)});
+  }
+  return out;
+}
+
+}  // namespace
+
 void CalibratorNode::on_round(const msg::RangeArray& round) {
-  if (round.round() == 0) return;  // streamed tag ranges: the localizer's
+  if (round.round() == 0) {
+    on_tag_ranges(round);
+    return;
+  }
   const std::vector<calibration::PairRange> pairs = round_pairs(round);
   if (pairs.empty()) return;
   std::vector<calibration::AnchorPosition> previous;
+  std::vector<calibration::CarriedOffset> carried;
   const Coordinator::Actions taken = locked([&] {
     Coordinator::Actions a = coordinator_.on_round(round.round(), dds::to_seconds(round.header().stamp()),
                                                    dds::wall_now_s());
-    if (a.solve && last_map_)
+    if (a.solve && last_map_) {
       for (const auto& anchor : last_map_->anchors) previous.push_back({anchor.id, anchor.position});
+      carried = carried_offsets(*last_map_, dds::wall_now_s());
+    }
     return a;
   });
   if (!taken.solve) return;
@@ -194,7 +257,7 @@ void CalibratorNode::on_round(const msg::RangeArray& round) {
   calibration::Result result;
   {
     std::lock_guard<std::mutex> solve_lock(solve_mutex_);
-    result = solver_.calibrate(specs_, pairs, previous.empty() ? nullptr : &previous);
+    result = solver_.calibrate(specs_, pairs, previous.empty() ? nullptr : &previous, &carried);
   }
   finish_round(round.round(), *taken.solve, result);
 }
@@ -215,6 +278,7 @@ void CalibratorNode::finish_round(uint32_t round, uint32_t request_id, const cal
     return;
   }
   keep_and_publish(*map);
+  refinement_.on_map(result.anchors, &result.joint_covariance);
   carry_out(done);
   spdlog::info("map {} from round {} (request {}): residual {:.3f} m, {} iterations{}{}", map->calibration_id, round,
                request_id, result.residual_rms_m, result.iterations, note.empty() ? "" : "; ", note);
@@ -222,15 +286,42 @@ void CalibratorNode::finish_round(uint32_t round, uint32_t request_id, const cal
 
 // The next calibration_id for a solved round. Called with mutex_ held.
 StoredMap CalibratorNode::accept_map(const calibration::Result& result, uint32_t request_id) {
+  return accept_anchors(result.anchors, request_id, result.residual_rms_m);
+}
+
+// The next calibration_id for a map (a round's, the survey, a refined one). Called with mutex_ held.
+StoredMap CalibratorNode::accept_anchors(const std::vector<calibration::AnchorEstimate>& anchors, uint32_t request_id,
+                                         double residual_rms) {
   StoredMap map;
   map.calibration_id = coordinator_.stats().calibration_id + 1;
   map.request_id = request_id;
-  map.residual_rms = result.residual_rms_m;
+  map.residual_rms = residual_rms;
   map.stamp_s = dds::wall_now_s();
-  map.anchors = result.anchors;
+  map.anchors = anchors;
   coordinator_.stats().calibration_id = map.calibration_id;
   last_map_ = map;
   return map;
+}
+
+// A refined map goes out as an ordinary map (request 0, the next calibration_id); while no round
+// is in progress, a DONE status of request 0 says what the refinement did.
+void CalibratorNode::refine_from_tags() {
+  std::vector<calibration::AnchorEstimate> published;
+  locked([&] {
+    if (last_map_) published = last_map_->anchors;
+  });
+  std::string note;
+  const auto refined = refinement_.tick(published, note);
+  if (!note.empty()) spdlog::info("{}{}", note, refined ? "" : " (below their sigma: not published)");
+  if (!refined) return;
+  bool idle = false;
+  const StoredMap map = locked([&] {
+    idle = coordinator_.phase() == Coordinator::Phase::Idle;
+    return accept_anchors(*refined, 0, last_map_ ? last_map_->residual_rms : 0.0);
+  });
+  keep_and_publish(map);
+  spdlog::info("map {} {}", map.calibration_id, note);
+  if (idle) publish_status(0, st::DONE, 1.0f, "map " + std::to_string(map.calibration_id) + " " + note);
 }
 
 // Kept before it is published: a calibrator killed in between must not come back with the map
@@ -253,6 +344,7 @@ void CalibratorNode::run_timer() {
     const std::string due = odometry_ ? odometry_->tick(now) : std::string();  // publishes the propagated map
     const int readers = command_writer_.matched_readers();
     carry_out(locked([&] { return coordinator_.on_tick(now, readers, due); }));
+    refine_from_tags();
   }
 }
 
@@ -303,6 +395,7 @@ std::vector<dds::Diagnostic> CalibratorNode::diagnostics() {
     f.map = last_map_;
     f.last_failure = last_failure_;
   }
+  f.refinement = refinement_.stats();
   return {calibrator_health(f)};
 }
 

@@ -24,9 +24,13 @@ class Calibrator {
 
   // Solves one round. `previous` (optional) is the last map of these anchors (same frame): it
   // seeds the solve and decides the mirror image, so moving anchors never flip between calls.
+  // `carried` (optional): devices' range offsets from earlier maps, the prior of this round's
+  // (with estimate_bias); a device whose carried offset the round contradicts beyond 4 sigma
+  // (a step: re-powered, swapped) is solved without it and named in Result::offset_steps.
   // Never throws on bad input: the Result then says why it refused.
   Result calibrate(const std::vector<AnchorSpec>& anchors, const std::vector<PairRange>& ranges,
-                   const std::vector<AnchorPosition>* previous = nullptr);
+                   const std::vector<AnchorPosition>* previous = nullptr,
+                   const std::vector<CarriedOffset>* carried = nullptr);
 
  private:
   struct Impl;

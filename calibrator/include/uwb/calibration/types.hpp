@@ -29,6 +29,14 @@ struct PairRange {
   std::uint32_t samples = 1;
 };
 
+// A device's range offset carried from an earlier map (its range_offset and variance, grown by
+// the time since): the prior of this round's estimate of that device's offset (Options::estimate_bias).
+struct CarriedOffset {
+  std::uint16_t id = 0;
+  double mean_m = 0.0;
+  double variance_m2 = 0.0;  // > 0
+};
+
 struct AnchorPosition {
   std::uint16_t id = 0;
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
@@ -124,6 +132,10 @@ struct Result {
   std::string reason;  // why it was refused (empty when ok)
 
   std::vector<AnchorEstimate> anchors;  // in calibration order
+  // The anchors' joint covariance, map frame, m^2: 3 position coordinates per anchor (x, y, z, in
+  // calibration order), then one range offset per anchor; its 3x3 diagonal blocks and the offsets'
+  // variances are the anchors' own. Empty when the round was refused.
+  Eigen::MatrixXd joint_covariance;
   double residual_rms_m = 0.0;      // RMS of measured - fitted over the ranges the loss kept
   double residual_rms_all_m = 0.0;  // ... over every range used
   bool bias_estimated = false;
@@ -133,6 +145,8 @@ struct Result {
   std::vector<DiscountedPair> discounted;
   int iterations = 0;
   bool chirality_from_previous = false;  // the mirror image was chosen to match the previous map
+  std::vector<std::uint16_t> offset_steps;  // devices whose carried offset the round contradicted
+                                            // (re-powered, swapped): solved without it
   InputCounts input;
   std::vector<std::string> notes;   // things worth logging that did not stop the solve
 

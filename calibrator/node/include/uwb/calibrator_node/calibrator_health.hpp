@@ -20,6 +20,7 @@ struct CalibratorFacts {
   double now_s = 0.0;              // wall clock, seconds since the epoch (the map's stamp_s is too)
   std::string last_failure;        // the reason of the last FAILED; empty after a DONE
   double period_s = 0.0;           // calibrator.period_s
+  RefinementStats refinement;      // the map's refinement from the tags' ranges
 };
 
 dds::Diagnostic calibrator_health(const CalibratorFacts& facts);

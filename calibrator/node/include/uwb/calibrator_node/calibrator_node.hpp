@@ -32,6 +32,7 @@
 #include "uwb/calibrator_node/odometry_link.hpp"
 #include "uwb/calibrator_node/coordinator.hpp"
 #include "uwb/calibrator_node/state_file.hpp"
+#include "uwb/calibrator_node/tag_refinement.hpp"
 #include "uwb/config/deployment.hpp"
 #include "uwb/dds/diagnostics.hpp"
 #include "uwb/dds/reader.hpp"
@@ -52,6 +53,7 @@ class CalibratorNode {
   CalibratorNode& operator=(const CalibratorNode&) = delete;
 
   Stats stats() const;
+  RefinementStats refinement_stats() const { return refinement_.stats(); }
   // Odometry propagation counters; nullopt without anchors[].odometry_topic.
   std::optional<OdometryStats> odometry_stats() const;
 
@@ -62,6 +64,9 @@ class CalibratorNode {
   void on_command(const uwb_msgs::msg::CalibrationCommand& cmd);
   void on_diagnostics(const diagnostic_msgs::msg::DiagnosticArray& diagnostics);
   void on_round(const uwb_msgs::msg::RangeArray& round);
+  void on_tag_ranges(const uwb_msgs::msg::RangeArray& ranges);
+  void refine_from_tags();  // on the timer thread
+  void publish_survey();    // the first map, when every anchor has a position
   void finish_round(uint32_t round, uint32_t request_id, const calibration::Result& result);
   void run_timer();
   bool wait_tick();  // false once stopping
@@ -73,6 +78,8 @@ class CalibratorNode {
   }
 
   StoredMap accept_map(const calibration::Result& result, uint32_t request_id);  // with mutex_ held
+  StoredMap accept_anchors(const std::vector<calibration::AnchorEstimate>& anchors, uint32_t request_id,
+                           double residual_rms);  // with mutex_ held
   void keep_and_publish(const StoredMap& map);
   // Never with mutex_ held (it takes it to remember the last outcome for the diagnostics).
   void publish_status(uint32_t request_id, uint8_t state, float progress, const std::string& message);
@@ -84,6 +91,7 @@ class CalibratorNode {
   const config::Deployment deployment_;
   const std::vector<calibration::AnchorSpec> specs_;
   calibration::Calibrator solver_;  // used under solve_mutex_
+  TagRefinement refinement_;        // thread-safe itself
 
   mutable std::mutex mutex_;  // guards everything below but solver_
   std::mutex solve_mutex_;

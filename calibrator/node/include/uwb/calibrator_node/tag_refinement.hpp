@@ -1,0 +1,70 @@
+// The calibrator's refinement of its map from the tags' streamed ranges (round 0 on /uwb/ranges),
+// DDS-free: the node hands it every map it publishes and every tag update, and asks it each tick
+// whether a refined map is due (calibrator.refine_period_s of the updates' stamps since the last
+// refinement) and worth publishing (MapRefiner::moved_beyond_sigma). Anchors whose robots
+// report odometry, or that the last round found moved, are held (not refined from tags).
+// Thread-safe: tag updates come on the receive thread, ticks on the timer thread.
+#pragma once
+
+#include <cstdint>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "uwb/calibration/map_refiner.hpp"
+#include "uwb/config/deployment.hpp"
+
+namespace uwb::calibrator_node {
+
+struct RefinementStats {
+  uint64_t tag_updates = 0;   // taken while a map was there to refine
+  uint64_t counted = 0;       // of them, counted (their tag had moved: see MapRefiner::add)
+  uint64_t refinements = 0;   // refine() runs that succeeded
+  uint64_t refined_maps = 0;  // ... and moved something beyond its sigma (published)
+  uint64_t failed = 0;
+  std::string last;           // what the last refinement did, for the status and the log
+};
+
+// The refiner's options from the deployment (calibrator:, localizer:, range_model:).
+calibration::RefinerOptions refiner_options(const config::Deployment& deployment);
+
+// The survey as a first map: every anchor's position (fixed ones exact, the others with their
+// position_sigma_m), offsets unknown; nullopt unless every anchor has a position.
+std::optional<std::vector<calibration::AnchorEstimate>> survey_map(const config::Deployment& deployment);
+
+class TagRefinement {
+ public:
+  explicit TagRefinement(const config::Deployment& deployment);
+
+  bool enabled() const { return period_s_ > 0.0; }
+
+  // A map was published (a round's, the survey, the state file's, a refined one is not passed
+  // here): the refiner starts from it. `joint`: Result::joint_covariance when the map has one.
+  void on_map(const std::vector<calibration::AnchorEstimate>& map, const Eigen::MatrixXd* joint);
+  void on_tag_update(const calibration::TagUpdate& update);
+
+  // The refined map to publish, when one is due and moved something beyond its sigma from
+  // `published`; `note` says what it did (also when nothing is published).
+  std::optional<std::vector<calibration::AnchorEstimate>> tick(
+      const std::vector<calibration::AnchorEstimate>& published, std::string& note);
+
+  RefinementStats stats() const;
+
+ private:
+  std::vector<uint16_t> moved_since(const std::vector<calibration::AnchorEstimate>& map) const;
+  static std::string describe(const calibration::Refinement& r, const std::vector<calibration::AnchorEstimate>& before);
+
+  const double period_s_;
+  std::vector<uint16_t> carried_;  // anchors with an odometry_topic
+  mutable std::mutex mutex_;
+  calibration::MapRefiner refiner_;
+  std::vector<calibration::AnchorEstimate> last_reset_;
+  double latest_stamp_s_ = 0.0;
+  double last_refine_s_ = 0.0;
+  RefinementStats stats_;
+};
+
+}  // namespace uwb::calibrator_node

@@ -1,0 +1,88 @@
+// The LIAS fast run of moving tags (tests/data/real/lias_dynamic_fast) on a taped map: every
+// anchor 0.2 m off in a random direction, given as a survey (sigma 0.3 m, not fixed), no
+// inter-anchor ranges. The calibrator's refiner learns the map from the tags' own ranges while the
+// localizer fixes them (in process, as the nodes run). Scored in the survey's frame against the
+// surveyed anchors and the motion-capture tags.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "replay.hpp"
+#include "taped_map_session.hpp"
+
+namespace uwb::real_data {
+namespace {
+
+constexpr double kTapeErrorM = 0.2;
+constexpr double kTapeSigmaM = 0.3;
+constexpr double kRefinePeriodS = 5.0;
+
+// The localizer node's options for the LIAS deployment (3-D at tag_height 0.971, range_model defaults).
+ReplayConfig node_config() {
+  ReplayConfig c;
+  c.options.dimensions = 3;
+  c.options.tag_height = 0.971;
+  c.options.height_prior_sigma_m = 0.3;
+  c.options.systematic_sigma_m = 0.07;
+  c.options.refuse_ambiguous = false;
+  c.options.outliers_long_only = true;
+  c.options.outlier_false_alarm = 0.01;
+  c.offset = TagOffset::kTracked;
+  c.learn_anchor_offsets = true;
+  return c;
+}
+
+struct Outcome {
+  Score score;
+  double anchors_before_m = 0.0, anchors_after_m = 0.0;
+  int maps = 0;
+};
+
+Outcome run_taped(const real_data::Run& run, unsigned seed, bool refine) {
+  const auto taped = taped_map(run, kTapeErrorM, kTapeSigmaM, seed);
+  TapedMapSession session(taped, lias_refiner_options(), refine ? kRefinePeriodS : 1e9);
+  ReplayConfig config = node_config();
+  config.map_for = session.hook();
+  Outcome o;
+  o.score = replay(run, config);
+  o.anchors_before_m = mean_anchor_error(run, taped);
+  o.anchors_after_m = mean_anchor_error(run, session.map());
+  o.maps = session.maps_published();
+  return o;
+}
+
+void print(const char* label, unsigned seed, const Outcome& o) {
+  std::printf("[lias taped] %s seed %u: tags mean %.4f m, last third %.4f m, fixed %d/%d, 3-sigma x %.1f %% y %.1f "
+              "%%; anchors %.3f -> %.3f m, %d refined maps\n",
+              label, seed, o.score.mean_horizontal_m, o.score.mean_late_horizontal_m, o.score.fixed, o.score.updates,
+              100.0 * o.score.coverage[0], 100.0 * o.score.coverage[1], o.anchors_before_m, o.anchors_after_m, o.maps);
+}
+
+TEST(LiasTapedMap, TagTrafficRefinesTheMapToTheSurveyedAccuracy) {
+  const real_data::Run run = load_run(std::string(UWB_REAL_DATA_DIR) + "/lias_dynamic_fast");
+  const Outcome taped = run_taped(run, 1, false);
+  print("taped map as it is", 1, taped);
+  const Outcome refined = run_taped(run, 1, true);
+  print("refined from the tags", 1, refined);
+  EXPECT_EQ(refined.score.fixed, refined.score.updates);
+  EXPECT_LE(refined.score.mean_horizontal_m, 0.08);
+  EXPECT_LE(refined.score.mean_late_horizontal_m, 0.075);
+  EXPECT_GE(refined.score.coverage[0], 0.95);
+  EXPECT_GE(refined.score.coverage[1], 0.95);
+  EXPECT_LT(refined.anchors_after_m, 0.5 * refined.anchors_before_m);
+}
+
+// Other tape surveys of the same run: how much of the result is the survey's own frame (the mean
+// of the tape errors moves the whole map, and no range can see a rigid motion).
+TEST(LiasTapedMap, OtherSurveysOfTheSameRun) {
+  const real_data::Run run = load_run(std::string(UWB_REAL_DATA_DIR) + "/lias_dynamic_fast");
+  for (unsigned seed = 2; seed <= 6; ++seed) {
+    const Outcome refined = run_taped(run, seed, true);
+    print("refined from the tags", seed, refined);
+    EXPECT_EQ(refined.score.fixed, refined.score.updates) << "seed " << seed;
+    EXPECT_LT(refined.anchors_after_m, refined.anchors_before_m) << "seed " << seed;
+  }
+}
+
+}  // namespace
+}  // namespace uwb::real_data

@@ -1,0 +1,78 @@
+#include "taped_map_session.hpp"
+
+#include <cmath>
+
+namespace uwb::real_data {
+
+std::vector<calibration::AnchorEstimate> taped_map(const Run& run, double error_m, double sigma_m, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> angle(0.0, 2.0 * M_PI);
+  std::vector<calibration::AnchorEstimate> map;
+  for (const auto& [id, p] : run.anchors) {
+    calibration::AnchorEstimate a;
+    a.id = id;
+    const double t = angle(rng);
+    a.position = p + error_m * Eigen::Vector3d(std::cos(t), std::sin(t), 0.0);
+    a.covariance = sigma_m * sigma_m * Eigen::Matrix3d::Identity();
+    map.push_back(a);
+  }
+  return map;
+}
+
+calibration::RefinerOptions lias_refiner_options() {
+  calibration::RefinerOptions o;
+  o.dimensions = 2;
+  o.tag_dimensions = 3;
+  o.tag_height_m = 0.971;
+  o.tag_height_sigma_m = 0.3;
+  return o;
+}
+
+TapedMapSession::TapedMapSession(std::vector<calibration::AnchorEstimate> map,
+                                 const calibration::RefinerOptions& options, double refine_period_s)
+    : refiner_(options), map_(std::move(map)), period_s_(refine_period_s) {}
+
+ReplayConfig::MapHook TapedMapSession::hook() {
+  return [this](std::size_t, const TagUpdate& u, std::vector<localization::AnchorRange>& ranges) {
+    return on_update(u, ranges);
+  };
+}
+
+std::optional<std::vector<localization::AnchorOffsetLearner::MapAnchor>> TapedMapSession::on_update(
+    const TagUpdate& u, std::vector<localization::AnchorRange>& ranges) {
+  if (last_refine_s_ < 0.0) {
+    refiner_.reset(map_, u.stamp_s);
+    last_refine_s_ = u.stamp_s;
+  }
+  calibration::TagUpdate in{u.tag, u.stamp_s, {}};
+  for (const auto& r : u.ranges) in.ranges.push_back({r.anchor_id, r.distance_m, r.stddev_m});
+  refiner_.add(in);
+  std::optional<std::vector<localization::AnchorOffsetLearner::MapAnchor>> changed;
+  if (u.stamp_s - last_refine_s_ >= period_s_) {
+    last_refine_s_ = u.stamp_s;
+    const calibration::Refinement r = refiner_.refine(u.stamp_s);
+    if (r.ok && refiner_.moved_beyond_sigma(map_)) {
+      map_ = r.anchors;
+      ++published_;
+      changed.emplace();
+      for (const auto& a : map_) changed->push_back({a.id, a.range_offset, a.range_offset_variance});
+    }
+  }
+  for (auto& r : ranges)
+    for (const auto& a : map_)
+      if (a.id == r.anchor_id) {
+        r.anchor_position = a.position;
+        r.anchor_covariance = a.covariance;
+        r.range_offset_m = a.range_offset;
+        r.range_offset_variance_m2 = a.range_offset_variance;
+      }
+  return changed;
+}
+
+double mean_anchor_error(const Run& run, const std::vector<calibration::AnchorEstimate>& map) {
+  double sum = 0.0;
+  for (const auto& a : map) sum += (a.position - run.anchors.at(a.id)).head<2>().norm();
+  return map.empty() ? 0.0 : sum / static_cast<double>(map.size());
+}
+
+}  // namespace uwb::real_data

@@ -1,0 +1,48 @@
+// The calibrator's refinement of a taped map, in process, as the calibrator node runs it: every
+// tag update goes to a MapRefiner, every refine_period_s of stamps it refines, and a refined map
+// that moved something beyond its sigma becomes the map the localizer uses (ReplayConfig::map_for).
+#pragma once
+
+#include <cstdint>
+#include <random>
+#include <vector>
+
+#include "real_data.hpp"
+#include "replay.hpp"
+#include "uwb/calibration/map_refiner.hpp"
+
+namespace uwb::real_data {
+
+// Every anchor of the run moved `error_m` in a random horizontal direction (seeded): a tape survey.
+std::vector<calibration::AnchorEstimate> taped_map(const Run& run, double error_m, double sigma_m, unsigned seed);
+
+// The refiner options the calibrator node derives from the LIAS deployments (2-D anchors, 3-D tags
+// at tag_height 0.971 with the localizer's 0.3 m height prior, range_model defaults).
+calibration::RefinerOptions lias_refiner_options();
+
+class TapedMapSession {
+ public:
+  TapedMapSession(std::vector<calibration::AnchorEstimate> map, const calibration::RefinerOptions& options,
+                  double refine_period_s);
+
+  // The hook for ReplayConfig::map_for.
+  ReplayConfig::MapHook hook();
+
+  const std::vector<calibration::AnchorEstimate>& map() const { return map_; }
+  int maps_published() const { return published_; }
+
+ private:
+  std::optional<std::vector<localization::AnchorOffsetLearner::MapAnchor>> on_update(
+      const TagUpdate& u, std::vector<localization::AnchorRange>& ranges);
+
+  calibration::MapRefiner refiner_;
+  std::vector<calibration::AnchorEstimate> map_;
+  double period_s_;
+  double last_refine_s_ = -1.0;
+  int published_ = 0;
+};
+
+// Mean horizontal distance of the map's anchors from the run's surveyed ones.
+double mean_anchor_error(const Run& run, const std::vector<calibration::AnchorEstimate>& map);
+
+}  // namespace uwb::real_data
