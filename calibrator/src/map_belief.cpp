@@ -120,8 +120,25 @@ void diffuse(MapBelief& b, double stamp_s, const RefinerOptions& o) {
   for (std::size_t i = 0; i < b.anchors.size(); ++i) b.cov(b.offset_index(i), b.offset_index(i)) += qo;
 }
 
+// The offsets' covariance about their mean, M P M with M = I - 1 1^T / n: what a tag sees (its
+// own offset takes up their common value).
+Eigen::MatrixXd deviation_covariance(const MapBelief& b) {
+  const auto n = static_cast<Eigen::Index>(b.anchors.size());
+  const Eigen::MatrixXd m = Eigen::MatrixXd::Identity(n, n) - Eigen::MatrixXd::Constant(n, n, 1.0 / static_cast<double>(n));
+  return m * b.cov.bottomRightCorner(n, n) * m;
+}
+
+std::vector<CarriedOffset> offsets_of(const MapBelief& b) {
+  std::vector<CarriedOffset> out;
+  for (std::size_t i = 0; i < b.anchors.size(); ++i)
+    out.push_back({b.anchors[i].id, b.offset(static_cast<Eigen::Index>(i)),
+                   std::max(b.cov(b.offset_index(i), b.offset_index(i)), 1e-12)});
+  return out;
+}
+
 std::vector<AnchorEstimate> to_map(const MapBelief& b) {
   std::vector<AnchorEstimate> out = b.anchors;
+  const Eigen::MatrixXd dev = deviation_covariance(b);
   for (std::size_t i = 0; i < out.size(); ++i) {
     AnchorEstimate& a = out[i];
     for (int r = 0; r < 3; ++r)
@@ -132,7 +149,7 @@ std::vector<AnchorEstimate> to_map(const MapBelief& b) {
         else if (ir >= 0 || ic >= 0) a.covariance(r, c) = 0.0;
       }
     a.range_offset = b.offset(static_cast<Eigen::Index>(i));
-    a.range_offset_variance = std::max(b.cov(b.offset_index(i), b.offset_index(i)), 1e-12);
+    a.range_offset_variance = std::max(dev(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(i)), 1e-12);
   }
   return out;
 }

@@ -42,7 +42,11 @@ MapBelief make_belief(const std::vector<AnchorEstimate>& map, double stamp_s, co
 // The random walk from belief.stamp_s to stamp_s (never backwards).
 void diffuse(MapBelief& belief, double stamp_s, const RefinerOptions& options);
 
-// The belief as a map: positions, each anchor's marginal covariance, offsets and their variance.
+// The belief as a map: positions, each anchor's marginal covariance, the offsets, and each
+// offset's variance about the offsets' mean (their common value trades with the tags' own offsets,
+// so the localizer needs only the deviations; offsets_of() keeps the whole variance).
 std::vector<AnchorEstimate> to_map(const MapBelief& belief);
+// Each device's offset with its whole marginal variance (the common value's included).
+std::vector<CarriedOffset> offsets_of(const MapBelief& belief);
 
 }  // namespace uwb::calibration::detail

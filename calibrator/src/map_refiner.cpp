@@ -197,6 +197,10 @@ std::vector<AnchorEstimate> MapRefiner::map() const {
   return impl_->belief ? to_map(*impl_->belief) : std::vector<AnchorEstimate>{};
 }
 
+std::vector<CarriedOffset> MapRefiner::carried_offsets() const {
+  return impl_->belief ? offsets_of(*impl_->belief) : std::vector<CarriedOffset>{};
+}
+
 bool MapRefiner::moved_beyond_sigma(const std::vector<AnchorEstimate>& published) const {
   if (!impl_->belief) return false;
   const MapBelief& b = *impl_->belief;

@@ -5,6 +5,7 @@ add_executable(test_real_localizer real_data.cpp replay.cpp lias_static_test.cpp
 target_compile_definitions(test_real_localizer PRIVATE
   UWB_REAL_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data/real")
 target_link_libraries(test_real_localizer PRIVATE uwb::localization uwb::calibration GTest::gtest_main)
+target_include_directories(test_real_localizer PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)  # rigid_alignment.hpp
 uwb_warnings(test_real_localizer)
 gtest_discover_tests(test_real_localizer DISCOVERY_TIMEOUT 60)
 

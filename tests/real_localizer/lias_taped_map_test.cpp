@@ -35,6 +35,7 @@ ReplayConfig node_config() {
 struct Outcome {
   Score score;
   double anchors_before_m = 0.0, anchors_after_m = 0.0;
+  double shape_before_m = 0.0, shape_after_m = 0.0;  // after the best rigid alignment
   int maps = 0;
 };
 
@@ -47,15 +48,17 @@ Outcome run_taped(const real_data::Run& run, unsigned seed, bool refine) {
   o.score = replay(run, config);
   o.anchors_before_m = mean_anchor_error(run, taped);
   o.anchors_after_m = mean_anchor_error(run, session.map());
+  o.shape_before_m = aligned_anchor_error(run, taped);
+  o.shape_after_m = aligned_anchor_error(run, session.map());
   o.maps = session.maps_published();
   return o;
 }
 
 void print(const char* label, unsigned seed, const Outcome& o) {
   std::printf("[lias taped] %s seed %u: tags mean %.4f m, last third %.4f m, fixed %d/%d, 3-sigma x %.1f %% y %.1f "
-              "%%; anchors %.3f -> %.3f m, %d refined maps\n",
+              "%%; anchors %.3f -> %.3f m (shape %.3f -> %.3f m), %d refined maps\n",
               label, seed, o.score.mean_horizontal_m, o.score.mean_late_horizontal_m, o.score.fixed, o.score.updates,
-              100.0 * o.score.coverage[0], 100.0 * o.score.coverage[1], o.anchors_before_m, o.anchors_after_m, o.maps);
+              100.0 * o.score.coverage[0], 100.0 * o.score.coverage[1], o.anchors_before_m, o.anchors_after_m, o.shape_before_m, o.shape_after_m, o.maps);
 }
 
 TEST(LiasTapedMap, TagTrafficRefinesTheMapToTheSurveyedAccuracy) {

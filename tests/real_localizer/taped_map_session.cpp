@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "rigid_alignment.hpp"
+
 namespace uwb::real_data {
 
 std::vector<calibration::AnchorEstimate> taped_map(const Run& run, double error_m, double sigma_m, unsigned seed) {
@@ -73,6 +75,19 @@ double mean_anchor_error(const Run& run, const std::vector<calibration::AnchorEs
   double sum = 0.0;
   for (const auto& a : map) sum += (a.position - run.anchors.at(a.id)).head<2>().norm();
   return map.empty() ? 0.0 : sum / static_cast<double>(map.size());
+}
+
+}  // namespace uwb::real_data
+
+namespace uwb::real_data {
+
+double aligned_anchor_error(const Run& run, const std::vector<calibration::AnchorEstimate>& map) {
+  std::vector<Eigen::Vector2d> m, t;
+  for (const auto& a : map) {
+    m.push_back(a.position.head<2>());
+    t.push_back(run.anchors.at(a.id).head<2>());
+  }
+  return test::aligned_error_2d(m, t, false);
 }
 
 }  // namespace uwb::real_data

@@ -45,4 +45,7 @@ class TapedMapSession {
 // Mean horizontal distance of the map's anchors from the run's surveyed ones.
 double mean_anchor_error(const Run& run, const std::vector<calibration::AnchorEstimate>& map);
 
+// ... after the best 2-D rigid alignment onto them: the map's shape, which the tags see.
+double aligned_anchor_error(const Run& run, const std::vector<calibration::AnchorEstimate>& map);
+
 }  // namespace uwb::real_data

@@ -221,13 +221,18 @@ namespace {
 constexpr double kOffsetWalkMPerSqrtS = 0.0005;
 constexpr double kOffsetFloorM = 0.02;
 
-std::vector<calibration::CarriedOffset> carried_offsets(const StoredMap& map, double now_s) {
+// `refined`: the tag refinement's belief (its variances keep the common value's, which a refined
+// map's do not), else the map's own.
+std::vector<calibration::CarriedOffset> carried_offsets(const StoredMap& map, double now_s,
+                                                        std::vector<calibration::CarriedOffset> refined) {
   std::vector<calibration::CarriedOffset> out;
   const double dt = std::max(0.0, now_s - map.stamp_s);
-  for (const auto& a : map.anchors) {
-    if (!(a.range_offset_variance > 0.0)) continue;
-    const double var = a.range_offset_variance + kOffsetWalkMPerSqrtS * kOffsetWalkMPerSqrtS * dt;
-    out.push_back({a.id, a.range_offset, std::max(var, kOffsetFloorM * kOffsetFloorM)});
+  if (refined.empty())
+    for (const auto& a : map.anchors)
+      if (a.range_offset_variance > 0.0) refined.push_back({a.id, a.range_offset, a.range_offset_variance});
+  for (calibration::CarriedOffset& c : refined) {
+    const double var = c.variance_m2 + kOffsetWalkMPerSqrtS * kOffsetWalkMPerSqrtS * dt;
+    out.push_back({c.id, c.mean_m, std::max(var, kOffsetFloorM * kOffsetFloorM)});
   }
   return out;
 }
@@ -242,13 +247,13 @@ void CalibratorNode::on_round(const msg::RangeArray& round) {
   const std::vector<calibration::PairRange> pairs = round_pairs(round);
   if (pairs.empty()) return;
   std::vector<calibration::AnchorPosition> previous;
-  std::vector<calibration::CarriedOffset> carried;
+  std::vector<calibration::CarriedOffset> carried, refined = refinement_.carried_offsets();
   const Coordinator::Actions taken = locked([&] {
     Coordinator::Actions a = coordinator_.on_round(round.round(), dds::to_seconds(round.header().stamp()),
                                                    dds::wall_now_s());
     if (a.solve && last_map_) {
       for (const auto& anchor : last_map_->anchors) previous.push_back({anchor.id, anchor.position});
-      carried = carried_offsets(*last_map_, dds::wall_now_s());
+      carried = carried_offsets(*last_map_, dds::wall_now_s(), std::move(refined));
     }
     return a;
   });

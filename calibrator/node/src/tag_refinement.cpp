@@ -102,6 +102,12 @@ std::optional<std::vector<calibration::AnchorEstimate>> TagRefinement::tick(
   return r.anchors;
 }
 
+std::vector<calibration::CarriedOffset> TagRefinement::carried_offsets() const {
+  if (!enabled()) return {};
+  std::lock_guard<std::mutex> lock(mutex_);
+  return refiner_.carried_offsets();
+}
+
 RefinementStats TagRefinement::stats() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return stats_;

@@ -111,8 +111,13 @@ class MapRefiner {
   // stamp_s (the random walk runs from the last one). On failure the map is left as it was.
   Refinement refine(double stamp_s);
 
-  // The current belief as a map, in the order of reset()'s map.
+  // The current belief as a map, in the order of reset()'s map. Its range_offset_variance is each
+  // offset's variance about the offsets' mean: what a tag's fix needs (its own offset takes up
+  // their common value, which tags never see).
   std::vector<AnchorEstimate> map() const;
+  // The devices' offsets with their whole variance, common value included: the prior of the next
+  // round (Calibrator::calibrate's carried offsets). Empty without a map.
+  std::vector<CarriedOffset> carried_offsets() const;
 
   // True when the belief has an anchor beyond 1 sigma from where `published` has it, or a range
   // offset beyond its SD: a refined map worth publishing. The sigma is each anchor's given the

@@ -52,6 +52,9 @@ class TagRefinement {
       const std::vector<calibration::AnchorEstimate>& published, std::string& note);
 
   RefinementStats stats() const;
+  // The refiner's belief of the devices' offsets, common value included (MapRefiner::carried_offsets);
+  // empty while disabled or without a map.
+  std::vector<calibration::CarriedOffset> carried_offsets() const;
 
  private:
   std::vector<uint16_t> moved_since(const std::vector<calibration::AnchorEstimate>& map) const;
