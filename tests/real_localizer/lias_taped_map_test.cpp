@@ -8,6 +8,7 @@
 #include <cstdio>
 
 #include "replay.hpp"
+#include "rigid_alignment.hpp"
 #include "taped_map_session.hpp"
 
 namespace uwb::real_data {
@@ -32,8 +33,17 @@ ReplayConfig node_config() {
   return c;
 }
 
+// The tags scored in the survey's frame: the truth moved by the best rigid motion of the surveyed
+// anchors onto the taped ones (the frame a survey defines; no range can see a rigid motion).
+struct FrameScore {
+  int fixes = 0;
+  double mean_m = 0.0, late_m = 0.0, covered[2] = {0.0, 0.0};
+};
+
 struct Outcome {
-  Score score;
+  Score score;          // in the motion-capture frame
+  FrameScore survey;    // in the survey's frame
+  double frame_m = 0.0; // the survey's frame error (frame_error)
   double anchors_before_m = 0.0, anchors_after_m = 0.0;
   double shape_before_m = 0.0, shape_after_m = 0.0;  // after the best rigid alignment
   int maps = 0;
@@ -44,8 +54,25 @@ Outcome run_taped(const real_data::Run& run, unsigned seed, bool refine) {
   TapedMapSession session(taped, lias_refiner_options(), refine ? kRefinePeriodS : 1e9);
   ReplayConfig config = node_config();
   config.map_for = session.hook();
+  const test::Rigid2d into_survey = survey_frame(run, taped);
   Outcome o;
+  int late = 0;
+  config.on_fix = [&](std::size_t index, const TagUpdate& u, const localization::Fix& f) {
+    if (!f.ok) return;
+    const Eigen::Vector2d e = f.position.head<2>() - into_survey.apply(u.truth.head<2>());
+    ++o.survey.fixes;
+    o.survey.mean_m += e.norm();
+    if (3 * index >= 2 * run.updates.size()) {
+      o.survey.late_m += e.norm();
+      ++late;
+    }
+    for (int k = 0; k < 2; ++k) o.survey.covered[k] += std::fabs(e[k]) <= 3.0 * std::sqrt(f.covariance(k, k));
+  };
   o.score = replay(run, config);
+  o.survey.mean_m /= std::max(1, o.survey.fixes);
+  o.survey.late_m /= std::max(1, late);
+  for (double& c : o.survey.covered) c /= std::max(1, o.survey.fixes);
+  o.frame_m = frame_error(run, taped);
   o.anchors_before_m = mean_anchor_error(run, taped);
   o.anchors_after_m = mean_anchor_error(run, session.map());
   o.shape_before_m = aligned_anchor_error(run, taped);
@@ -55,10 +82,12 @@ Outcome run_taped(const real_data::Run& run, unsigned seed, bool refine) {
 }
 
 void print(const char* label, unsigned seed, const Outcome& o) {
-  std::printf("[lias taped] %s seed %u: tags mean %.4f m, last third %.4f m, fixed %d/%d, 3-sigma x %.1f %% y %.1f "
-              "%%; anchors %.3f -> %.3f m (shape %.3f -> %.3f m), %d refined maps\n",
-              label, seed, o.score.mean_horizontal_m, o.score.mean_late_horizontal_m, o.score.fixed, o.score.updates,
-              100.0 * o.score.coverage[0], 100.0 * o.score.coverage[1], o.anchors_before_m, o.anchors_after_m, o.shape_before_m, o.shape_after_m, o.maps);
+  std::printf("[lias taped] %s, seed %u: survey frame: tags mean %.4f m, last third %.4f m, 3-sigma x %.1f %% y %.1f "
+              "%%, fixed %d/%d; mocap frame: tags mean %.4f m (the survey's frame error %.3f m); anchors %.3f -> "
+              "%.3f m (shape %.3f -> %.3f m), %d refined maps\n",
+              label, seed, o.survey.mean_m, o.survey.late_m, 100.0 * o.survey.covered[0], 100.0 * o.survey.covered[1],
+              o.score.fixed, o.score.updates, o.score.mean_horizontal_m, o.frame_m, o.anchors_before_m,
+              o.anchors_after_m, o.shape_before_m, o.shape_after_m, o.maps);
 }
 
 TEST(LiasTapedMap, TagTrafficRefinesTheMapToTheSurveyedAccuracy) {
@@ -68,22 +97,24 @@ TEST(LiasTapedMap, TagTrafficRefinesTheMapToTheSurveyedAccuracy) {
   const Outcome refined = run_taped(run, 1, true);
   print("refined from the tags", 1, refined);
   EXPECT_EQ(refined.score.fixed, refined.score.updates);
-  EXPECT_LE(refined.score.mean_horizontal_m, 0.08);
-  EXPECT_LE(refined.score.mean_late_horizontal_m, 0.075);
-  EXPECT_GE(refined.score.coverage[0], 0.95);
-  EXPECT_GE(refined.score.coverage[1], 0.95);
-  EXPECT_LT(refined.anchors_after_m, 0.5 * refined.anchors_before_m);
+  EXPECT_LE(refined.survey.mean_m, 0.08);
+  EXPECT_LE(refined.survey.late_m, 0.075);
+  EXPECT_GE(refined.survey.covered[0], 0.95);
+  EXPECT_GE(refined.survey.covered[1], 0.95);
+  EXPECT_LT(refined.survey.mean_m, taped.survey.mean_m);
+  EXPECT_LT(refined.shape_after_m, 0.4 * refined.shape_before_m);
 }
 
-// Other tape surveys of the same run: how much of the result is the survey's own frame (the mean
-// of the tape errors moves the whole map, and no range can see a rigid motion).
+// Other tape surveys of the same run. In the motion-capture frame each carries its survey's frame
+// error (the mean of the tape errors moves the whole map, and no range can see a rigid motion).
 TEST(LiasTapedMap, OtherSurveysOfTheSameRun) {
   const real_data::Run run = load_run(std::string(UWB_REAL_DATA_DIR) + "/lias_dynamic_fast");
   for (unsigned seed = 2; seed <= 6; ++seed) {
     const Outcome refined = run_taped(run, seed, true);
     print("refined from the tags", seed, refined);
     EXPECT_EQ(refined.score.fixed, refined.score.updates) << "seed " << seed;
-    EXPECT_LT(refined.anchors_after_m, refined.anchors_before_m) << "seed " << seed;
+    EXPECT_LE(refined.survey.mean_m, 0.085) << "seed " << seed;
+    EXPECT_LT(refined.shape_after_m, 0.4 * refined.shape_before_m) << "seed " << seed;
   }
 }
 

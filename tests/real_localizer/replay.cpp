@@ -63,6 +63,7 @@ Score replay(const Run& run, const ReplayConfig& config) {
     if (config.learn_anchor_offsets && (!config.learn_from || config.learn_from(index, u))) {
       learner.learn(u.tag, u.stamp_s, ranges, fix, config.options);
     }
+    if (config.on_fix) config.on_fix(index, u, fix);
     if (config.score && !config.score(index, u)) continue;
     ++score.updates;
     if (!fix.ok) continue;

@@ -38,6 +38,8 @@ struct ReplayConfig {
   using MapHook = std::function<std::optional<std::vector<localization::AnchorOffsetLearner::MapAnchor>>(
       std::size_t, const TagUpdate&, std::vector<localization::AnchorRange>&)>;
   MapHook map_for;
+  // Every fix as it is made (e.g. to score it in another frame).
+  std::function<void(std::size_t, const TagUpdate&, const localization::Fix&)> on_fix;
   // Which updates the mean_last_third_m covers: those from this index on (0: the last third).
   std::size_t late_from = 0;
 };

@@ -2,8 +2,6 @@
 
 #include <cmath>
 
-#include "rigid_alignment.hpp"
-
 namespace uwb::real_data {
 
 std::vector<calibration::AnchorEstimate> taped_map(const Run& run, double error_m, double sigma_m, unsigned seed) {
@@ -88,6 +86,29 @@ double aligned_anchor_error(const Run& run, const std::vector<calibration::Ancho
     t.push_back(run.anchors.at(a.id).head<2>());
   }
   return test::aligned_error_2d(m, t, false);
+}
+
+}  // namespace uwb::real_data
+
+namespace uwb::real_data {
+
+test::Rigid2d survey_frame(const Run& run, const std::vector<calibration::AnchorEstimate>& taped) {
+  std::vector<Eigen::Vector2d> truth, map;
+  for (const auto& a : taped) {
+    truth.push_back(run.anchors.at(a.id).head<2>());
+    map.push_back(a.position.head<2>());
+  }
+  return test::rigid_alignment_2d(truth, map);
+}
+
+double frame_error(const Run& run, const std::vector<calibration::AnchorEstimate>& taped) {
+  const test::Rigid2d onto_taped = survey_frame(run, taped);
+  double sum = 0.0;
+  for (const auto& a : taped) {
+    const Eigen::Vector2d t = run.anchors.at(a.id).head<2>();
+    sum += (onto_taped.apply(t) - t).norm();
+  }
+  return taped.empty() ? 0.0 : sum / static_cast<double>(taped.size());
 }
 
 }  // namespace uwb::real_data

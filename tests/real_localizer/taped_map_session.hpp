@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "real_data.hpp"
+#include "rigid_alignment.hpp"
 #include "replay.hpp"
 #include "uwb/calibration/map_refiner.hpp"
 
@@ -44,6 +45,15 @@ class TapedMapSession {
 
 // Mean horizontal distance of the map's anchors from the run's surveyed ones.
 double mean_anchor_error(const Run& run, const std::vector<calibration::AnchorEstimate>& map);
+
+// The survey's frame: the best rigid motion of the surveyed anchors onto the taped ones. A map
+// refined from ranges lies in it; the truth moved by it is the truth in that frame.
+test::Rigid2d survey_frame(const Run& run, const std::vector<calibration::AnchorEstimate>& taped);
+
+// The survey's own frame error: the mean distance the best rigid motion of the surveyed anchors
+// onto the taped ones moves them. No range sees a rigid motion, so a map refined from ranges
+// keeps it (in a survey's frame the prior decides it).
+double frame_error(const Run& run, const std::vector<calibration::AnchorEstimate>& taped);
 
 // ... after the best 2-D rigid alignment onto them: the map's shape, which the tags see.
 double aligned_anchor_error(const Run& run, const std::vector<calibration::AnchorEstimate>& map);
