@@ -95,43 +95,35 @@ void Calibrator::Impl::index_carried(const std::vector<AnchorSpec>& anchors, con
         round.carried[i] = CarriedPrior{true, c.mean_m, 1.0 / c.variance_m2};
 }
 
-// The device whose offset moved furthest from its carried value, beyond 4 sigma of what that
-// move may be (prior variance minus posterior variance, for a Gaussian update), or -1.
-int Calibrator::Impl::offset_step(const Result& r) const {
-  if (!r.ok || !r.bias_estimated || round.carried.empty()) return -1;
-  int worst = -1;
-  double worst_z = 4.0;
-  for (std::size_t i = 0; i < round.carried.size() && i < r.anchors.size(); ++i) {
+// The devices whose offset in the round alone (`alone`: solved without carried offsets) lies
+// beyond 4 sigma of its carried value (sigma^2: the two variances added): the innovation test.
+std::vector<std::size_t> Calibrator::Impl::offset_steps(const Result& alone) const {
+  std::vector<std::size_t> steps;
+  if (!alone.ok || !alone.bias_estimated) return steps;
+  for (std::size_t i = 0; i < round.carried.size() && i < alone.anchors.size(); ++i) {
     if (!round.carried[i].known) continue;
-    const double prior_var = 1.0 / round.carried[i].inv_var;
-    const double var = std::max(prior_var - r.anchors[i].range_offset_variance, 1e-3 * prior_var);
-    const double z = std::fabs(r.anchors[i].range_offset - round.carried[i].mean) / std::sqrt(var);
-    if (z > worst_z) {
-      worst_z = z;
-      worst = static_cast<int>(i);
-    }
+    const double var = 1.0 / round.carried[i].inv_var + alone.anchors[i].range_offset_variance;
+    if (std::fabs(alone.anchors[i].range_offset - round.carried[i].mean) > 4.0 * std::sqrt(var)) steps.push_back(i);
   }
-  return worst;
+  return steps;
 }
 
 Result Calibrator::calibrate(const std::vector<AnchorSpec>& anchors, const std::vector<PairRange>& ranges,
                              const std::vector<AnchorPosition>* previous, const std::vector<CarriedOffset>* carried) {
+  impl_->index_carried(anchors, nullptr);
+  if (!carried || carried->empty()) return impl_->run(anchors, ranges, previous);
+  const Result alone = impl_->run(anchors, ranges, previous);
   impl_->index_carried(anchors, carried);
-  Result r = impl_->run(anchors, ranges, previous);
+  const std::vector<std::size_t> steps = impl_->offset_steps(alone);
   std::vector<std::string> notes;
-  std::vector<std::uint16_t> steps;
-  for (int pass = 0; pass < 2; ++pass) {
-    const int i = impl_->offset_step(r);
-    if (i < 0) break;
-    const CarriedPrior& cp = impl_->round.carried[static_cast<std::size_t>(i)];
-    notes.push_back("device " + std::to_string(anchors[static_cast<std::size_t>(i)].id) + ": range offset " +
-                    fmt_m(r.anchors[static_cast<std::size_t>(i)].range_offset) + " against " + fmt_m(cp.mean) +
+  for (std::size_t i : steps) {
+    notes.push_back("device " + std::to_string(anchors[i].id) + ": range offset " + fmt_m(alone.anchors[i].range_offset) +
+                    " in this round against " + fmt_m(impl_->round.carried[i].mean) +
                     " carried (re-powered or swapped?): solved without the carried value");
-    steps.push_back(anchors[static_cast<std::size_t>(i)].id);
-    impl_->round.carried[static_cast<std::size_t>(i)].known = false;
-    r = impl_->run(anchors, ranges, previous);
+    impl_->round.carried[i].known = false;
   }
-  r.offset_steps = steps;
+  Result r = impl_->run(anchors, ranges, previous);
+  for (std::size_t i : steps) r.offset_steps.push_back(anchors[i].id);
   r.notes.insert(r.notes.end(), notes.begin(), notes.end());
   return r;
 }

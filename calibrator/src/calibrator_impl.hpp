@@ -81,10 +81,10 @@ struct Calibrator::Impl {
 
   Result run(const std::vector<AnchorSpec>& anchors, const std::vector<PairRange>& ranges,
              const std::vector<AnchorPosition>* previous);
-  // Carried offsets (calibrate()): indexed once per call; a device whose carried offset the
-  // round contradicts is dropped from them and the round solved again (offset_steps).
+  // Carried offsets (calibrate()): the round is solved alone first; a device whose carried offset
+  // it contradicts (offset_steps) is dropped from them, and the round solved with the rest.
   void index_carried(const std::vector<AnchorSpec>& anchors, const std::vector<CarriedOffset>* carried);
-  int offset_step(const Result& r) const;
+  std::vector<std::size_t> offset_steps(const Result& alone) const;
 
   // prepare
   bool prepare(const std::vector<AnchorSpec>& anchors, const std::vector<PairRange>& ranges,

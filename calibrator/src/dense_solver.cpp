@@ -93,8 +93,6 @@ static WhitenedTerm whitened_term(const Problem& p, const std::vector<Eigen::Vec
   return t;
 }
 
-constexpr double kSplitGaugeSigmaM = 1e-3;  // sum d_i = 0 when every device carries its offset
-
 double Problem::prior_cost(const Eigen::VectorXd& x) const {
   double c = 0.0;
   for (int i = 0; i < anchors() && with_bias; ++i) {
@@ -102,14 +100,8 @@ double Problem::prior_cost(const Eigen::VectorXd& x) const {
       const CarriedPrior& cp = (*carried)[static_cast<std::size_t>(i)];
       const double r = device_offset(x, i) - cp.mean;
       c += r * r * cp.inv_var;
-    } else if (with_offsets()) {
-      c += x(offset_index(i)) * x(offset_index(i)) / (offset_sigma * offset_sigma);
     }
-  }
-  if (with_offsets() && all_carried()) {
-    double sum = 0.0;
-    for (int i = 0; i < anchors(); ++i) sum += x(offset_index(i));
-    c += sum * sum / (kSplitGaugeSigmaM * kSplitGaugeSigmaM);
+    if (with_offsets()) c += x(offset_index(i)) * x(offset_index(i)) / (offset_sigma * offset_sigma);
   }
   return 0.5 * c;
 }
@@ -129,27 +121,17 @@ static void add_carried_prior(const Problem& p, int i, const Eigen::VectorXd& x,
 }
 
 // The priors (Problem::prior_cost) as pseudo-measurements: d_i ~ N(0, offset_sigma^2) adds
-// 1 / offset_sigma^2 to the diagonal and d_i / offset_sigma^2 to the gradient; a carried offset and
-// the split's gauge add their whitened terms.
+// 1 / offset_sigma^2 to the diagonal and d_i / offset_sigma^2 to the gradient; a carried offset
+// adds its whitened term.
 static void add_offset_prior(const Problem& p, const Eigen::VectorXd& x, SolverWorkspace& ws) {
   if (!p.with_bias) return;
   const double w = p.with_offsets() ? 1.0 / (p.offset_sigma * p.offset_sigma) : 0.0;
   for (int i = 0; i < p.anchors(); ++i) {
-    if (p.carries(i)) {
-      add_carried_prior(p, i, x, ws);
-    } else if (p.with_offsets()) {
-      const int k = p.offset_index(i);
-      ws.h(k, k) += w;
-      ws.g(k) += w * x(k);
-    }
-  }
-  if (!p.with_offsets() || !p.all_carried()) return;
-  const double wg = 1.0 / (kSplitGaugeSigmaM * kSplitGaugeSigmaM);
-  double sum = 0.0;
-  for (int i = 0; i < p.anchors(); ++i) sum += x(p.offset_index(i));
-  for (int i = 0; i < p.anchors(); ++i) {
-    ws.g(p.offset_index(i)) += wg * sum;
-    for (int j = 0; j <= i; ++j) ws.h(p.offset_index(i), p.offset_index(j)) += wg;
+    if (p.carries(i)) add_carried_prior(p, i, x, ws);
+    if (!p.with_offsets()) continue;
+    const int k = p.offset_index(i);
+    ws.h(k, k) += w;
+    ws.g(k) += w * x(k);
   }
 }
 

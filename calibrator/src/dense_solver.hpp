@@ -40,9 +40,11 @@ struct SolveReport {
 };
 
 // A device's offset o_i = b / 2 + d_i carried from earlier maps: the pseudo-measurement
-// (o_i - mean) / sigma replaces d_i's prior N(0, offset_sigma^2) (already counted in the map it came
-// from). When every device carries one, sum d_i = 0 fixes the split between b and the d_i, which
-// no range and no carried offset sees.
+// (o_i - mean) / sigma, beside d_i's prior N(0, offset_sigma^2). That prior stays in every round:
+// dropped, nothing would hold the devices' shares against the pairs' systematic errors, which
+// robots standing still see again in every round (on TIERS the shares then drift apart by 0.3 m
+// over 17 rounds). Kept, a round repeated k times weighs the prior and the data alike, so the
+// carried estimate is the single round's, with its variance floored (OffsetCarry).
 struct CarriedPrior {
   bool known = false;
   double mean = 0.0;
@@ -59,11 +61,6 @@ struct Problem {
   bool carries(int i) const {
     return with_bias && carried && !carried->empty() && (*carried)[static_cast<std::size_t>(i)].known;
   }
-  bool all_carried() const {
-    for (int i = 0; i < anchors(); ++i)
-      if (!carries(i)) return false;
-    return true;
-  }
   double device_offset(const Eigen::VectorXd& x, int i) const {
     return 0.5 * x(bias_index()) + (with_offsets() ? x(offset_index(i)) : 0.0);
   }
@@ -78,8 +75,8 @@ struct Problem {
     if (with_offsets()) o += x(offset_index(m.i)) + x(offset_index(m.j));
     return o;
   }
-  // The priors' share of the cost: 1/2 sum (d_i / offset_sigma)^2 over the devices without a
-  // carried offset, 1/2 sum (o_i - mean_i)^2 / var_i over those with one, and the split's gauge.
+  // The priors' share of the cost: 1/2 sum (d_i / offset_sigma)^2, and 1/2 sum (o_i - mean_i)^2 /
+  // var_i over the devices with a carried offset.
   double prior_cost(const Eigen::VectorXd& x) const;
 };
 

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <random>
+
 namespace uwb::calibration {
 namespace {
 
@@ -53,6 +55,37 @@ TEST(Bias, FourAnchorsCannotDetermineItAndSaySo) {
   EXPECT_FALSE(r.bias_estimated);
   ASSERT_FALSE(r.notes.empty());
   EXPECT_NE(r.notes.front().find("estimate_bias ignored"), std::string::npos) << r.notes.front();
+}
+
+// Device offsets carried from round to round: a device whose offset stepped (re-powered, swapped)
+// is named and solved without its carried value; the others keep theirs.
+TEST(Bias, ACarriedOffsetThatStepsIsNamedAndDropped) {
+  std::mt19937 rng(4242);
+  const auto anchors = sim::anchor_specs(8);
+  const auto truth = sim::square_layout(8, 10.0);
+  Options o;
+  o.estimate_bias = true;
+  o.offset_sigma_m = 0.06;
+  sim::NoiseModel noise;
+  noise.sigma_m = 0.02;
+  const std::vector<double> offsets{0.15, 0.10, 0.20, 0.12, 0.18, 0.16, 0.09, 0.14};
+  const auto round_with = [&](double step_of_3) {
+    sim::Round r = sim::simulate_round(anchors, truth, noise, rng);
+    for (PairRange& p : r.ranges)
+      p.distance_m += offsets[p.from - 1u] + offsets[p.to - 1u] + (p.from == 3 || p.to == 3 ? step_of_3 : 0.0);
+    return r.ranges;
+  };
+  std::vector<CarriedOffset> carried;
+  for (std::size_t i = 0; i < offsets.size(); ++i) carried.push_back({anchors[i].id, offsets[i], 0.02 * 0.02});
+  Calibrator calibrator(o);
+  const Result steady = calibrator.calibrate(anchors, round_with(0.0), nullptr, &carried);
+  ASSERT_TRUE(steady.ok) << steady.reason;
+  EXPECT_TRUE(steady.offset_steps.empty());
+  const Result stepped = calibrator.calibrate(anchors, round_with(0.5), nullptr, &carried);
+  ASSERT_TRUE(stepped.ok) << stepped.reason;
+  ASSERT_EQ(stepped.offset_steps, std::vector<std::uint16_t>{3});
+  EXPECT_NEAR(stepped.anchors[2].range_offset, offsets[2] + 0.5, 0.1);
+  EXPECT_NEAR(stepped.anchors[0].range_offset, offsets[0], 0.05);
 }
 
 }  // namespace

@@ -166,6 +166,48 @@ TEST(TiersReal, OffsetsSurveyedOnceCarryToTheLaterWindows) {
   EXPECT_LT(sum_known, sum_default);
 }
 
+// As the calibrator node runs its rounds: each map's device offsets are the next round's prior
+// (calibration::carry_offsets, over the 2 s between windows). The goal (the windows after
+// the first 10 s at <= 0.10 m) is not in this recording: see the assertion's comment.
+TEST(TiersReal, OffsetsCarriedAcrossRoundsTightenTheLaterWindows) {
+  const auto& set = tiers();
+  calibration::Calibrator model(deployment_default());
+  std::vector<calibration::AnchorEstimate> last;
+  std::vector<calibration::AnchorPosition> previous;
+  double sum_carried = 0.0, sum_alone = 0.0, first_sd = 0.0, last_sd = 0.0;
+  int later = 0, steps = 0;
+  for (double t0 = 0.0; t0 + 2.0 <= 34.0; t0 += 2.0) {
+    const auto round = window_round(set, t0, 2.0);
+    const auto carried = calibration::carry_offsets(last, 2.0);
+    const Result r = model.calibrate(set.anchors, round, previous.empty() ? nullptr : &previous, &carried);
+    ASSERT_TRUE(r.ok) << "window at " << t0 << " s: " << r.reason;
+    steps += static_cast<int>(r.offset_steps.size());
+    if (last.empty()) first_sd = r.bias_stddev_m;
+    last_sd = r.bias_stddev_m;
+    if (t0 >= 10.0) {
+      sum_carried += error_of(r);
+      sum_alone += error_of(calibration::calibrate(set.anchors, round, deployment_default()));
+      ++later;
+    }
+    last = r.anchors;
+    previous = r.positions();
+  }
+  std::printf("TIERS, 2 s windows with the offsets carried from round to round: the %d windows after the first "
+              "10 s at %.3f m (each alone: %.3f m); common offset SD %.3f m in the first round, %.3f m in the "
+              "last; %d offset steps flagged\n",
+              later, sum_carried / later, sum_alone / later, first_sd, last_sd, steps);
+  // The robots stand still: every window repeats the same pairs' systematic errors, so carrying can
+  // only average the windows' small random part. It must not do worse than each window alone (it
+  // did, by 0.04 m, while the devices' shares lost their prior: see dense_solver.hpp).
+  EXPECT_LE(sum_carried / later, sum_alone / later + 0.005);
+  EXPECT_EQ(steps, 0);  // the same devices throughout: no step
+  EXPECT_LT(last_sd, first_sd);
+}
+
+// (A device stepping between rounds is tested on simulated rounds, tests/calibrator/bias_test.cpp:
+// on TIERS' 7 robots one round alone moves a device's offset by 0.03 m for a +0.5 m step, the
+// positions and the common offset taking up the rest, so no round here can name it.)
+
 TEST(TiersReal, EveryTwoSecondWindowIsAnsweredAndConsecutiveMapsAgree) {
   const auto& set = tiers();
   calibration::Calibrator model(deployment_default());

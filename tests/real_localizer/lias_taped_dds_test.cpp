@@ -68,8 +68,9 @@ void replay_paced(const real_data::Run& run, dds::Writer<msg::RangeArrayPubSubTy
   for (const TagUpdate& u : run.updates) {
     std::this_thread::sleep_until(t0 + std::chrono::duration<double>((u.stamp_s - s0) / kSpeedUp));
     ASSERT_TRUE(ranges.publish(ranges_of(u, "lias")));
-    if (++sent > got.count() + 50)
+    if (++sent > got.count() + 50) {
       ASSERT_TRUE(test::eventually([&] { return got.count() + 10 >= sent; }, 10s)) << localizer.output();
+    }
   }
 }
 

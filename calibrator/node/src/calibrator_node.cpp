@@ -60,6 +60,9 @@ CalibratorNode::CalibratorNode(dds::Participant& participant, const config::Depl
       specs_(anchor_specs(deployment)),
       solver_(calibration_options(deployment)),
       refinement_(deployment),
+      surveyed_frame_(survey_map(deployment).has_value() &&
+                      std::none_of(deployment.anchors.begin(), deployment.anchors.end(),
+                                   [](const config::AnchorConfig& a) { return a.fixed; })),
       coordinator_(coordinator_options(deployment), Clock::now()),
       status_writer_(participant, dds::kCalibrationStatus),
       map_writer_(participant, dds::kAnchors),
@@ -212,32 +215,6 @@ void CalibratorNode::on_tag_ranges(const msg::RangeArray& ranges) {
   for (const auto& [tag, update] : by_tag) refinement_.on_tag_update(update);
 }
 
-namespace {
-
-// The last map's device offsets as the next round's prior (calibrator.estimate_bias): their
-// variance grown by a random walk since the map (kOffsetWalk), and never below kOffsetFloor: a
-// round's offsets err by its pairs' systematic errors, which robots that stand still see again
-// in every round, so rounds of one geometry must not shrink them as if independent.
-constexpr double kOffsetWalkMPerSqrtS = 0.0005;
-constexpr double kOffsetFloorM = 0.02;
-
-// `refined`: the tag refinement's belief (its variances keep the common value's, which a refined
-// map's do not), else the map's own.
-std::vector<calibration::CarriedOffset> carried_offsets(const StoredMap& map, double now_s,
-                                                        std::vector<calibration::CarriedOffset> refined) {
-  std::vector<calibration::CarriedOffset> out;
-  const double dt = std::max(0.0, now_s - map.stamp_s);
-  if (refined.empty())
-    for (const auto& a : map.anchors)
-      if (a.range_offset_variance > 0.0) refined.push_back({a.id, a.range_offset, a.range_offset_variance});
-  for (calibration::CarriedOffset& c : refined) {
-    const double var = c.variance_m2 + kOffsetWalkMPerSqrtS * kOffsetWalkMPerSqrtS * dt;
-    out.push_back({c.id, c.mean_m, std::max(var, kOffsetFloorM * kOffsetFloorM)});
-  }
-  return out;
-}
-
-}  // namespace
 
 void CalibratorNode::on_round(const msg::RangeArray& round) {
   if (round.round() == 0) {
@@ -253,7 +230,10 @@ void CalibratorNode::on_round(const msg::RangeArray& round) {
                                                    dds::wall_now_s());
     if (a.solve && last_map_) {
       for (const auto& anchor : last_map_->anchors) previous.push_back({anchor.id, anchor.position});
-      carried = carried_offsets(*last_map_, dds::wall_now_s(), std::move(refined));
+      // The tag refinement's belief keeps the common value's variance, which a refined map's does not.
+      const double dt = dds::wall_now_s() - last_map_->stamp_s;
+      carried = refined.empty() ? calibration::carry_offsets(last_map_->anchors, dt)
+                                : calibration::carry_offsets(std::move(refined), dt);
     }
     return a;
   });
@@ -264,7 +244,19 @@ void CalibratorNode::on_round(const msg::RangeArray& round) {
     std::lock_guard<std::mutex> solve_lock(solve_mutex_);
     result = solver_.calibrate(specs_, pairs, previous.empty() ? nullptr : &previous, &carried);
   }
+  if (result.ok && surveyed_frame_) keep_survey_frame(pairs, result);
   finish_round(round.round(), *taken.solve, result);
+}
+
+// In a surveyed frame without fixed anchors the round's own map is in the gauge's frame: the map
+// published is the round fused with the current one instead (its frame the survey's).
+void CalibratorNode::keep_survey_frame(const std::vector<calibration::PairRange>& pairs, calibration::Result& result) {
+  std::string note;
+  const auto fused = refinement_.fuse_round(pairs, result, note);
+  result.notes.push_back(note);
+  if (!fused) return;
+  result.anchors = *fused;
+  result.joint_covariance.resize(0, 0);
 }
 
 // The map is kept and published before DONE, so that whoever waits for DONE finds it.
@@ -283,7 +275,7 @@ void CalibratorNode::finish_round(uint32_t round, uint32_t request_id, const cal
     return;
   }
   keep_and_publish(*map);
-  refinement_.on_map(result.anchors, &result.joint_covariance);
+  if (!surveyed_frame_) refinement_.on_map(result.anchors, &result.joint_covariance);
   carry_out(done);
   spdlog::info("map {} from round {} (request {}): residual {:.3f} m, {} iterations{}{}", map->calibration_id, round,
                request_id, result.residual_rms_m, result.iterations, note.empty() ? "" : "; ", note);

@@ -53,7 +53,6 @@ std::vector<uint16_t> TagRefinement::moved_since(const std::vector<calibration::
 }
 
 void TagRefinement::on_map(const std::vector<calibration::AnchorEstimate>& map, const Eigen::MatrixXd* joint) {
-  if (!enabled()) return;
   std::lock_guard<std::mutex> lock(mutex_);
   const bool usable_joint = joint && joint->rows() == static_cast<Eigen::Index>(4 * map.size());
   refiner_.reset(map, std::numeric_limits<double>::quiet_NaN(), usable_joint ? joint : nullptr, moved_since(map));
@@ -99,6 +98,34 @@ std::optional<std::vector<calibration::AnchorEstimate>> TagRefinement::tick(
   note = stats_.last = describe(r, published);
   if (!refiner_.moved_beyond_sigma(published)) return std::nullopt;
   ++stats_.refined_maps;
+  return r.anchors;
+}
+
+namespace {
+
+bool discounted(const calibration::PairRange& p, const calibration::Result& round) {
+  for (const calibration::DiscountedPair& d : round.discounted)
+    if ((d.from == p.from && d.to == p.to) || (d.from == p.to && d.to == p.from)) return true;
+  return false;
+}
+
+}  // namespace
+
+std::optional<std::vector<calibration::AnchorEstimate>> TagRefinement::fuse_round(
+    const std::vector<calibration::PairRange>& pairs, const calibration::Result& round, std::string& note) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!refiner_.has_map()) return std::nullopt;
+  std::vector<calibration::PairRange> kept;
+  for (const calibration::PairRange& p : pairs)
+    if (!discounted(p, round)) kept.push_back(p);
+  refiner_.add_pairs(kept);
+  const calibration::Refinement r = refiner_.refine(latest_stamp_s_ > 0.0 ? latest_stamp_s_ : last_refine_s_);
+  if (!r.ok) {
+    note = "the round could not be fused with the surveyed map (" + r.reason + "): its own map is published";
+    return std::nullopt;
+  }
+  note = fmt::format("the round fused with the surveyed map ({} pairs, residual {:.3f} m)", r.pairs, r.residual_rms_m);
+  last_reset_ = r.anchors;
   return r.anchors;
 }
 

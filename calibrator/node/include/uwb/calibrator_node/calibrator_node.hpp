@@ -68,6 +68,7 @@ class CalibratorNode {
   void refine_from_tags();  // on the timer thread
   void publish_survey();    // the first map, when every anchor has a position
   void finish_round(uint32_t round, uint32_t request_id, const calibration::Result& result);
+  void keep_survey_frame(const std::vector<calibration::PairRange>& pairs, calibration::Result& result);
   void run_timer();
   bool wait_tick();  // false once stopping
   void carry_out(const Coordinator::Actions& actions);  // never with mutex_ held
@@ -92,6 +93,7 @@ class CalibratorNode {
   const std::vector<calibration::AnchorSpec> specs_;
   calibration::Calibrator solver_;  // used under solve_mutex_
   TagRefinement refinement_;        // thread-safe itself
+  const bool surveyed_frame_;       // every anchor surveyed, none fixed: rounds fuse into that frame
 
   mutable std::mutex mutex_;  // guards everything below but solver_
   std::mutex solve_mutex_;

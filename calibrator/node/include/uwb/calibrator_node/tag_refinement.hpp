@@ -44,6 +44,11 @@ class TagRefinement {
   // A map was published (a round's, the survey, the state file's, a refined one is not passed
   // here): the refiner starts from it. `joint`: Result::joint_covariance when the map has one.
   void on_map(const std::vector<calibration::AnchorEstimate>& map, const Eigen::MatrixXd* joint);
+  // A round in a surveyed frame: its ranges (less the pairs the round's solve discounted as NLOS)
+  // fused with the current map, so that the map stays in the survey's frame (a round alone would
+  // put it in the gauge's). nullopt when the fusion fails (the caller publishes the round's map).
+  std::optional<std::vector<calibration::AnchorEstimate>> fuse_round(const std::vector<calibration::PairRange>& pairs,
+                                                                     const calibration::Result& round, std::string& note);
   void on_tag_update(const calibration::TagUpdate& update);
 
   // The refined map to publish, when one is due and moved something beyond its sigma from
