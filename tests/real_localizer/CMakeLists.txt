@@ -18,6 +18,7 @@ if(UWB_WITH_DDS AND TARGET uwb_localizer AND TARGET uwb_test_support)
   target_link_libraries(test_real_localizer_dds PRIVATE uwb::localization uwb::calibration uwb_dds uwb_test_support
                         GTest::gtest_main)
   add_dependencies(test_real_localizer_dds uwb_localizer uwb_calibrator)
+  target_include_directories(test_real_localizer_dds PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
   uwb_warnings(test_real_localizer_dds)
   gtest_discover_tests(test_real_localizer_dds DISCOVERY_TIMEOUT 60
                        PROPERTIES LABELS integration TIMEOUT 120)

@@ -4,7 +4,8 @@
 // calibrator publishes the survey as its first map at start-up, then refines it from the tag
 // ranges it hears on /uwb/ranges (refine_period_s 5); the localizer fixes every update on the
 // newest map. The run is replayed at 10x its recorded pace (the refinement runs on the
-// calibrator's 100 ms timer, on the ranges' stamps). Scored in the survey's frame.
+// calibrator's 100 ms timer, on the ranges' stamps). Scored in the survey's frame, as
+// lias_taped_map_test.cpp (the same session in process).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -79,7 +80,9 @@ struct Scored {
   double mean = 0.0, late = 0.0, covered[2] = {0.0, 0.0};
 };
 
-Scored score(const real_data::Run& run, Collected& got) {
+// In the survey's frame (taped_map_session.hpp: the truth moved by the best rigid motion of the
+// surveyed anchors onto the taped ones); `mocap`: the mean in the motion-capture frame.
+Scored score(const real_data::Run& run, Collected& got, const test::Rigid2d& into_survey, double& mocap) {
   std::lock_guard<std::mutex> lock(got.mutex);
   Scored s;
   int late_n = 0;
@@ -87,7 +90,10 @@ Scored score(const real_data::Run& run, Collected& got) {
     const auto it = got.fixes.find(key_of(run.updates[i]));
     if (it == got.fixes.end()) continue;
     ++s.matched;
-    const Eigen::Vector3d e = dds::to_vector(it->second.position()) - run.updates[i].truth;
+    const Eigen::Vector3d p = dds::to_vector(it->second.position());
+    mocap += (p - run.updates[i].truth).head<2>().norm() / static_cast<double>(run.updates.size());
+    Eigen::Vector3d e = p - run.updates[i].truth;
+    e.head<2>() = p.head<2>() - into_survey.apply(run.updates[i].truth.head<2>());
     const Eigen::Matrix3d cov = dds::from_row_major(it->second.covariance());
     s.mean += e.head<2>().norm();
     if (3 * i >= 2 * run.updates.size()) {
@@ -106,7 +112,8 @@ Scored score(const real_data::Run& run, Collected& got) {
 TEST(LiasTapedOverDds, TheCalibratorRefinesATapedMapFromTheTagsAndTheLocalizerUsesIt) {
   const real_data::Run run = load_run(std::string(UWB_REAL_DATA_DIR) + "/lias_dynamic_fast");
   test::TempDir dir("lias_taped_dds");
-  const std::string cfg = dir.write("deploy.yaml", deployment(taped_map(run, 0.2, 0.3, 1)));
+  const auto taped = taped_map(run, 0.2, 0.3, 1);
+  const std::string cfg = dir.write("deploy.yaml", deployment(taped));
   dds::ParticipantOptions po;
   po.domain_id = kDomain;
   po.name = "lias_taped_dds_test";
@@ -146,10 +153,13 @@ TEST(LiasTapedOverDds, TheCalibratorRefinesATapedMapFromTheTagsAndTheLocalizerUs
       << got.count() << " fixes of " << run.updates.size() << "\n" << localizer.output();
   EXPECT_EQ(calibrator.stop(), 0);
   EXPECT_EQ(localizer.stop(), 0);
-  const Scored s = score(run, got);
-  std::printf("[lias taped dds] %d of %zu updates fixed, horizontal mean %.4f m, last third %.4f m, 3-sigma coverage "
-              "x %.1f %% y %.1f %%, %d maps\n",
-              s.matched, run.updates.size(), s.mean, s.late, 100.0 * s.covered[0], 100.0 * s.covered[1], got.maps);
+  double mocap = 0.0;
+  const Scored s = score(run, got, survey_frame(run, taped), mocap);
+  std::printf("[lias taped dds] %d of %zu updates fixed; survey frame: horizontal mean %.4f m, last third %.4f m, "
+              "3-sigma coverage x %.1f %% y %.1f %%; mocap frame: mean %.4f m (the survey's frame error %.3f m); "
+              "%d maps\n",
+              s.matched, run.updates.size(), s.mean, s.late, 100.0 * s.covered[0], 100.0 * s.covered[1], mocap,
+              frame_error(run, taped), got.maps);
   EXPECT_EQ(s.matched, static_cast<int>(run.updates.size()));
   EXPECT_LE(s.mean, 0.08);
   EXPECT_LE(s.late, 0.075);
