@@ -35,16 +35,6 @@ Options deployment_default() {
   return o;
 }
 
-// Plain (unweighted) least squares, with or without one common range bias: the references.
-Options least_squares(bool with_bias) {
-  Options o;
-  o.loss = calibration::Loss::Trivial;
-  o.estimate_bias = with_bias;
-  o.systematic_sigma_m = 1.0;  // dominates every sample SD: equal weights
-  o.max_position_sigma_m = 1e3;  // (its covariance is in units of that 1 m)
-  return o;
-}
-
 double error_of(const Result& r) { return r.ok ? rigid_error_2d(r.anchors, tiers().truth) : 1e9; }
 
 TEST(TiersReal, TheRoundIsAnsweredAndBeatsLeastSquaresWithACommonBias) {

@@ -31,6 +31,9 @@ TiersSet load_tiers(const std::string& dir);
 // count of its samples (each measurement appears once as i->j and once as j->i: taken once).
 std::vector<calibration::PairRange> window_round(const TiersSet& set, double t0_s, double length_s);
 
+// Plain (unweighted) least squares, with or without one common range bias: the reference fits.
+calibration::Options least_squares(bool with_bias);
+
 // Mean distance of the map's anchors from the truth after the best 2-D rigid alignment
 // (rotation and translation of the map's xy onto the truth's, no mirror image).
 double rigid_error_2d(const std::vector<calibration::AnchorEstimate>& map,
