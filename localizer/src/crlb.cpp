@@ -48,7 +48,7 @@ Crlb crlb(const Eigen::Vector3d& tag, const AnchorRange* ranges, std::size_t cou
   Crlb bad;
   bad.trace = std::numeric_limits<double>::infinity();
   if (validate_options(options) != nullptr || !tag.allFinite()) return bad;
-  if (!(std::isfinite(offset_prior_variance) && offset_prior_variance >= 0.0)) return bad;
+  if (!(offset_prior_variance >= 0.0)) return bad;  // NaN too; +inf: a free offset
   detail::RangeSet set;
   Options loose = options;
   loose.max_range_m = std::numeric_limits<double>::max();  // distances are not used here

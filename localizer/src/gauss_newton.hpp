@@ -11,7 +11,8 @@
 // Its gradient in p is sum w_i (e_i + b') u_i = g + b' h (envelope theorem), h = sum w_i u_i, and
 // its Gauss-Newton information is the Schur complement H - k h h^T of the joint (p, b')
 // information: exactly the joint Gauss-Newton step, and its inverse is the marginal covariance
-// of p with b' unknown. P = 0 gives k = 0 and b' = 0: the plain fix.
+// of p with b' unknown. P = 0 gives k = 0 and b' = 0: the plain fix; P = inf (a free offset)
+// gives k = 1 / sum w_i, b' the weighted mean misfit.
 #pragma once
 
 #include <algorithm>
@@ -33,9 +34,10 @@ struct Evaluation {
   Eigen::Matrix<double, D, 1> gradient = Eigen::Matrix<double, D, 1>::Zero();     // g + b' h
 };
 
-// k = P / (1 + P sum_w): 0 without an offset prior.
+// k = P / (1 + P sum_w): 0 without an offset, 1 / sum_w with a free one (P = inf).
 inline double offset_gain(const RangeSet& set, double sum_w) noexcept {
   const double p = set.offset_prior_variance;
+  if (offset_free(set)) return sum_w > 0.0 ? 1.0 / sum_w : 0.0;
   return p > 0.0 ? p / (1.0 + p * sum_w) : 0.0;
 }
 

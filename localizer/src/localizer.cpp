@@ -180,7 +180,7 @@ bool leave_out_outliers(const RangeSet& set, const Options& o, const Thresholds&
   } else if (outlier.kind == Kind::kSeveral) {
     f.s = without;
     f.set = &reduced;
-    f.dof = reduced.count - D + detail::pseudo_measurements(set);
+    f.dof = detail::degrees_of_freedom<D>(set, reduced.count);
   }
   return true;
 }
@@ -203,7 +203,11 @@ Fix solve_in(const RangeSet& set, const AnchorRange* input, const Options& o,
   }
   FinalFit<D> f;
   f.set = &set;
-  f.dof = set.count - D + detail::pseudo_measurements(set);
+  f.dof = detail::degrees_of_freedom<D>(set, set.count);
+  if (f.dof < 0) {
+    return failure(FixStatus::kTooFewAnchors, "too few usable anchors for the position and a free tag offset",
+                   dropped);
+  }
   if (!detail::solve_subset<D>(set, -1, o, f.s)) {
     return failure(FixStatus::kUnobservable, "information matrix singular at the fix", dropped);
   }
@@ -256,10 +260,9 @@ Fix Localizer::solve(const AnchorRange* ranges, std::size_t count) const noexcep
 Fix Localizer::solve(const AnchorRange* ranges, std::size_t count,
                      const OffsetPrior& offset) const noexcept {
   if (invalid_reason_ != nullptr) return failure(FixStatus::kInvalidOptions, invalid_reason_, 0);
-  if (!(std::isfinite(offset.mean_m) && std::isfinite(offset.variance_m2) &&
-        offset.variance_m2 >= 0.0)) {
+  if (!(std::isfinite(offset.mean_m) && offset.variance_m2 >= 0.0)) {  // (NaN fails too)
     return failure(FixStatus::kInvalidOptions,
-                   "offset prior must be finite with variance >= 0", 0);
+                   "offset prior must have a finite mean and a variance >= 0 (+inf: free)", 0);
   }
   RangeSet set;
   const detail::LoadResult load = detail::load_ranges(ranges, count, options_, offset, set);

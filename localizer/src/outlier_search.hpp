@@ -88,13 +88,14 @@ bool reads_long(const RangeSet& set, int j, const Solution<D>& without_j) noexce
   return set.distance[j] > predicted;
 }
 
-// `full` is the solution over all ranges with chi2 above threshold[dof]; dof = count - D.
+// `full` is the solution over all ranges with chi2 above threshold[dof], dof > 0 (see
+// degrees_of_freedom).
 template <int D>
 OutlierDecision<D> search_outlier(const RangeSet& set, const Options& o, const Solution<D>& full,
                                   const std::array<double, kMaxAnchors + 1>& threshold) noexcept {
   using Kind = typename OutlierDecision<D>::Kind;
   OutlierDecision<D> decision;
-  const int dof_subset = set.count - 1 - D + pseudo_measurements(set);
+  const int dof_subset = degrees_of_freedom<D>(set, set.count - 1);
   std::array<Solution<D>, kMaxAnchors> candidate;
   std::array<bool, kMaxAnchors> solved{};
   int best = -1;

@@ -3,6 +3,7 @@
 
 #include <array>
 #include <cstddef>
+#include <limits>
 
 #include "uwb/localization/types.hpp"
 
@@ -19,8 +20,9 @@ struct RangeSet {
   std::array<double, kMaxAnchors> inverse_variance;                   // 1 / range_variance
   std::array<const Eigen::Matrix3d*, kMaxAnchors> anchor_covariance;  // nullptr when zero
   std::array<std::size_t, kMaxAnchors> input_index;
-  // Prior variance of b' (mean 0): 0 = no offset is estimated. Solvers profile b' out of the
-  // cost (see gauss_newton.hpp), so the position is still solved over D coordinates only.
+  // Prior variance of b' (mean 0): 0 = no offset is estimated; +inf = b' is free (no prior: the
+  // ranges alone determine it, at the cost of one degree of freedom). Solvers profile b' out of
+  // the cost (see gauss_newton.hpp), so the position is still solved over D coordinates only.
   double offset_prior_variance = 0.0;
   // 3-D height prior z ~ N(height_prior_mean, 1 / height_prior_weight); weight 0 = none.
   double height_prior_mean = 0.0;
@@ -31,6 +33,18 @@ struct RangeSet {
 // prior does not: it comes with its own unknown).
 inline int pseudo_measurements(const RangeSet& set) noexcept {
   return set.height_prior_weight > 0.0 ? 1 : 0;
+}
+
+// The tag's offset is free (no prior): one more unknown that no prior measures.
+inline bool offset_free(const RangeSet& set) noexcept {
+  return set.offset_prior_variance == std::numeric_limits<double>::infinity();
+}
+
+// Degrees of freedom of a fix from `ranges` of the set's ranges: the ranges and the priors that
+// count as measurements, less the D coordinates and a free offset.
+template <int D>
+int degrees_of_freedom(const RangeSet& set, int ranges) noexcept {
+  return ranges - D + pseudo_measurements(set) - (offset_free(set) ? 1 : 0);
 }
 
 struct LoadResult {

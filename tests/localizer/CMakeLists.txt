@@ -8,6 +8,7 @@ add_executable(test_localizer
   concurrency_test.cpp
   covariance_test.cpp
   degenerate_test.cpp
+  first_update_test.cpp
   offset_test.cpp
   offset_monte_carlo_test.cpp
   outliers_test.cpp

@@ -1,6 +1,8 @@
 // TagOffsetTracker: the per-tag scalar filter of the tag's range offset.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "uwb/localization/tag_offset_tracker.hpp"
 
 namespace uwb::localization {
@@ -16,12 +18,15 @@ Fix fix_with_offset(double mean, double variance, int anchors) {
   return f;
 }
 
-TEST(TagOffsetTracker, NewTagGetsTheInitialPrior) {
+TEST(TagOffsetTracker, NewTagHasItsOffsetFree) {
   const TagOffsetTracker t;
   const OffsetPrior p = t.prior(7, 12.0);
   EXPECT_EQ(p.mean_m, 0.0);
-  EXPECT_DOUBLE_EQ(p.variance_m2, 0.15 * 0.15);
+  EXPECT_EQ(p.variance_m2, kFreeOffset);
   EXPECT_FALSE(t.state(7).has_value());
+  TagOffsetOptions narrow;  // as before issue #25
+  narrow.first_sigma_m = 0.15;
+  EXPECT_DOUBLE_EQ(TagOffsetTracker(narrow).prior(7, 12.0).variance_m2, 0.15 * 0.15);
 }
 
 TEST(TagOffsetTracker, LearnsFloorsAndGrowsWithTime) {
@@ -33,7 +38,9 @@ TEST(TagOffsetTracker, LearnsFloorsAndGrowsWithTime) {
   EXPECT_DOUBLE_EQ(s->variance_m2, 0.03 * 0.03);  // floored
   EXPECT_DOUBLE_EQ(t.prior(7, 10.0).variance_m2, 0.03 * 0.03);
   EXPECT_DOUBLE_EQ(t.prior(7, 110.0).variance_m2, 0.03 * 0.03 + 0.003 * 0.003 * 100.0);
-  EXPECT_DOUBLE_EQ(t.prior(7, 1e9).variance_m2, 0.15 * 0.15);  // never beyond the initial prior
+  EXPECT_DOUBLE_EQ(t.prior(7, 2000.0).variance_m2, 0.03 * 0.03 + 0.003 * 0.003 * 1990.0);
+  EXPECT_EQ(t.prior(7, 2600.0).variance_m2, kFreeOffset);  // grown beyond 0.15 m: stale, starts over
+  EXPECT_EQ(t.prior(7, 2600.0).mean_m, 0.0);
   EXPECT_DOUBLE_EQ(t.prior(7, 5.0).variance_m2, 0.03 * 0.03);  // earlier stamp: no growth
   EXPECT_EQ(t.prior(7, 20.0).mean_m, 0.18);
   EXPECT_EQ(t.prior(8, 20.0).mean_m, 0.0);  // per tag
@@ -61,6 +68,11 @@ TEST(TagOffsetTracker, ValidatesOptions) {
   EXPECT_NE(validate_tag_offset_options(o), nullptr);
   o = TagOffsetOptions{};
   o.initial_sigma_m = 0.0;
+  EXPECT_NE(validate_tag_offset_options(o), nullptr);
+  o = TagOffsetOptions{};
+  o.first_sigma_m = NAN;
+  EXPECT_NE(validate_tag_offset_options(o), nullptr);
+  o.first_sigma_m = 0.0;
   EXPECT_NE(validate_tag_offset_options(o), nullptr);
 }
 

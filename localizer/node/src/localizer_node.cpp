@@ -327,7 +327,9 @@ localization::Fix LocalizerNode::solve_with_offset(uint16_t tag, double stamp_s,
     // The learnt anchor offsets go onto the map's (with their variance) for this solve.
     if (learn_anchor_offsets_) anchor_offsets_.apply(ranges, stamp_s);
   }
-  return solver_.solve(ranges, prior);
+  // A tag's first update, or one whose ranges contradict its tracked offset, has the offset
+  // found from its own ranges.
+  return localization::solve_tracked(solver_, offsets_.options(), ranges, prior);
 }
 
 void LocalizerNode::learn_from(uint16_t tag, double stamp_s, const std::vector<localization::AnchorRange>& ranges,

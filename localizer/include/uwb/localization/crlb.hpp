@@ -2,7 +2,8 @@
 // (x, y, z in 3-D; x, y in 2-D with z = tag_height known), with u_i the unit vector from anchor i
 // to the tag and sigma_i^2 = stddev_i^2 + systematic^2 + offset variance + u_i^T Sigma_anchor_i u_i
 // (stddev 0 = the default). With offset_prior_variance P > 0 the tag's range offset is a nuisance
-// parameter with prior variance P (as Localizer::solve with an OffsetPrior of that variance);
+// parameter with prior variance P (as Localizer::solve with an OffsetPrior of that variance;
+// P = +inf: free);
 // Options::height_prior_sigma_m adds its information to z in 3-D.
 #pragma once
 

@@ -25,7 +25,8 @@ class Localizer {
   Fix solve(const AnchorRange* ranges, std::size_t count) const noexcept;
   // With the tag's range offset b ~ `offset` (see OffsetPrior): variance 0 corrects every range
   // by offset.mean_m; variance > 0 estimates b with the position (Fix::offset_m and its
-  // variance). A non-finite or negative-variance prior gives FixStatus::kInvalidOptions.
+  // variance); variance +inf (kFreeOffset) estimates it from the ranges alone. A non-finite mean
+  // or a negative or NaN variance gives FixStatus::kInvalidOptions.
   Fix solve(const AnchorRange* ranges, std::size_t count, const OffsetPrior& offset) const noexcept;
 
   template <class Container>

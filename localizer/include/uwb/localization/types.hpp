@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <optional>
 
 namespace uwb::localization {
@@ -35,11 +36,15 @@ struct AnchorRange {
 // Prior on the tag's own range offset b, common to all of one update's ranges (the tag's antenna
 // delay plus whatever the anchors share beyond their map offsets): the model is
 // d_i = |p - a_i| + o_i + b + e_i. variance_m2 == 0: b is known to be mean_m (not estimated);
-// variance_m2 > 0: b is estimated with the position under the prior N(mean_m, variance_m2).
+// variance_m2 > 0: b is estimated with the position under the prior N(mean_m, variance_m2);
+// variance_m2 == +inf (kFreeOffset): b is free, estimated from the update's ranges alone (they
+// need dimensions + 1 of them, and the fix has one degree of freedom fewer: Fix::dof).
 struct OffsetPrior {
   double mean_m = 0.0;
   double variance_m2 = 0.0;
 };
+
+inline constexpr double kFreeOffset = std::numeric_limits<double>::infinity();
 
 struct Options {
   int dimensions = 3;                    // 3: full 3-D fix; 2: planar fix with z = tag_height
@@ -90,7 +95,8 @@ inline bool usable_distance(double distance_m, const Options& options) noexcept 
 enum class FixStatus : std::uint8_t {
   kOk = 0,
   kInvalidOptions,  // Options out of range (see validate_options)
-  kTooFewAnchors,   // fewer than 3 usable ranges (3 in 3-D give kUnobservable: a mirror pair)
+  kTooFewAnchors,   // fewer than 3 usable ranges (3 in 3-D give kUnobservable: a mirror pair),
+                    // or fewer than dimensions + 1 with a free offset
   kTooManyAnchors,  // more than kMaxAnchors usable ranges
   kUnobservable,    // geometry leaves a coordinate undetermined (coplanar / collinear anchors)
   kAmbiguous,       // the mirror image fits as well, or an outlier that cannot be named
@@ -110,7 +116,7 @@ struct Fix {
   int ranges_dropped = 0;     // inputs dropped as invalid (NaN, negative, absurd, bad stddev)
   double residual_rms = 0.0;  // metres, RMS of (|p - a_i| - d_i) over the ranges used
   double chi2 = 0.0;          // sum of squared normalised residuals over the ranges used
-  int dof = 0;                // anchors_used - dimensions
+  int dof = 0;                // anchors_used - dimensions (+ 1 for a height prior, - 1 for a free offset)
   // False when the chi-square test failed and no single anchor could be left out to pass it;
   // the covariance is then scaled by chi2 / dof so that it stays honest.
   bool consistent = true;
