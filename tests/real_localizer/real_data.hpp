@@ -23,6 +23,13 @@ struct TagUpdate {
 
 struct Run {
   std::map<std::uint16_t, Eigen::Vector3d> anchors;
+  // The map's range offset of each anchor and its variance (m, m^2), as the calibrator publishes
+  // them; an anchor not in here has none (0/0, e.g. a surveyed map).
+  struct Offset {
+    double m = 0.0;
+    double variance_m2 = 0.0;
+  };
+  std::map<std::uint16_t, Offset> anchor_offsets;
   std::vector<TagUpdate> updates;  // in seq order
 };
 

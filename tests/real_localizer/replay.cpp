@@ -16,7 +16,7 @@ localization::OffsetPrior prior_for(const ReplayConfig& config,
   localization::OffsetPrior p;
   if (config.offset == TagOffset::kPerUpdate) {
     p.variance_m2 = config.tracker.initial_sigma_m * config.tracker.initial_sigma_m;
-  } else if (config.offset == TagOffset::kTracked) {
+  } else if (config.offset == TagOffset::kTracked || config.offset == TagOffset::kTrackedPriorOnly) {
     p = tracker.prior(u.tag, u.stamp_s);
   }
   return p;
@@ -30,7 +30,11 @@ double quantile(std::vector<double> values, double q) {
 
 std::vector<localization::AnchorOffsetLearner::MapAnchor> map_of(const Run& run) {
   std::vector<localization::AnchorOffsetLearner::MapAnchor> map;
-  for (const auto& [id, p] : run.anchors) map.push_back({id, 0.0, 0.0});
+  for (const auto& [id, p] : run.anchors) {
+    const auto it = run.anchor_offsets.find(id);
+    const Run::Offset o = it == run.anchor_offsets.end() ? Run::Offset{} : it->second;
+    map.push_back({id, o.m, o.variance_m2});
+  }
   return map;
 }
 
@@ -55,19 +59,27 @@ Score replay(const Run& run, const ReplayConfig& config) {
       if (it != config.known_anchor_offsets.end()) r.range_offset_m += it->second;
     }
     if (config.learn_anchor_offsets) learner.apply(ranges, u.stamp_s);
-    const localization::Fix fix = localizer.solve(ranges, prior_for(config, tracker, u));
-    if (config.offset == TagOffset::kTracked) tracker.update(u.tag, u.stamp_s, fix, dims);
+    const localization::OffsetPrior prior = prior_for(config, tracker, u);
+    const localization::Fix fix = config.offset == TagOffset::kTracked
+                                      ? localization::solve_tracked(localizer, config.tracker, ranges, prior)
+                                      : localizer.solve(ranges, prior);
+    if (config.offset == TagOffset::kTracked || config.offset == TagOffset::kTrackedPriorOnly)
+      tracker.update(u.tag, u.stamp_s, fix, dims);
     if (config.learn_anchor_offsets && (!config.learn_from || config.learn_from(index, u))) {
       learner.learn(u.tag, u.stamp_s, ranges, fix, config.options);
     }
     if (config.score && !config.score(index, u)) continue;
     ++score.updates;
-    if (!fix.ok) continue;
+    if (!fix.ok) {
+      score.errors.push_back({index, NAN});
+      continue;
+    }
     ++score.fixed;
     score.left_out += fix.rejected_count > 0 ? 1 : 0;
     offset_sum += fix.offset_m;
     const Eigen::Vector3d error = fix.position - u.truth;
     horizontal.push_back(error.head<2>().norm());
+    score.errors.push_back({index, horizontal.back()});
     sigma_z.push_back(std::sqrt(fix.covariance(2, 2)));
     for (int k = 0; k < dims; ++k) {
       covered[k] += std::fabs(error[k]) <= 3.0 * std::sqrt(fix.covariance(k, k)) ? 1 : 0;

@@ -4,6 +4,8 @@
 
 #include <functional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "real_data.hpp"
 #include "uwb/localization/anchor_offset_learner.hpp"
@@ -14,7 +16,10 @@ namespace uwb::real_data {
 enum class TagOffset {
   kNone,       // b = 0 (the localizer before issue #16)
   kPerUpdate,  // b estimated in every update from N(0, initial_sigma^2), nothing carried over
-  kTracked,    // b carried per tag by TagOffsetTracker
+  kTracked,    // b carried per tag by TagOffsetTracker, solved as the node does (solve_tracked)
+  // b carried by the tracker, each update solved with its prior alone: with
+  // tracker.first_sigma_m = initial_sigma_m, the localizer before issue #25
+  kTrackedPriorOnly,
 };
 
 struct ReplayConfig {
@@ -43,6 +48,8 @@ struct Score {
   double mean_offset_m = 0.0;            // mean Fix::offset_m
   double median_sigma_z_m = 0.0;         // 3-D: median of z's standard deviation
   std::map<std::uint16_t, localization::AnchorOffsetLearner::Estimate> learnt;  // at the end
+  // Each scored update: its index into Run::updates and its horizontal error (NaN: no fix).
+  std::vector<std::pair<std::size_t, double>> errors;
 };
 
 Score replay(const Run& run, const ReplayConfig& config);
