@@ -64,6 +64,14 @@ TEST(LiasStatic, Variants) {
   }
 }
 
+// The same run as the localizer before issue #25 solved it: a new tag's prior N(0, 0.15^2), each
+// update with its tracked prior alone (no re-solve with the offset free).
+Score before_issue_25(ReplayConfig c) {
+  c.offset = TagOffset::kTrackedPriorOnly;
+  c.tracker.first_sigma_m = c.tracker.initial_sigma_m;
+  return replay(lias(), c);
+}
+
 void expect_honest(const Score& s, int dimensions) {
   EXPECT_EQ(s.fixed, s.updates);
   for (int k = 0; k < dimensions; ++k) EXPECT_GE(s.coverage[k], 0.95) << "axis " << k;
@@ -183,8 +191,11 @@ TEST(LiasStatic, AnchorOffsetLearner) {
 // which on this static run only a map with range offsets removes (see AnchorOffsetLearner).
 TEST(LiasStatic, TwoDimensionalWithTheTrackedTagOffset) {
   const Score s = replay(lias(), with_learner(node_config(2, TagOffset::kTracked)));
+  const Score before = before_issue_25(with_learner(node_config(2, TagOffset::kTracked)));
   std::printf("[lias] %s\n", describe("2-D node", s, 2).c_str());
+  std::printf("[lias] %s\n", describe("2-D node before #25", before, 2).c_str());
   expect_honest(s, 2);
+  EXPECT_LE(s.mean_horizontal_m, before.mean_horizontal_m + 0.001);
   EXPECT_LE(s.mean_horizontal_m, 0.083);
   EXPECT_LE(s.p95_horizontal_m, 0.135);
   EXPECT_LE(s.left_out, 10);  // biased ranges are kept (1191 of 3000 updates left one out before)
@@ -199,8 +210,11 @@ TEST(LiasStatic, TwoDimensionalWithTheTrackedTagOffset) {
 // squares (0.117 m). Knowledge of the height (2-D, or the height prior below) brings it to 0.08 m.
 TEST(LiasStatic, ThreeDimensionalWithTheTrackedTagOffset) {
   const Score s = replay(lias(), with_learner(node_config(3, TagOffset::kTracked)));
+  const Score before = before_issue_25(with_learner(node_config(3, TagOffset::kTracked)));
   std::printf("[lias] %s\n", describe("3-D node", s, 3).c_str());
+  std::printf("[lias] %s\n", describe("3-D node before #25", before, 3).c_str());
   expect_honest(s, 3);
+  EXPECT_LE(s.mean_horizontal_m, before.mean_horizontal_m + 0.001);
   EXPECT_LE(s.mean_horizontal_m, 0.115);
   EXPECT_LE(s.p95_horizontal_m, 0.162);
 }
@@ -211,8 +225,11 @@ TEST(LiasStatic, ThreeDimensionalWithAHeightPrior) {
   ReplayConfig c = with_learner(node_config(3, TagOffset::kTracked));
   c.options.height_prior_sigma_m = 0.3;
   const Score s = replay(lias(), c);
+  const Score before = before_issue_25(c);
   std::printf("[lias] %s\n", describe("3-D node, height prior 0.3 m", s, 3).c_str());
+  std::printf("[lias] %s\n", describe("3-D node, height prior, before #25", before, 3).c_str());
   expect_honest(s, 3);
+  EXPECT_LE(s.mean_horizontal_m, before.mean_horizontal_m + 0.001);
   EXPECT_LE(s.mean_horizontal_m, 0.083);
   EXPECT_LE(s.p95_horizontal_m, 0.135);
 }
