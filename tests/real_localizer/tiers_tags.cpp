@@ -22,7 +22,7 @@ test::Rigid2d map_to_truth(const std::vector<calibration::AnchorEstimate>& map,
     m.push_back(a.position.head<2>());
     t.push_back(truth.at(a.id).head<2>());
   }
-  return test::best_rigid_2d(m, t, false);
+  return test::rigid_alignment_2d(m, t);
 }
 
 Run map_run(const std::vector<calibration::AnchorEstimate>& map) {
@@ -121,7 +121,7 @@ Run tag_run(const TiersSet& set, const std::vector<calibration::AnchorEstimate>&
       u.tag = tag;
       u.stamp_s = t;
       const Eigen::Vector3d& truth = set.truth.at(tag);
-      u.truth << to_truth.inverse(truth.head<2>()), truth.z();
+      u.truth << to_truth.rotation.transpose() * (truth.head<2>() - to_truth.translation), truth.z();  // mocap -> map
       for (const auto& [anchor, d] : heard) u.ranges.push_back(range_to(*anchors.at(anchor), d));
       run.updates.push_back(std::move(u));
     }
