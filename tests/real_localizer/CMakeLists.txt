@@ -9,7 +9,7 @@ gtest_discover_tests(test_real_localizer DISCOVERY_TIMEOUT 60)
 
 # The same run through the real uwb_localizer process over loopback DDS (domain 113).
 if(UWB_WITH_DDS AND TARGET uwb_localizer AND TARGET uwb_test_support)
-  add_executable(test_real_localizer_dds real_data.cpp lias_dds_test.cpp)
+  add_executable(test_real_localizer_dds real_data.cpp dds_replay.cpp localizer_session.cpp lias_dds_test.cpp)
   target_compile_definitions(test_real_localizer_dds PRIVATE
     UWB_REAL_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data/real")
   target_link_libraries(test_real_localizer_dds PRIVATE uwb::localization uwb_dds uwb_test_support
@@ -23,11 +23,21 @@ endif()
 # Issue #25 on real robots: TIERS robots as anchors (calibrated from their own ranges) and tags,
 # with the options the calibrator and localizer nodes derive from a deployment.
 if(TARGET uwb_real_data AND TARGET uwb_calibrator_node AND TARGET uwb_localizer_node)
-  add_executable(test_real_tiers_tags real_data.cpp replay.cpp tiers_tags.cpp tiers_scoring.cpp
-                 tiers_robots_test.cpp)
-  target_compile_definitions(test_real_tiers_tags PRIVATE UWB_REAL_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data/real")
-  target_link_libraries(test_real_tiers_tags PRIVATE uwb_real_data uwb_calibrator_node uwb_localizer_node
-                        uwb_test_support GTest::gtest_main)
+  add_library(uwb_tiers_case STATIC real_data.cpp replay.cpp tiers_tags.cpp tiers_scoring.cpp tiers_case.cpp)
+  target_compile_definitions(uwb_tiers_case PRIVATE UWB_REAL_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data/real")
+  target_link_libraries(uwb_tiers_case PUBLIC uwb_real_data uwb_calibrator_node uwb_localizer_node uwb_test_support)
+  uwb_warnings(uwb_tiers_case)
+  add_executable(test_real_tiers_tags tiers_robots_test.cpp)
+  target_link_libraries(test_real_tiers_tags PRIVATE uwb_tiers_case GTest::gtest_main)
   uwb_warnings(test_real_tiers_tags)
   gtest_discover_tests(test_real_tiers_tags DISCOVERY_TIMEOUT 60)
+
+  # The same through the real uwb_localizer process over loopback DDS (domain 118).
+  if(UWB_WITH_DDS AND TARGET uwb_localizer)
+    add_executable(test_real_tiers_tags_dds dds_replay.cpp localizer_session.cpp tiers_dds_test.cpp)
+    target_link_libraries(test_real_tiers_tags_dds PRIVATE uwb_tiers_case uwb_dds GTest::gtest_main)
+    add_dependencies(test_real_tiers_tags_dds uwb_localizer)
+    uwb_warnings(test_real_tiers_tags_dds)
+    gtest_discover_tests(test_real_tiers_tags_dds DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration TIMEOUT 120)
+  endif()
 endif()

@@ -11,43 +11,20 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
-#include <mutex>
-#include <thread>
-#include <tuple>
 #include <vector>
 
-#include <uwb_msgs/msg/AnchorMapPubSubTypes.h>
-#include <uwb_msgs/msg/RangeArrayPubSubTypes.h>
-#include <uwb_msgs/msg/TagFixPubSubTypes.h>
-
-#include "process.hpp"
+#include "domains.hpp"
+#include "localizer_session.hpp"
 #include "real_data.hpp"
 #include "uwb/dds/convert.hpp"
-#include "uwb/dds/reader.hpp"
 #include "uwb/dds/stamp.hpp"
-#include "uwb/dds/topics.hpp"
-#include "domains.hpp"
-#include "uwb/dds/writer.hpp"
 
 namespace uwb::real_data {
 namespace {
 
-using namespace std::chrono_literals;
 namespace msg = uwb_msgs::msg;
 
 constexpr int kDomain = uwb::test::domain::kLocalizerRealRun;
-constexpr std::uint16_t kProbeTag = 0xfffe;  // not a tag of the run
-constexpr double kStampBaseS = 1000.0;  // recorded times start at 0; a zero stamp means "none"
-
-using Key = std::tuple<std::uint16_t, std::int32_t, std::uint32_t>;  // tag, sec, nanosec
-
-builtin_interfaces::msg::Time stamp_of(double t_s) {
-  const long long us = std::llround((kStampBaseS + t_s) * 1e6);
-  builtin_interfaces::msg::Time t;
-  t.sec(static_cast<std::int32_t>(us / 1000000));
-  t.nanosec(static_cast<std::uint32_t>(us % 1000000) * 1000u);
-  return t;
-}
 
 msg::AnchorMap map_of(const Run& run) {
   msg::AnchorMap m;
@@ -63,23 +40,6 @@ msg::AnchorMap map_of(const Run& run) {
   return m;
 }
 
-msg::RangeArray ranges_of(const TagUpdate& u) {
-  msg::RangeArray ra;
-  ra.header(dds::make_header("lias", stamp_of(u.stamp_s)));
-  for (const localization::AnchorRange& r : u.ranges) {
-    msg::Range out;
-    out.stamp(ra.header().stamp());
-    out.initiator(u.tag);
-    out.responder(r.anchor_id);
-    out.kind(msg::Range_Constants::KIND_ANCHOR_TAG);
-    out.distance(static_cast<float>(r.distance_m));
-    out.stddev(static_cast<float>(r.stddev_m));
-    out.samples(1);
-    ra.ranges().push_back(out);
-  }
-  return ra;
-}
-
 // The data set's localizer settings (3-D: tag_height also gives the default height prior).
 std::string deployment(int dims, int domain) {
   std::string d = "domain_id: " + std::to_string(domain) + "\nnetwork: lias\nanchors:\n";
@@ -93,72 +53,19 @@ TEST_P(LiasOverDds, EveryUpdateFixedAsInTheLibraryReplay) {
   const int dims = GetParam();
   const int domain = dims == 3 ? uwb::test::domain::kLocalizerRealRun3d : kDomain;
   const real_data::Run run = load_run(std::string(UWB_REAL_DATA_DIR) + "/lias_static_pos4");
-  test::TempDir dir("lias_dds");
-  const std::string cfg = dir.write("deploy.yaml", deployment(dims, domain));
-  dds::ParticipantOptions po;
-  po.domain_id = domain;
-  po.name = "lias_dds_test";
-  dds::Participant participant(po);
-  dds::Writer<msg::AnchorMapPubSubType> maps(participant, dds::kAnchors);
-  dds::Writer<msg::RangeArrayPubSubType> ranges(participant, dds::kRanges);
-  ASSERT_TRUE(maps.publish(map_of(run)));
-  std::mutex mutex;
-  std::map<Key, msg::TagFix> fixes;
-  int probe_fixes = 0;
-  dds::Reader<msg::TagFixPubSubType> reader(participant, dds::kTags, [&](const msg::TagFix& f) {
-    std::lock_guard<std::mutex> lock(mutex);
-    if (f.tag() == kProbeTag) ++probe_fixes;
-    else fixes[Key{f.tag(), f.header().stamp().sec(), f.header().stamp().nanosec()}] = f;
-  });
-  test::Process localizer("uwb_localizer", {"--config", cfg}, dir.file("localizer.log"),
-                          {{"ROS_DOMAIN_ID", std::to_string(domain)}});
-  ASSERT_TRUE(test::eventually(
-      [&] { return ranges.matched_readers() > 0 && reader.matched_writers() > 0; }, 10s))
-      << localizer.output();
-  // Both ends matched is not yet the whole path: the localizer's TagFix writer may match this
-  // reader later than this reader matched it, and fixes written before then never come back (the
-  // paced replay below would wait for them forever). A probe tag, stamped before the run, is sent
-  // until one of its fixes arrives; that also proves the map (transient local) has been taken.
-  TagUpdate probe = run.updates.front();
-  probe.tag = kProbeTag;
-  probe.stamp_s -= 100.0;
-  ASSERT_TRUE(test::eventually(
-      [&] {
-        probe.stamp_s += 0.01;  // a new update each time (a repeated one is dropped), before the run
-        ranges.publish(ranges_of(probe));
-        std::this_thread::sleep_for(50ms);
-        std::lock_guard<std::mutex> lock(mutex);
-        return probe_fixes > 0;
-      },
-      10s))
-      << localizer.output();
-  const auto count = [&] {
-    std::lock_guard<std::mutex> lock(mutex);
-    return fixes.size();
-  };
-  // Paced by the fixes: the range reader keeps the last 100 samples (the topic's QoS), so on a
-  // loaded machine a replay faster than the localizer would lose updates to the history, not to
-  // the localizer. Never more than 50 updates ahead of the fixes.
-  std::size_t sent = 0;
-  for (const TagUpdate& u : run.updates) {
-    ASSERT_TRUE(ranges.publish(ranges_of(u)));
-    ++sent;
-    if (sent > count() + 50) {
-      ASSERT_TRUE(test::eventually([&] { return count() + 10 >= sent; }, 10s)) << count() << " fixes of " << sent << "\n" << localizer.output();
-    }
-    std::this_thread::sleep_for(300us);
-  }
-  EXPECT_TRUE(test::eventually([&] { return count() >= run.updates.size(); }, 20s))
-      << count() << " fixes of " << run.updates.size() << "\n" << localizer.output();
-  EXPECT_EQ(localizer.stop(), 0);
+  LocalizerSession session("lias_dds", deployment(dims, domain), domain, "lias");
+  const std::string started = session.start(map_of(run), run.updates.front());
+  ASSERT_TRUE(started.empty()) << started;
+  const std::string replayed = session.replay(run);
+  EXPECT_TRUE(replayed.empty()) << replayed;
+  EXPECT_EQ(session.stop(), 0);
 
-  std::lock_guard<std::mutex> lock(mutex);
+  const std::map<FixKey, msg::TagFix> fixes = session.fixes();
   double sum = 0.0;
   std::vector<double> horizontal;
   int covered[3] = {0, 0, 0}, matched = 0;
   for (const TagUpdate& u : run.updates) {
-    const builtin_interfaces::msg::Time t = stamp_of(u.stamp_s);
-    const auto it = fixes.find(Key{u.tag, t.sec(), t.nanosec()});
+    const auto it = fixes.find(key_of(u));
     if (it == fixes.end()) continue;
     ++matched;
     const Eigen::Vector3d error = dds::to_vector(it->second.position()) - u.truth;
@@ -180,8 +87,8 @@ TEST_P(LiasOverDds, EveryUpdateFixedAsInTheLibraryReplay) {
   EXPECT_LE(sum / n, 0.083);
   EXPECT_LE(quantile(0.95), 0.135);
   for (int k = 0; k < dims; ++k) EXPECT_GE(covered[k], 0.95 * n) << "axis " << k;
-  EXPECT_NE(localizer.output().find("range offset"), std::string::npos) << localizer.output();
-  EXPECT_NE(localizer.output().find("learnt anchor range offsets"), std::string::npos) << localizer.output();
+  EXPECT_NE(session.output().find("range offset"), std::string::npos) << session.output();
+  EXPECT_NE(session.output().find("learnt anchor range offsets"), std::string::npos) << session.output();
 }
 
 INSTANTIATE_TEST_SUITE_P(Dimensions, LiasOverDds, ::testing::Values(2, 3));

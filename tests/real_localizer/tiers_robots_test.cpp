@@ -12,69 +12,13 @@
 #include <cmath>
 #include <cstdio>
 
+#include "tiers_case.hpp"
 #include "tiers_scoring.hpp"
-#include "tiers_tags.hpp"
-#include "uwb/calibration/calibrator.hpp"
-#include "uwb/calibrator_node/calibrator_node.hpp"
-#include "uwb/localizer_node/localizer_node.hpp"
 
 namespace uwb::real_data {
 namespace {
 
-const TiersSplit kSplit{{1, 2, 5, 6, 7}, {3, 4}};
-constexpr double kRoundS = 4.0;  // the calibration round: the anchors' samples of the first 4 s
-
-const TiersSet& tiers() {
-  static const TiersSet set = load_tiers(std::string(UWB_REAL_DATA_DIR) + "/tiers_case4_test1");
-  return set;
-}
-
-const config::Deployment& deployment() {
-  static const config::Deployment d = tiers_tags_deployment(tiers(), kSplit);
-  return d;
-}
-
-struct Maps {
-  calibration::Result product, simple;
-};
-
-const Maps& maps() {
-  static const Maps m = [] {
-    const TiersSet anchors = anchors_only(tiers(), kSplit.anchors);
-    const auto round = window_round(anchors, 0.0, kRoundS);
-    Maps out;
-    out.product = calibration::calibrate(anchors.anchors, round, calibrator_node::calibration_options(deployment()));
-    out.simple = calibration::calibrate(anchors.anchors, round, least_squares(true));
-    return out;
-  }();
-  return m;
-}
-
-// As uwb_localizer runs the library with this deployment (localizer_node.cpp).
-ReplayConfig node_config() {
-  ReplayConfig c;
-  c.options = localizer_node::solver_options(deployment());
-  c.offset = TagOffset::kTracked;
-  c.tracker = localizer_node::tag_offset_options(deployment());
-  c.learn_anchor_offsets = deployment().range_model.offset_sigma_m > 0.0;
-  c.learner = localizer_node::anchor_offset_options(deployment());
-  return c;
-}
-
-// Each update's position and tag offset by plain least squares: equal weights, the offset free
-// (a prior of 100 m), nothing left out, over the map's positions alone.
-ReplayConfig simple_config() {
-  ReplayConfig c;
-  c.options.dimensions = 2;
-  c.options.tag_height = deployment().localizer.tag_height;
-  c.options.systematic_sigma_m = 1.0;
-  c.options.reject_outliers = false;
-  c.options.check_mirror = false;
-  c.options.refuse_ambiguous = false;
-  c.offset = TagOffset::kPerUpdate;
-  c.tracker.initial_sigma_m = 100.0;
-  return c;
-}
+using namespace tiers_case;
 
 // The localizer before issue #25: a new tag's prior N(0, 0.15^2), every update solved with its
 // tracked prior alone.
@@ -83,24 +27,6 @@ ReplayConfig before_config() {
   c.offset = TagOffset::kTrackedPriorOnly;
   c.tracker.first_sigma_m = c.tracker.initial_sigma_m;
   return c;
-}
-
-struct Runs {
-  Run product, simple;
-  Score product_score, simple_score, before_score;
-};
-
-const Runs& runs() {
-  static const Runs r = [] {
-    Runs out;
-    out.product = tag_run(tiers(), maps().product.anchors, kSplit);
-    out.simple = tag_run(tiers(), positions_only(maps().simple.anchors), kSplit);
-    out.product_score = replay(out.product, node_config());
-    out.simple_score = replay(out.simple, simple_config());
-    out.before_score = replay(out.product, before_config());
-    return out;
-  }();
-  return r;
 }
 
 TEST(TiersTags, TheAnchorsCalibrateAndTheTagsHaveUpdates) {
@@ -116,7 +42,7 @@ TEST(TiersTags, TheAnchorsCalibrateAndTheTagsHaveUpdates) {
   EXPECT_LT(rigid_error_2d(maps().product.anchors, tiers().truth), 0.115);  // 0.107 m
   const real_data::Run& run = runs().product;
   ASSERT_EQ(run.updates.size(), runs().simple.updates.size());
-  for (std::uint16_t tag : kSplit.tags) {
+  for (std::uint16_t tag : split().tags) {
     const auto n = std::count_if(run.updates.begin(), run.updates.end(), [&](const TagUpdate& u) { return u.tag == tag; });
     EXPECT_GT(n, 200) << "tag " << tag;  // 34 s at one update per 0.15 s
   }
@@ -127,12 +53,12 @@ TEST(TiersTags, TheAnchorsCalibrateAndTheTagsHaveUpdates) {
 void print_limits() {
   std::vector<calibration::AnchorEstimate> truth = positions_only(maps().product.anchors);
   for (auto& a : truth) a.position.head<2>() = tiers().truth.at(a.id).head<2>();
-  const real_data::Run on_truth = tag_run(tiers(), truth, kSplit);
-  print(compare(on_truth, replay(on_truth, simple_config()), runs().simple_score, kSplit.tags), "simple, mocap anchors");
+  const real_data::Run on_truth = tag_run(tiers(), truth, split());
+  print(compare(on_truth, replay(on_truth, simple_config()), runs().simple_score, split().tags), "simple, mocap anchors");
   std::vector<calibration::AnchorEstimate> no_covariance = maps().product.anchors;
   for (auto& a : no_covariance) a.covariance.setZero();
-  const real_data::Run plain = tag_run(tiers(), no_covariance, kSplit);
-  print(compare(plain, replay(plain, node_config()), runs().simple_score, kSplit.tags), "product, no map cov.");
+  const real_data::Run plain = tag_run(tiers(), no_covariance, split());
+  print(compare(plain, replay(plain, node_config()), runs().simple_score, split().tags), "product, no map cov.");
 }
 
 // The issue's goal (<= 0.8 x the simple fit) is printed, not asserted: on this recording it is
@@ -141,8 +67,8 @@ void print_limits() {
 // no larger.
 TEST(TiersTags, TheProductAgainstTheSimpleFit) {
   const Runs& r = runs();
-  const Comparison now = compare(r.product, r.product_score, r.simple_score, kSplit.tags);
-  const Comparison before = compare(r.product, r.before_score, r.simple_score, kSplit.tags);
+  const Comparison now = compare(r.product, r.product_score, r.simple_score, split().tags);
+  const Comparison before = compare(r.product, replay(r.product, before_config()), r.simple_score, split().tags);
   print(now);
   print(before, "before #25");
   print_limits();
@@ -156,7 +82,7 @@ TEST(TiersTags, TheProductAgainstTheSimpleFit) {
 // of them within the rest's 95th percentile. Before issue #25 tag 3's first 10 were 3.6 cm worse.
 TEST(TiersTags, TheFirstUpdatesAreNoWorseThanTheRest) {
   const Runs& r = runs();
-  for (const TagFigures& t : compare(r.product, r.product_score, r.simple_score, kSplit.tags).tags) {
+  for (const TagFigures& t : compare(r.product, r.product_score, r.simple_score, split().tags).tags) {
     EXPECT_LE(t.product.first_mean_m, t.product.rest_mean_m + t.product.first_se_m) << "tag " << t.tag;
     EXPECT_LE(t.product.first_worst_m, t.product.rest_p95_m) << "tag " << t.tag;
   }

@@ -74,8 +74,8 @@ TiersSet anchors_only(const TiersSet& set, const std::vector<std::uint16_t>& anc
   return out;
 }
 
-std::string tiers_tags_yaml(const TiersSet& set, const TiersSplit& split) {
-  std::string yaml = "domain_id: 0\nnetwork: net0\nanchors:\n";
+std::string tiers_tags_yaml(const TiersSet& set, const TiersSplit& split, int domain_id) {
+  std::string yaml = "domain_id: " + std::to_string(domain_id) + "\nnetwork: net0\nanchors:\n";
   double tag_height = 0.0;
   for (const auto& a : set.anchors) {
     if (contains(split.anchors, a.id))

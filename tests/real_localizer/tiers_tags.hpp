@@ -30,7 +30,7 @@ TiersSet anchors_only(const TiersSet& set, const std::vector<std::uint16_t>& anc
 // A deployment of the split as a team would write it: the anchors with their heights (deploy.yaml),
 // the localizer in 2-D at the tags' mean height, everything else the defaults (estimate_bias
 // true, range_model 0.07 / 0.06 m).
-std::string tiers_tags_yaml(const TiersSet& set, const TiersSplit& split);
+std::string tiers_tags_yaml(const TiersSet& set, const TiersSplit& split, int domain_id = 0);
 config::Deployment tiers_tags_deployment(const TiersSet& set, const TiersSplit& split);
 
 // The map's positions alone: no covariance, no range offsets (what a plain fit takes).

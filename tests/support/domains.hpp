@@ -70,4 +70,6 @@ inline constexpr int kOriginUnplugged = 190;
 inline constexpr int kSideBySideA = 191;
 inline constexpr int kSideBySideB = 192;
 inline constexpr int kOneAfterAnother = 193;
+// tests/real_localizer/tiers_dds_test.cpp (issue #25): TIERS robots as tags through uwb_localizer.
+inline constexpr int kTiersTagsRealRun = 118;
 }  // namespace uwb::test::domain
