@@ -11,8 +11,8 @@
 #include "localizer_session.hpp"
 #include "tiers_case.hpp"
 #include "tiers_scoring.hpp"
+#include "uwb/calibrator_node/map_message.hpp"
 #include "uwb/dds/convert.hpp"
-#include "uwb/dds/stamp.hpp"
 
 namespace uwb::real_data {
 namespace {
@@ -22,21 +22,12 @@ namespace msg = uwb_msgs::msg;
 
 constexpr int kDomain = uwb::test::domain::kTiersTagsRealRun;
 
+// The map as uwb_calibrator publishes it.
 msg::AnchorMap map_of(const calibration::Result& r) {
-  msg::AnchorMap m;
-  m.header(dds::make_header("net0"));
-  m.calibration_id(1);
-  for (const auto& e : r.anchors) {
-    msg::Anchor a;
-    a.id(e.id);
-    a.position(dds::to_point(e.position));
-    a.covariance(dds::to_row_major(e.covariance));
-    a.is_fixed(e.is_fixed);
-    a.range_offset(e.range_offset);
-    a.range_offset_variance(e.range_offset_variance);
-    m.anchors().push_back(a);
-  }
-  return m;
+  calibrator_node::StoredMap stored;
+  stored.calibration_id = 1;
+  stored.anchors = r.anchors;
+  return calibrator_node::to_message(stored, "net0");
 }
 
 // The fixes as a Score of `run`: each update's horizontal error (NaN: no fix came back).
