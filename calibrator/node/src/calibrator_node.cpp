@@ -212,7 +212,7 @@ void CalibratorNode::on_tag_ranges(const msg::RangeArray& ranges) {
     }
     u.ranges.push_back({r.responder(), r.distance(), r.stddev()});
   }
-  for (const auto& [tag, update] : by_tag) refinement_.on_tag_update(update);
+  for (const auto& [tag, update] : by_tag) refine_from_tags(update);
 }
 
 
@@ -302,15 +302,18 @@ StoredMap CalibratorNode::accept_anchors(const std::vector<calibration::AnchorEs
 
 // A refined map goes out as an ordinary map (request 0, the next calibration_id); while no round
 // is in progress, a DONE status of request 0 says what the refinement did.
-void CalibratorNode::refine_from_tags() {
+void CalibratorNode::refine_from_tags(const calibration::TagUpdate& update) {
+  if (!refinement_.on_tag_update(update)) return;
   std::vector<calibration::AnchorEstimate> published;
   locked([&] {
     if (last_map_) published = last_map_->anchors;
   });
   std::string note;
-  const auto refined = refinement_.tick(published, note);
-  if (!note.empty()) spdlog::info("{}{}", note, refined ? "" : " (below their sigma: not published)");
-  if (!refined) return;
+  const auto refined = refinement_.refine(published, note);
+  if (!refined) {
+    if (!note.empty()) spdlog::info("{} (not published)", note);
+    return;
+  }
   bool idle = false;
   const StoredMap map = locked([&] {
     idle = coordinator_.phase() == Coordinator::Phase::Idle;
@@ -341,7 +344,6 @@ void CalibratorNode::run_timer() {
     const std::string due = odometry_ ? odometry_->tick(now) : std::string();  // publishes the propagated map
     const int readers = command_writer_.matched_readers();
     carry_out(locked([&] { return coordinator_.on_tick(now, readers, due); }));
-    refine_from_tags();
   }
 }
 

@@ -59,14 +59,15 @@ void TagRefinement::on_map(const std::vector<calibration::AnchorEstimate>& map, 
   last_reset_ = map;
 }
 
-void TagRefinement::on_tag_update(const calibration::TagUpdate& update) {
-  if (!enabled()) return;
+bool TagRefinement::on_tag_update(const calibration::TagUpdate& update) {
+  if (!enabled()) return false;
   std::lock_guard<std::mutex> lock(mutex_);
-  if (!refiner_.has_map()) return;
+  if (!refiner_.has_map()) return false;
   ++stats_.tag_updates;
   if (refiner_.add(update)) ++stats_.counted;
   latest_stamp_s_ = std::max(latest_stamp_s_, update.stamp_s);
   if (last_refine_s_ == 0.0) last_refine_s_ = update.stamp_s;
+  return latest_stamp_s_ - last_refine_s_ >= period_s_;
 }
 
 std::string TagRefinement::describe(const calibration::Refinement& r,
@@ -81,9 +82,8 @@ std::string TagRefinement::describe(const calibration::Refinement& r,
                      r.updates, r.discounted, r.residual_rms_m, moved, offset);
 }
 
-std::optional<std::vector<calibration::AnchorEstimate>> TagRefinement::tick(
+std::optional<std::vector<calibration::AnchorEstimate>> TagRefinement::refine(
     const std::vector<calibration::AnchorEstimate>& published, std::string& note) {
-  if (!enabled()) return std::nullopt;
   std::lock_guard<std::mutex> lock(mutex_);
   if (!refiner_.has_map() || latest_stamp_s_ - last_refine_s_ < period_s_) return std::nullopt;
   last_refine_s_ = latest_stamp_s_;

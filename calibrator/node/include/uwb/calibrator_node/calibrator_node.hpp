@@ -65,7 +65,7 @@ class CalibratorNode {
   void on_diagnostics(const diagnostic_msgs::msg::DiagnosticArray& diagnostics);
   void on_round(const uwb_msgs::msg::RangeArray& round);
   void on_tag_ranges(const uwb_msgs::msg::RangeArray& ranges);
-  void refine_from_tags();  // on the timer thread
+  void refine_from_tags(const calibration::TagUpdate& update);  // on the receive thread
   void publish_survey();    // the first map, when every anchor has a position
   void finish_round(uint32_t round, uint32_t request_id, const calibration::Result& result);
   void keep_survey_frame(const std::vector<calibration::PairRange>& pairs, calibration::Result& result);

@@ -1,9 +1,9 @@
 // The calibrator's refinement of its map from the tags' streamed ranges (round 0 on /uwb/ranges),
-// DDS-free: the node hands it every map it publishes and every tag update, and asks it each tick
-// whether a refined map is due (calibrator.refine_period_s of the updates' stamps since the last
-// refinement) and worth publishing (MapRefiner::moved_beyond_sigma). Anchors whose robots
-// report odometry, or that the last round found moved, are held (not refined from tags).
-// Thread-safe: tag updates come on the receive thread, ticks on the timer thread.
+// DDS-free: the node hands it every map it publishes and every tag update; the update whose stamp
+// is calibrator.refine_period_s past the last refinement's runs the next one, and a refined map
+// worth publishing (MapRefiner::moved_beyond_sigma) comes back. Driven by the stamps alone, so a
+// replay of the same ranges gives the same maps. Anchors whose robots report odometry, or that the
+// last round found moved, are held (not refined from tags). Thread-safe.
 #pragma once
 
 #include <cstdint>
@@ -49,12 +49,12 @@ class TagRefinement {
   // put it in the gauge's). nullopt when the fusion fails (the caller publishes the round's map).
   std::optional<std::vector<calibration::AnchorEstimate>> fuse_round(const std::vector<calibration::PairRange>& pairs,
                                                                      const calibration::Result& round, std::string& note);
-  void on_tag_update(const calibration::TagUpdate& update);
-
-  // The refined map to publish, when one is due and moved something beyond its sigma from
-  // `published`; `note` says what it did (also when nothing is published).
-  std::optional<std::vector<calibration::AnchorEstimate>> tick(
-      const std::vector<calibration::AnchorEstimate>& published, std::string& note);
+  // Takes the update; true when it makes a refinement due (then call refine()).
+  bool on_tag_update(const calibration::TagUpdate& update);
+  // Runs the refinement that is due; returns the refined map to publish if it moved something
+  // beyond its sigma from `published`. `note` says what it did (also when nothing is published).
+  std::optional<std::vector<calibration::AnchorEstimate>> refine(const std::vector<calibration::AnchorEstimate>& published,
+                                                                  std::string& note);
 
   RefinementStats stats() const;
   // The refiner's belief of the devices' offsets, common value included (MapRefiner::carried_offsets);
