@@ -197,6 +197,22 @@ std::vector<AnchorEstimate> MapRefiner::map() const {
   return impl_->belief ? to_map(*impl_->belief) : std::vector<AnchorEstimate>{};
 }
 
+Eigen::MatrixXd MapRefiner::joint_covariance() const {
+  if (!impl_->belief) return {};
+  const MapBelief& b = *impl_->belief;
+  const auto n = static_cast<int>(b.anchors.size());
+  std::vector<std::pair<int, int>> rows;  // (theta index, joint index)
+  for (int i = 0; i < n; ++i) {
+    for (int k = 0; k < 3; ++k)
+      if (const int t = b.index[static_cast<std::size_t>(i)][static_cast<std::size_t>(k)]; t >= 0) rows.emplace_back(t, 3 * i + k);
+    rows.emplace_back(b.offset_index(static_cast<std::size_t>(i)), 3 * n + i);
+  }
+  Eigen::MatrixXd joint = Eigen::MatrixXd::Zero(4 * n, 4 * n);
+  for (const auto& [ti, ji] : rows)
+    for (const auto& [tj, jj] : rows) joint(ji, jj) = b.cov(ti, tj);
+  return joint;
+}
+
 std::vector<CarriedOffset> MapRefiner::carried_offsets() const {
   return impl_->belief ? offsets_of(*impl_->belief) : std::vector<CarriedOffset>{};
 }

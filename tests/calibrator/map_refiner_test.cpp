@@ -57,8 +57,8 @@ Eigen::Vector3d tag_at(int t, int k, bool moving) {
 
 // One update: true distance + offsets + a per-pair error that holds over 0.5 m of the tag's path
 // (multipath) + white noise.
-TagUpdate simulate(const Site& s, int t, int k, bool moving, std::mt19937& rng) {
-  std::normal_distribution<double> white(0.0, 0.03), pair(0.0, 0.05);
+TagUpdate simulate(const Site& s, int t, int k, bool moving, std::mt19937& rng, bool exact = false) {
+  std::normal_distribution<double> white(0.0, exact ? 0.0 : 0.03), pair(0.0, exact ? 0.0 : 0.05);
   const Eigen::Vector3d x = tag_at(t, k, moving);
   TagUpdate u{static_cast<std::uint16_t>(100 + t), 0.1 * k, {}};
   std::mt19937 pair_rng(static_cast<unsigned>(1000 * t + std::lround(moving ? 0.05 * k / 0.5 : 0)));
@@ -87,25 +87,55 @@ double shape_error(const Site& s, const std::vector<AnchorEstimate>& map) {
   return sum / map.size();
 }
 
+double shape_rms(const Site& s, const std::vector<AnchorEstimate>& map) {
+  Eigen::Vector2d dc = Eigen::Vector2d::Zero();
+  for (std::size_t i = 0; i < map.size(); ++i) dc += (map[i].position - s.anchors[i]).head<2>() / map.size();
+  double sum = 0.0;
+  for (std::size_t i = 0; i < map.size(); ++i) sum += ((map[i].position - s.anchors[i]).head<2>() - dc).squaredNorm();
+  return std::sqrt(sum / map.size());
+}
+
 struct Session {
   std::vector<AnchorEstimate> map;
   int counted = 0;
 };
 
-Session run_session(const Site& s, std::vector<AnchorEstimate> start, bool moving, std::mt19937& rng, int steps = 1000) {
+Session run_session(const Site& s, std::vector<AnchorEstimate> start, bool moving, std::mt19937& rng, int steps = 1000,
+                    bool exact = false) {
   MapRefiner refiner(options());
   refiner.reset(start, 0.0);
   Session out;
   for (int k = 0; k < steps; ++k) {
-    for (int t = 0; t < 3; ++t) out.counted += refiner.add(simulate(s, t, k, moving, rng)) ? 1 : 0;
+    for (int t = 0; t < 3; ++t) out.counted += refiner.add(simulate(s, t, k, moving, rng, exact)) ? 1 : 0;
     if (k % 50 == 49) refiner.refine(0.1 * k);
   }
   out.map = refiner.map();
   return out;
 }
 
+// The bound on the shape error (the anchors' horizontal errors about their mean): the refiner's own
+// covariance after the same session with exact ranges, the inverse information of the prior and the
+// counted updates at the truth (the Cramér-Rao bound of the refiner's model), with the mean
+// translation projected out: RMS per anchor of sqrt(tr (M P M)_ii), M = I - 1 1^T / n per axis.
+double shape_bound(const Site& s, const std::vector<AnchorEstimate>& start, std::mt19937& rng) {
+  MapRefiner refiner(options());
+  refiner.reset(start, 0.0);
+  for (int k = 0; k < 1000; ++k) {
+    for (int t = 0; t < 3; ++t) refiner.add(simulate(s, t, k, true, rng, true));
+    if (k % 50 == 49) refiner.refine(0.1 * k);
+  }
+  const Eigen::MatrixXd joint = refiner.joint_covariance();
+  const int n = static_cast<int>(start.size());
+  Eigen::MatrixXd m = Eigen::MatrixXd::Zero(2 * n, 3 * n);  // (x, y) about their mean, per anchor
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      for (int k = 0; k < 2; ++k) m(2 * i + k, 3 * j + k) = (i == j ? 1.0 : 0.0) - 1.0 / n;
+  const Eigen::MatrixXd shape = m * joint.topLeftCorner(3 * n, 3 * n) * m.transpose();
+  return std::sqrt(shape.trace() / n);
+}
+
 TEST(MapRefiner, MovingTagsRefineATapedMapWithAnHonestCovariance) {
-  double before = 0.0, after = 0.0, nees = 0.0, offset_error = 0.0;
+  double before = 0.0, after = 0.0, nees = 0.0, offset_error = 0.0, sq_after = 0.0, bound = 0.0;
   const int runs = 20;
   for (int r = 0; r < runs; ++r) {
     std::mt19937 rng(100 + r);
@@ -114,6 +144,8 @@ TEST(MapRefiner, MovingTagsRefineATapedMapWithAnHonestCovariance) {
     const Session session = run_session(s, start, true, rng);
     before += shape_error(s, start) / runs;
     after += shape_error(s, session.map) / runs;
+    sq_after += shape_rms(s, session.map) * shape_rms(s, session.map) / runs;
+    bound += shape_bound(s, start, rng) / runs;
     double mean_offset = 0.0, true_mean = 0.0;
     for (std::size_t i = 0; i < s.offsets.size(); ++i) {
       mean_offset += session.map[i].range_offset / s.offsets.size();
@@ -127,11 +159,13 @@ TEST(MapRefiner, MovingTagsRefineATapedMapWithAnHonestCovariance) {
                       (runs * s.anchors.size());
     }
   }
-  std::printf("[refiner] 20 runs, 3 moving tags, 100 s: anchor shape error %.4f -> %.4f m, NEES %.2f (2 expected), "
-              "offset deviation error %.4f m\n", before, after, nees, offset_error);
+  std::printf("[refiner] 20 runs, 3 moving tags, 100 s: anchor shape error %.4f -> %.4f m (RMS %.4f m, its bound "
+              "%.4f m), NEES %.2f (2 expected), offset deviation error %.4f m\n",
+              before, after, std::sqrt(sq_after), bound, nees, offset_error);
   EXPECT_LT(after, 0.3 * before);
   EXPECT_LT(offset_error, 0.03);
   EXPECT_LT(nees, 2.0 * 2.0);  // honest within 2x: the rigid motion is the survey's, and is in it
+  EXPECT_LT(std::sqrt(sq_after), 2.0 * bound);  // within 2x of the bound (sequential, robust, thinned)
 }
 
 TEST(MapRefiner, StandingTagsCountOnceAndBarelyMoveTheMap) {

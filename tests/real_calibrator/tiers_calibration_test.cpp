@@ -159,7 +159,7 @@ TEST(TiersReal, OffsetsSurveyedOnceCarryToTheLaterWindows) {
 // As the calibrator node runs its rounds: each map's device offsets are the next round's prior
 // (calibration::carry_offsets, over the 2 s between windows). The goal (the windows after
 // the first 10 s at <= 0.10 m) is not in this recording: see the assertion's comment.
-TEST(TiersReal, OffsetsCarriedAcrossRoundsTightenTheLaterWindows) {
+TEST(TiersReal, OffsetsCarriedAcrossRoundsAreNoWorseThanEachRoundAlone) {
   const auto& set = tiers();
   calibration::Calibrator model(deployment_default());
   std::vector<calibration::AnchorEstimate> last;

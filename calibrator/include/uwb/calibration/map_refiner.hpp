@@ -115,6 +115,9 @@ class MapRefiner {
   // offset's variance about the offsets' mean: what a tag's fix needs (its own offset takes up
   // their common value, which tags never see).
   std::vector<AnchorEstimate> map() const;
+  // The belief's covariance in Result::joint_covariance's layout (3 position coordinates per anchor,
+  // then one offset per anchor; held coordinates 0). Empty without a map.
+  Eigen::MatrixXd joint_covariance() const;
   // The devices' offsets with their whole variance, common value included: the prior of the next
   // round (Calibrator::calibrate's carried offsets). Empty without a map.
   std::vector<CarriedOffset> carried_offsets() const;
