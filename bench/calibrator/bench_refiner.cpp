@@ -57,18 +57,23 @@ void BM_RefineFromTags(benchmark::State& state) {
   }
   std::vector<std::vector<TagUpdate>> windows;
   for (int w = 0; w < 20; ++w) windows.push_back(window_of_traffic(truth, w, rng));
-  MapRefiner refiner;
+  RefinerOptions options;  // as a 2-D localizer's deployment gives it: tags at 0.97 m
+  options.tag_dimensions = 2;
+  options.tag_height_m = 0.97;
+  MapRefiner refiner(options);
   refiner.reset(map, 0.0);
+  std::size_t counted = 0;
   std::size_t w = 0;
   double cpu_s = 0.0;
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
-    for (const TagUpdate& u : windows[w % windows.size()]) refiner.add(u);
+    for (const TagUpdate& u : windows[w % windows.size()]) counted += refiner.add(u) ? 1 : 0;
     benchmark::DoNotOptimize(refiner.refine(kWindowS * static_cast<double>(w + 1)));
     cpu_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (++w % windows.size() == 0) refiner.reset(map, 0.0);
   }
   state.counters["core_percent"] = 100.0 * cpu_s / (kWindowS * static_cast<double>(state.iterations()));
+  state.counters["counted_per_window"] = static_cast<double>(counted) / static_cast<double>(state.iterations());
 }
 
 }  // namespace

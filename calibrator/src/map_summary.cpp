@@ -161,20 +161,38 @@ void Calibrator::Impl::report_offsets(const Problem& p, Result& out) const {
 }
 
 // The covariance over [positions, offsets] from the one over x (free coordinates, bias, devices'
-// shares): J cov J^T, J the map from x to positions (the frame's bases) and to each device's offset
-// (b / 2 + d_i). The diagonal blocks are then the anchors' own, which the ambiguity may have grown.
+// shares): J cov J^T, J the map from x to positions (each anchor's frame basis B_i) and to each
+// device's offset (b / 2 + d_i), computed block by block (J is sparse). The diagonal blocks are
+// then the anchors' own, which the ambiguity may have grown.
 void Calibrator::Impl::fill_joint_covariance(const Problem& p, Result& out) const {
   const int n = p.anchors();
-  const int np = p.size();
-  Eigen::MatrixXd j = Eigen::MatrixXd::Zero(4 * n, np);
+  out.joint_covariance = Eigen::MatrixXd::Zero(4 * n, 4 * n);
+  const Eigen::MatrixXd& cov = summary.cov;
+  if (cov.rows() != p.size()) return;
+  // Row r of J for device i's offset, as (column, weight) pairs.
+  const auto offset_row = [&](int i) {
+    std::vector<std::pair<int, double>> row;
+    if (p.with_bias) row.emplace_back(p.bias_index(), 0.5);
+    if (p.with_offsets()) row.emplace_back(p.offset_index(i), 1.0);
+    return row;
+  };
   for (int i = 0; i < n; ++i) {
     const AnchorParam& a = round.frame.params[static_cast<std::size_t>(i)];
-    if (a.nfree > 0) j.block(3 * i, a.offset, 3, a.nfree) = a.basis.leftCols(a.nfree);
-    if (p.with_bias) j(3 * n + i, p.bias_index()) = 0.5;
-    if (p.with_offsets()) j(3 * n + i, p.offset_index(i)) = 1.0;
+    for (int j = 0; j < n; ++j) {
+      const AnchorParam& b = round.frame.params[static_cast<std::size_t>(j)];
+      if (a.nfree > 0 && b.nfree > 0)
+        out.joint_covariance.block<3, 3>(3 * i, 3 * j) =
+            a.basis.leftCols(a.nfree) * cov.block(a.offset, b.offset, a.nfree, b.nfree) * b.basis.leftCols(b.nfree).transpose();
+      for (const auto& [c, w] : offset_row(j)) {  // position i with offset j
+        if (a.nfree == 0) continue;
+        const Eigen::Vector3d v = w * a.basis.leftCols(a.nfree) * cov.block(a.offset, c, a.nfree, 1);
+        out.joint_covariance.block<3, 1>(3 * i, 3 * n + j) += v;
+        out.joint_covariance.block<1, 3>(3 * n + j, 3 * i) += v.transpose();
+      }
+      for (const auto& [ci, wi] : offset_row(i))
+        for (const auto& [cj, wj] : offset_row(j)) out.joint_covariance(3 * n + i, 3 * n + j) += wi * wj * cov(ci, cj);
+    }
   }
-  out.joint_covariance = summary.cov.rows() == np ? Eigen::MatrixXd(j * summary.cov * j.transpose())
-                                                   : Eigen::MatrixXd::Zero(4 * n, 4 * n);
   for (int i = 0; i < n; ++i) {
     const AnchorEstimate& e = out.anchors[static_cast<std::size_t>(i)];
     out.joint_covariance.block<3, 3>(3 * i, 3 * i) = e.covariance;

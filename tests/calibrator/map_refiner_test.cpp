@@ -87,12 +87,29 @@ double shape_error(const Site& s, const std::vector<AnchorEstimate>& map) {
   return sum / map.size();
 }
 
+// Removes what no range sees from 2n horizontal coordinates: M = I - G (G^T G)^-1 G^T, G the
+// rigid motions of the plane (x, y translations, rotation about the centroid) at the true anchors.
+Eigen::MatrixXd rigid_projection(const Site& s) {
+  const int n = static_cast<int>(s.anchors.size());
+  Eigen::Vector2d c = Eigen::Vector2d::Zero();
+  for (const auto& a : s.anchors) c += a.head<2>() / n;
+  Eigen::MatrixXd g = Eigen::MatrixXd::Zero(2 * n, 3);
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector2d r = s.anchors[static_cast<std::size_t>(i)].head<2>() - c;
+    g(2 * i, 0) = g(2 * i + 1, 1) = 1.0;
+    g(2 * i, 2) = -r.y();
+    g(2 * i + 1, 2) = r.x();
+  }
+  return Eigen::MatrixXd::Identity(2 * n, 2 * n) - g * (g.transpose() * g).ldlt().solve(g.transpose());
+}
+
+// RMS per anchor of the horizontal errors with the rigid motion projected out: the map's shape.
 double shape_rms(const Site& s, const std::vector<AnchorEstimate>& map) {
-  Eigen::Vector2d dc = Eigen::Vector2d::Zero();
-  for (std::size_t i = 0; i < map.size(); ++i) dc += (map[i].position - s.anchors[i]).head<2>() / map.size();
-  double sum = 0.0;
-  for (std::size_t i = 0; i < map.size(); ++i) sum += ((map[i].position - s.anchors[i]).head<2>() - dc).squaredNorm();
-  return std::sqrt(sum / map.size());
+  const int n = static_cast<int>(map.size());
+  Eigen::VectorXd e(2 * n);
+  for (int i = 0; i < n; ++i)
+    e.segment<2>(2 * i) = (map[static_cast<std::size_t>(i)].position - s.anchors[static_cast<std::size_t>(i)]).head<2>();
+  return std::sqrt((rigid_projection(s) * e).squaredNorm() / n);
 }
 
 struct Session {
@@ -113,10 +130,10 @@ Session run_session(const Site& s, std::vector<AnchorEstimate> start, bool movin
   return out;
 }
 
-// The bound on the shape error (the anchors' horizontal errors about their mean): the refiner's own
-// covariance after the same session with exact ranges, the inverse information of the prior and the
-// counted updates at the truth (the Cramér-Rao bound of the refiner's model), with the mean
-// translation projected out: RMS per anchor of sqrt(tr (M P M)_ii), M = I - 1 1^T / n per axis.
+// The bound on the shape error: the refiner's own covariance after the same session with exact
+// ranges, the inverse information of the prior and the counted updates at the truth (the
+// Cramér-Rao bound of the refiner's model), with the rigid motion projected out (rigid_projection):
+// sqrt(tr(M P M^T) / n).
 double shape_bound(const Site& s, const std::vector<AnchorEstimate>& start, std::mt19937& rng) {
   MapRefiner refiner(options());
   refiner.reset(start, 0.0);
@@ -126,12 +143,11 @@ double shape_bound(const Site& s, const std::vector<AnchorEstimate>& start, std:
   }
   const Eigen::MatrixXd joint = refiner.joint_covariance();
   const int n = static_cast<int>(start.size());
-  Eigen::MatrixXd m = Eigen::MatrixXd::Zero(2 * n, 3 * n);  // (x, y) about their mean, per anchor
+  Eigen::MatrixXd xy(2 * n, 2 * n);  // the horizontal coordinates' block
   for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j)
-      for (int k = 0; k < 2; ++k) m(2 * i + k, 3 * j + k) = (i == j ? 1.0 : 0.0) - 1.0 / n;
-  const Eigen::MatrixXd shape = m * joint.topLeftCorner(3 * n, 3 * n) * m.transpose();
-  return std::sqrt(shape.trace() / n);
+    for (int j = 0; j < n; ++j) xy.block<2, 2>(2 * i, 2 * j) = joint.block<2, 2>(3 * i, 3 * j);
+  const Eigen::MatrixXd m = rigid_projection(s);
+  return std::sqrt((m * xy * m.transpose()).trace() / n);
 }
 
 TEST(MapRefiner, MovingTagsRefineATapedMapWithAnHonestCovariance) {
@@ -165,7 +181,7 @@ TEST(MapRefiner, MovingTagsRefineATapedMapWithAnHonestCovariance) {
   EXPECT_LT(after, 0.3 * before);
   EXPECT_LT(offset_error, 0.03);
   EXPECT_LT(nees, 2.0 * 2.0);  // honest within 2x: the rigid motion is the survey's, and is in it
-  EXPECT_LT(std::sqrt(sq_after), 2.0 * bound);  // within 2x of the bound (sequential, robust, thinned)
+  EXPECT_LT(std::sqrt(sq_after), 1.3 * bound);  // sequential windows of a robust loss: near the batch bound (1.07x)
 }
 
 TEST(MapRefiner, StandingTagsCountOnceAndBarelyMoveTheMap) {
