@@ -40,6 +40,8 @@ add_library(uwb::bridge_io ALIAS uwb_bridge_io)
 target_include_directories(uwb_bridge_io PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_compile_features(uwb_bridge_io PUBLIC cxx_std_17)
+# The device kinds are the deployment's vocabulary (uwb/config/device_kind.hpp, header-only).
+target_link_libraries(uwb_bridge_io PUBLIC uwb_config_vocabulary)
 uwb_bridge_warnings(uwb_bridge_io)
 
 # DeviceSettings from a deployment file: only when the loader (qos/, target uwb_config) is there.

@@ -8,7 +8,7 @@ include(CMakePackageConfigHelpers)
 
 # target -> exported name
 set(_uwb_exports
-  uwb_config:config uwb_app:app uwb_msgs:msgs uwb_dds:dds
+  uwb_config_vocabulary:config_vocabulary uwb_config:config uwb_app:app uwb_msgs:msgs uwb_dds:dds
   uwb_calibration:calibration uwb_localization:localization uwb_bridge_io:bridge_io
   uwb_bridge_config:bridge_config uwb_sim_world:sim_world uwb_propagation:propagation uwb_viz:viz
   uwb_calibrator_node:calibrator uwb_localizer_node:localizer uwb_bridge_node:bridge)

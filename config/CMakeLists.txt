@@ -1,9 +1,12 @@
 # The deployment-file loader (yaml-cpp): uwb::config, headers uwb/config/.
-add_library(uwb_config STATIC src/deployment.cpp src/security_config.cpp)
+# uwb::config_vocabulary: the header folder alone (the deployment's vocabulary, e.g. the device kinds of
+# device_kind.hpp), for libraries that name it without loading a file (the bridge's parsers).
+add_library(uwb_config_vocabulary INTERFACE)
+add_library(uwb::config_vocabulary ALIAS uwb_config_vocabulary)
+target_include_directories(uwb_config_vocabulary INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+
+add_library(uwb_config STATIC src/deployment.cpp src/security_config.cpp src/known_keys.cpp)
 add_library(uwb::config ALIAS uwb_config)
-# uwb/bridge/device_kind.hpp (header-only): the device kinds are the bridge's.
-target_include_directories(uwb_config PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/bridge/include>
-  $<INSTALL_INTERFACE:include>)
-target_link_libraries(uwb_config PUBLIC yaml-cpp Eigen3::Eigen)
+target_link_libraries(uwb_config PUBLIC uwb_config_vocabulary yaml-cpp Eigen3::Eigen)
 uwb_warnings(uwb_config)

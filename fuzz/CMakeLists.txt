@@ -13,6 +13,7 @@ set(UWB_FUZZ_SANITIZERS -fsanitize=address,undefined -fno-sanitize-recover=undef
 
 add_library(uwb_bridge_fuzz_objects STATIC ${UWB_BRIDGE_PARSER_SOURCES} ${UWB_BRIDGE_SESSION_SOURCES})
 target_include_directories(uwb_bridge_fuzz_objects PUBLIC ${UWB_BRIDGE_INCLUDE_DIR})
+target_link_libraries(uwb_bridge_fuzz_objects PUBLIC uwb_config_vocabulary)
 target_compile_options(uwb_bridge_fuzz_objects PUBLIC -fsanitize=fuzzer-no-link ${UWB_FUZZ_SANITIZERS})
 uwb_bridge_warnings(uwb_bridge_fuzz_objects)
 

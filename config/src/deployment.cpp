@@ -1,5 +1,7 @@
 #include "uwb/config/deployment.hpp"
 
+#include "uwb/config/known_keys.hpp"
+
 #include <cerrno>
 #include <cstring>
 #include <cctype>
@@ -55,8 +57,10 @@ struct Reader {
     return scalar<std::string>(node, key, "a string");
   }
 
-  void require_map(const YAML::Node& node, const std::string& key) const {
+  // A mapping of exactly these keys: an unknown one fails, naming the nearest (known_keys.hpp).
+  void require_map(const YAML::Node& node, const std::string& key, const KnownKeys& known) const {
     if (!node.IsMap()) fail(key, "expected a mapping of keys");
+    check_keys(node, known, name, key);
   }
 
   std::string path(const YAML::Node& node, const std::string& key) const {
@@ -74,8 +78,14 @@ struct Reader {
   }
 };
 
+const KnownKeys kTopKeys = {"domain_id", "network", "qos_profiles", "participant_profile", "anchors",
+                            "calibrator", "localizer", "range_model", "tf", "security", "devices",
+                            "sim",      // uwb_sim's (sim/src/scenario.cpp)
+                            "launch"};  // uwb_launch's (launch/src/launch_plan.cpp)
+const KnownKeys kAnchorKeys = {"id", "height", "position", "fixed", "position_sigma_m", "odometry_topic"};
+
 AnchorConfig read_anchor(const Reader& r, const YAML::Node& n, const std::string& key) {
-  r.require_map(n, key);
+  r.require_map(n, key, kAnchorKeys);
   AnchorConfig a;
   if (!n["id"]) r.fail(key + ".id", "missing (every anchor needs an id)");
   a.id = static_cast<uint16_t>(r.integer(n["id"], key + ".id", 0, 65535));
@@ -113,8 +123,10 @@ Role read_role(const Reader& r, const YAML::Node& n, const std::string& key) {
   r.fail(key, "unknown role '" + s + "' (expected anchor or tag)");
 }
 
+const KnownKeys kDeviceKeys = {"port", "baud", "protocol", "role", "id", "range_scale", "range_offset"};
+
 DeviceConfig read_device(const Reader& r, const YAML::Node& n, const std::string& key) {
-  r.require_map(n, key);
+  r.require_map(n, key, kDeviceKeys);
   DeviceConfig d;
   if (!n["port"]) r.fail(key + ".port", "missing (the serial device path, e.g. /dev/ttyACM0)");
   d.port = r.path(n["port"], key + ".port");
@@ -130,9 +142,12 @@ DeviceConfig read_device(const Reader& r, const YAML::Node& n, const std::string
   return d;
 }
 
+const KnownKeys kOdometryKeys = {"trigger_sigma_m", "scale_sigma", "heading_drift_sigma_rad",
+                                 "floor_sigma_m", "publish_period_s", "min_interval_s"};
+
 OdometryConfig read_odometry(const Reader& r, const YAML::Node& n) {
   OdometryConfig o;
-  r.require_map(n, "calibrator.odometry");
+  r.require_map(n, "calibrator.odometry", kOdometryKeys);
   const auto positive = [&](const char* name, double& field, bool zero_ok) {
     if (!n[name]) return;
     const std::string key = std::string("calibrator.odometry.") + name;
@@ -148,10 +163,14 @@ OdometryConfig read_odometry(const Reader& r, const YAML::Node& n) {
   return o;
 }
 
+const KnownKeys kCalibratorKeys = {"dimensions", "measurements_per_pair", "estimate_bias",
+                                   "refuse_ambiguous_outliers", "period_s", "refine_period_s", "state_file",
+                                   "method", "round_timeout_s", "odometry"};
+
 CalibratorConfig read_calibrator(const Reader& r, const YAML::Node& n) {
   CalibratorConfig c;
   if (!n) return c;
-  r.require_map(n, "calibrator");
+  r.require_map(n, "calibrator", kCalibratorKeys);
   if (n["dimensions"]) c.dimensions = static_cast<int>(r.integer(n["dimensions"], "calibrator.dimensions", 2, 3));
   if (n["measurements_per_pair"])
     c.measurements_per_pair = static_cast<uint16_t>(
@@ -182,10 +201,12 @@ CalibratorConfig read_calibrator(const Reader& r, const YAML::Node& n) {
   return c;
 }
 
+const KnownKeys kRangeModelKeys = {"systematic_sigma_m", "offset_sigma_m"};
+
 RangeModelConfig read_range_model(const Reader& r, const YAML::Node& n) {
   RangeModelConfig m;
   if (!n) return m;
-  r.require_map(n, "range_model");
+  r.require_map(n, "range_model", kRangeModelKeys);
   auto non_negative = [&](const char* name, double& field) {
     if (!n[name]) return;
     const std::string key = std::string("range_model.") + name;
@@ -197,10 +218,12 @@ RangeModelConfig read_range_model(const Reader& r, const YAML::Node& n) {
   return m;
 }
 
+const KnownKeys kLocalizerKeys = {"dimensions", "tag_height", "height_prior_sigma_m", "use_propagated_map"};
+
 LocalizerConfig read_localizer(const Reader& r, const YAML::Node& n) {
   LocalizerConfig l;
   if (!n) return l;
-  r.require_map(n, "localizer");
+  r.require_map(n, "localizer", kLocalizerKeys);
   if (n["dimensions"]) l.dimensions = static_cast<int>(r.integer(n["dimensions"], "localizer.dimensions", 2, 3));
   if (n["tag_height"]) l.tag_height = r.number(n["tag_height"], "localizer.tag_height");
   if (n["tag_height"] && l.dimensions == 3) l.height_prior_sigma_m = 0.3;
@@ -213,8 +236,9 @@ LocalizerConfig read_localizer(const Reader& r, const YAML::Node& n) {
   return l;
 }
 
-// tf: {anchors, tags, max_rate_hz}, or tf: false / true for both. Unknown keys are refused: a
-// misspelt rate would silently keep the default.
+const KnownKeys kTfKeys = {"anchors", "tags", "max_rate_hz"};
+
+// tf: {anchors, tags, max_rate_hz}, or tf: false / true for both.
 TfConfig read_tf(const Reader& r, const YAML::Node& n) {
   TfConfig t;
   if (!n) return t;
@@ -222,12 +246,7 @@ TfConfig read_tf(const Reader& r, const YAML::Node& n) {
     t.anchors = t.tags = r.boolean(n, "tf");
     return t;
   }
-  r.require_map(n, "tf");
-  for (auto it = n.begin(); it != n.end(); ++it) {
-    const std::string key = it->first.IsScalar() ? it->first.Scalar() : std::string("(not a name)");
-    if (key != "anchors" && key != "tags" && key != "max_rate_hz")
-      r.fail("tf." + key, "unknown key (expected anchors, tags or max_rate_hz)");
-  }
+  r.require_map(n, "tf", kTfKeys);
   if (n["anchors"]) t.anchors = r.boolean(n["anchors"], "tf.anchors");
   if (n["tags"]) t.tags = r.boolean(n["tags"], "tf.tags");
   if (n["max_rate_hz"]) {
@@ -279,6 +298,7 @@ Deployment parse_deployment(const std::string& yaml_text, const std::string& nam
     throw ConfigError(name + ": line " + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
   }
   if (!d.root.IsMap()) r.fail("(top level)", "expected a mapping with anchors:, calibrator:, ...");
+  check_keys(d.root, kTopKeys, name, "");
   const YAML::Node& root = d.root;
 
   if (root["domain_id"]) d.domain_id = static_cast<int>(r.integer(root["domain_id"], "domain_id", 0, 232));

@@ -3,6 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "uwb/config/deployment.hpp"
+#include "uwb/config/known_keys.hpp"
 
 namespace uwb::config {
 namespace {
@@ -52,23 +53,8 @@ struct SecurityReader {
   }
 };
 
-const char* const kKeys[] = {"enabled", "keys", "identities", "identity_ca", "permissions_ca", "governance"};
-const char* const kIdentityKeys[] = {"certificate", "private_key", "permissions"};
-
-template <size_t N>
-void reject_unknown_keys(const SecurityReader& r, const YAML::Node& node, const std::string& key,
-                         const char* const (&known)[N]) {
-  for (const auto& kv : node) {
-    const std::string k = kv.first.Scalar();
-    bool ok = false;
-    for (const char* want : known) ok = ok || k == want;
-    if (!ok) {
-      std::string list;
-      for (const char* want : known) list += (list.empty() ? "" : ", ") + std::string(want);
-      r.fail(key + "." + k, "unknown key (expected one of " + list + ")");
-    }
-  }
-}
+const KnownKeys kKeys = {"enabled", "keys", "identities", "identity_ca", "permissions_ca", "governance"};
+const KnownKeys kIdentityKeys = {"certificate", "private_key", "permissions"};
 
 SecurityIdentityEntry read_identity(const SecurityReader& r, const YAML::Node& node, const std::string& key) {
   SecurityIdentityEntry e;
@@ -79,9 +65,9 @@ SecurityIdentityEntry read_identity(const SecurityReader& r, const YAML::Node& n
     return e;
   }
   if (!node.IsMap()) r.fail(key, "expected an identity name or {certificate, private_key, permissions}");
-  reject_unknown_keys(r, node, key, kIdentityKeys);
+  check_keys(node, kIdentityKeys, r.name, key);
   SecurityIdentity files;
-  for (const char* k : kIdentityKeys)
+  for (const std::string& k : kIdentityKeys)
     if (!node[k]) r.fail(key + "." + k, "missing");
   files.certificate = r.path(node["certificate"], key + ".certificate");
   files.private_key = r.path(node["private_key"], key + ".private_key");
@@ -104,7 +90,7 @@ std::optional<SecurityConfig> read_security(const YAML::Node& node, const std::s
   if (!node) return std::nullopt;
   const SecurityReader r{name, base_dir};
   if (!node.IsMap()) r.fail("security", "expected a mapping (keys:, identities:, ...)");
-  reject_unknown_keys(r, node, "security", kKeys);
+  check_keys(node, kKeys, r.name, "security");
   if (node["enabled"] && !r.boolean(node["enabled"], "security.enabled")) return std::nullopt;
 
   SecurityConfig c;

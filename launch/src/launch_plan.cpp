@@ -8,15 +8,17 @@
 #include <set>
 #include <sstream>
 
+#include "uwb/config/known_keys.hpp"
+
 namespace uwb::launch {
 namespace {
 
 namespace fs = std::filesystem;
 using config::ConfigError;
 
-const char* const kProcessKeys[] = {"name", "executable", "args", "restart", "max_restarts",
-                                    "ends_launch", "wait_for_ports", "pass_config", "max_backoff_s"};
-const char* const kLaunchKeys[] = {"processes", "grace_s", "port_timeout_s", "start_spacing_s"};
+const config::KnownKeys kProcessKeys = {"name", "executable", "args", "restart", "max_restarts",
+                                       "ends_launch", "wait_for_ports", "pass_config", "max_backoff_s"};
+const config::KnownKeys kLaunchKeys = {"processes", "grace_s", "port_timeout_s", "start_spacing_s"};
 
 struct SectionReader {
   std::string file;
@@ -38,14 +40,8 @@ struct SectionReader {
     if (!std::isfinite(s) || s < 0 || s > 3600) fail(key, "must be in 0..3600 seconds");
     return std::chrono::milliseconds(static_cast<long>(std::lround(s * 1000.0)));
   }
-  template <size_t N>
-  void only_keys(const YAML::Node& n, const std::string& key, const char* const (&keys)[N]) const {
-    for (const auto& kv : n) {
-      const std::string k = kv.first.as<std::string>();
-      bool known = false;
-      for (const char* allowed : keys) known = known || k == allowed;
-      if (!known) fail(key + "." + k, "unknown key");
-    }
+  void only_keys(const YAML::Node& n, const std::string& key, const config::KnownKeys& keys) const {
+    config::check_keys(n, keys, file, key);
   }
 };
 

@@ -16,18 +16,8 @@ void YamlReader::require_list(const YAML::Node& n, const std::string& key) const
   if (!n.IsSequence()) fail(key, "expected a list");
 }
 
-void YamlReader::only_keys(const YAML::Node& n, const std::string& key,
-                           std::initializer_list<const char*> known) const {
-  for (const auto& kv : n) {
-    const std::string k = kv.first.as<std::string>();
-    bool ok = false;
-    for (const char* name : known) ok = ok || k == name;
-    if (!ok) {
-      std::string list;
-      for (const char* name : known) list += (list.empty() ? "" : ", ") + std::string(name);
-      fail(key.empty() ? k : key + "." + k, "unknown key (expected one of: " + list + ")");
-    }
-  }
+void YamlReader::only_keys(const YAML::Node& n, const std::string& key, const config::KnownKeys& known) const {
+  config::check_keys(n, known, file_, key);
 }
 
 double YamlReader::number(const YAML::Node& n, const std::string& key) const {

@@ -2,7 +2,6 @@
 #pragma once
 
 #include <cstdint>
-#include <initializer_list>
 #include <string>
 #include <vector>
 
@@ -10,6 +9,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <uwb/config/deployment.hpp>
+#include <uwb/config/known_keys.hpp>
 
 namespace uwb::sim::detail {
 
@@ -21,9 +21,8 @@ class YamlReader {
 
   void require_map(const YAML::Node& n, const std::string& key) const;
   void require_list(const YAML::Node& n, const std::string& key) const;
-  // Fails on a key of `n` not in `known` (typos should not pass silently).
-  void only_keys(const YAML::Node& n, const std::string& key,
-                 std::initializer_list<const char*> known) const;
+  // Fails on a key of `n` not in `known`, naming the nearest (uwb/config/known_keys.hpp).
+  void only_keys(const YAML::Node& n, const std::string& key, const config::KnownKeys& known) const;
 
   double number(const YAML::Node& n, const std::string& key) const;
   double number_in(const YAML::Node& n, const std::string& key, double lo, double hi) const;

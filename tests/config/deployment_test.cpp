@@ -319,7 +319,7 @@ TEST(Deployment, TfSection) {
   EXPECT_EQ(error_of(std::string(kAnchors) + "tf: {max_rate_hz: 0}\n"), "site.yaml: tf.max_rate_hz: must be in (0, 1000] Hz");
   EXPECT_EQ(error_of(std::string(kAnchors) + "tf: {max_rate_hz: 5000}\n"), "site.yaml: tf.max_rate_hz: must be in (0, 1000] Hz");
   EXPECT_EQ(error_of(std::string(kAnchors) + "tf: {max_rate: 5}\n"),
-            "site.yaml: tf.max_rate: unknown key (expected anchors, tags or max_rate_hz)");
+            "site.yaml: tf.max_rate: unknown key (did you mean max_rate_hz?)");
   EXPECT_EQ(error_of(std::string(kAnchors) + "tf: {tags: sometimes}\n"),
             "site.yaml: tf.tags: expected true or false, got 'sometimes'");
   EXPECT_EQ(error_of(std::string(kAnchors) + "tf: maybe\n"), "site.yaml: tf: expected true or false, got 'maybe'");

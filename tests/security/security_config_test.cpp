@@ -90,7 +90,9 @@ TEST(SecurityConfig, ErrorsNameTheFileAndTheKey) {
   EXPECT_EQ(k.error("  keys: nowhere\n").rfind("d.yaml: security.keys: no such folder: ", 0), 0u) << k.error("  keys: nowhere\n");
   EXPECT_EQ(k.error("  keys: keys\n  governance: gov.p7s\n").rfind("d.yaml: security.governance: no such file: ", 0), 0u);
   EXPECT_EQ(k.error("  identity_ca: other/ca2.pem\n"), "d.yaml: security.governance: missing (give it, or security.keys)");
-  EXPECT_EQ(k.error("  keys: keys\n  keyz: 1\n").rfind("d.yaml: security.keyz: unknown key", 0), 0u);
+  EXPECT_EQ(k.error("  keys: keys\n  keyz: 1\n"), "d.yaml: security.keyz: unknown key (did you mean keys?)");
+  EXPECT_EQ(k.error("  keys: keys\n  identities: {uwb_bridge: {certificate: a, private_key: b, permisions: c}}\n"),
+            "d.yaml: security.identities.uwb_bridge.permisions: unknown key (did you mean permissions?)");
   EXPECT_EQ(k.error("  keys: keys\n  enabled: maybe\n"), "d.yaml: security.enabled: expected true or false, got 'maybe'");
   EXPECT_EQ(k.error("  keys: keys\n  identities: [a, b]\n"),
             "d.yaml: security.identities: expected a mapping participant name -> identity");

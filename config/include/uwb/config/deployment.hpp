@@ -13,7 +13,7 @@
 #include <Eigen/Core>
 #include <yaml-cpp/yaml.h>
 
-#include "uwb/bridge/device_kind.hpp"
+#include "uwb/config/device_kind.hpp"
 #include "uwb/config/security.hpp"
 
 namespace uwb::config {
@@ -35,10 +35,8 @@ struct AnchorConfig {
                                             // (e.g. /robot1/odom); empty = none
 };
 
-// A device's protocol and role: the bridge's enums (uwb/bridge/device_kind.hpp, header-only).
-using bridge::Protocol;
-using Role = bridge::DeviceRole;
-using bridge::to_string;
+// A device's protocol and role (uwb/config/device_kind.hpp, header-only; the bridge uses them).
+using Role = DeviceRole;
 
 struct DeviceConfig {
   std::string port;
