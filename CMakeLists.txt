@@ -93,4 +93,13 @@ if(UWB_BUILD_FUZZ)
   uwb_add_if_present(fuzz)
 endif()
 
+# `make demo` builds this target: the executables and what they link, none of the tests,
+# benchmarks, fuzzers or the interop vendor's types (`make test` builds everything).
+add_custom_target(uwb_demo)
+foreach(exe uwb_launch uwb_sim uwb_bridge uwb_calibrator uwb_localizer uwb_ctl)
+  if(TARGET ${exe})
+    add_dependencies(uwb_demo ${exe})
+  endif()
+endforeach()
+
 include(UwbInstall)

@@ -5,7 +5,7 @@ JOBS ?= $(shell nproc)
 CMAKE ?= cmake
 BUILD := build
 
-.PHONY: all setup configure build demo test test-faults-kill test-sanitize test-tsan bench fuzz clean
+.PHONY: all setup configure build build-demo demo test test-faults-kill test-sanitize test-tsan bench fuzz clean
 
 all: build
 
@@ -18,9 +18,14 @@ configure: setup
 build: configure
 	@$(CMAKE) --build --preset default -j $(JOBS)
 
+# Only what the demo runs: the executables and the libraries they link (target uwb_demo), no
+# tests, benchmarks or fuzzers. `make test` builds the rest in the same build folder.
+build-demo: configure
+	@$(CMAKE) --build --preset default -j $(JOBS) --target uwb_demo
+
 # A simulated deployment (DWM1001 emulators on pseudo-terminals) through the real bridge,
 # calibrator and localizer processes; ends with a report and plots under build/demo/.
-demo: build
+demo: build-demo
 	@$(BUILD)/bin/uwb_launch deploy/demo.yaml --report $(BUILD)/demo
 
 # Every test: unit, integration over loopback DDS, interop with Cyclone DDS, fuzz smoke runs.

@@ -87,3 +87,6 @@ target_include_directories(uwb_msgs PUBLIC $<BUILD_INTERFACE:${UWB_GEN_DIR}> $<I
 target_link_libraries(uwb_msgs PUBLIC fastrtps fastcdr)
 # Generated code is not ours to keep warning-free.
 target_compile_options(uwb_msgs PRIVATE -w)
+# One translation unit per batch of generated files: each of the 66 files parses the same Fast DDS
+# and Fast CDR headers, which cost most of its compile time. Batches of 17 keep both cores busy.
+set_target_properties(uwb_msgs PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 17)

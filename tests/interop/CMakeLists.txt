@@ -73,16 +73,19 @@ target_link_libraries(uwb_interop_cyclone_types PUBLIC CycloneDDS::ddsc)
 target_include_directories(uwb_interop_cyclone_types SYSTEM PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
 target_compile_options(uwb_interop_cyclone_types PRIVATE -w)
 
+# What the three test executables share, compiled once.
+add_library(uwb_interop_support STATIC cyclone_participant.cpp to_cyclone.cpp ros2_cyclone_node.cpp)
+target_link_libraries(uwb_interop_support PUBLIC uwb_dds uwb_interop_cyclone_types)
+uwb_warnings(uwb_interop_support)
+
 add_executable(uwb_interop_test
-  cyclone_participant.cpp
   fast_loopback_participant.cpp
   message_samples.cpp
-  to_cyclone.cpp
   leaves.cpp
   flatten_fast.cpp
   flatten_cyclone.cpp
   interop_test.cpp)
-target_link_libraries(uwb_interop_test PRIVATE uwb_dds uwb_interop_cyclone_types GTest::gtest_main)
+target_link_libraries(uwb_interop_test PRIVATE uwb_interop_support GTest::gtest_main)
 uwb_warnings(uwb_interop_test)
 
 # One process per test case (each on its own DDS domain, so ctest -j runs them side by side).
@@ -95,14 +98,8 @@ gtest_discover_tests(uwb_interop_test
 # volatile map readers, fixes and poses at ROS 2 readers, /tf at a tf2 listener and the markers at a
 # late RViz, and which ROS 2 QoS presets match.
 if(TARGET uwb_calibrator AND TARGET uwb_localizer)
-  add_executable(uwb_ros2_client_test
-    cyclone_participant.cpp
-    to_cyclone.cpp
-    ros2_cyclone_node.cpp
-    ros2_deployment.cpp
-    ros2_client_test.cpp)
-  target_link_libraries(uwb_ros2_client_test PRIVATE uwb_dds uwb_viz uwb_interop_cyclone_types uwb_test_support
-                                                     GTest::gtest_main)
+  add_executable(uwb_ros2_client_test ros2_deployment.cpp ros2_client_test.cpp)
+  target_link_libraries(uwb_ros2_client_test PRIVATE uwb_interop_support uwb_viz uwb_test_support GTest::gtest_main)
   uwb_warnings(uwb_ros2_client_test)
   add_dependencies(uwb_ros2_client_test uwb_calibrator uwb_localizer)
   # Domains 54..56 and 58 (tests/support/domains.hpp), one per test: ctest -j runs them side by side.
@@ -114,10 +111,8 @@ endif()
 # /diagnostics as rqt_robot_monitor reads it, from the real uwb_sim, uwb_bridge, uwb_calibrator and
 # uwb_localizer; a device unplugged through uwb_sim's control FIFO.
 if(TARGET uwb_calibrator AND TARGET uwb_localizer AND TARGET uwb_bridge AND TARGET uwb_sim)
-  add_executable(uwb_ros2_diagnostics_test cyclone_participant.cpp to_cyclone.cpp ros2_cyclone_node.cpp
-                 ros2_diagnostics_test.cpp)
-  target_link_libraries(uwb_ros2_diagnostics_test PRIVATE uwb_dds uwb_interop_cyclone_types uwb_test_support
-                                                          GTest::gtest_main)
+  add_executable(uwb_ros2_diagnostics_test ros2_diagnostics_test.cpp)
+  target_link_libraries(uwb_ros2_diagnostics_test PRIVATE uwb_interop_support uwb_test_support GTest::gtest_main)
   uwb_warnings(uwb_ros2_diagnostics_test)
   add_dependencies(uwb_ros2_diagnostics_test uwb_calibrator uwb_localizer uwb_bridge uwb_sim)
   gtest_discover_tests(uwb_ros2_diagnostics_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS interop TIMEOUT 60)
