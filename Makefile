@@ -5,22 +5,30 @@ JOBS ?= $(shell nproc)
 CMAKE ?= cmake
 BUILD := build
 
-.PHONY: all setup configure build build-demo demo test test-faults-kill test-sanitize test-tsan bench fuzz clean
+.PHONY: all setup setup-demo configure configure-demo build build-demo demo test test-faults-kill test-sanitize test-tsan bench fuzz clean
 
 all: build
 
 setup:
 	@bash scripts/setup.sh
 
+setup-demo:
+	@bash scripts/setup.sh demo
+
 configure: setup
-	@$(CMAKE) --preset default >/dev/null
+	@$(CMAKE) --preset default -DUWB_BUILD_TESTS=ON -DUWB_BUILD_BENCH=ON >/dev/null
+
+# The same build folder without the tests and benchmarks (nor their packages: GoogleTest, Cyclone
+# DDS, clang, Google Benchmark); `make test` turns them back on and builds them.
+configure-demo: setup-demo
+	@$(CMAKE) --preset default -DUWB_BUILD_TESTS=OFF -DUWB_BUILD_BENCH=OFF >/dev/null
 
 build: configure
 	@$(CMAKE) --build --preset default -j $(JOBS)
 
 # Only what the demo runs: the executables and the libraries they link (target uwb_demo), no
 # tests, benchmarks or fuzzers. `make test` builds the rest in the same build folder.
-build-demo: configure
+build-demo: configure-demo
 	@$(CMAKE) --build --preset default -j $(JOBS) --target uwb_demo
 
 # A simulated deployment (DWM1001 emulators on pseudo-terminals) through the real bridge,

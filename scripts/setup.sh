@@ -1,19 +1,27 @@
 #!/usr/bin/env bash
-# Installs the Debian 12 packages uwb-autocal needs, and nothing else.
+# Installs the Debian 12 packages uwb-autocal needs, and nothing else: setup.sh [demo].
 # Idempotent: when every package is present it returns at once without touching the network.
 set -euo pipefail
 
+# `setup.sh demo`: what `make demo` needs (build the executables, run the demo, plot its report).
+# `setup.sh` (make test): also the tests' (GoogleTest, Cyclone DDS for interop, clang for the
+# fuzzers, network namespaces, openssl for DDS Security), the benchmarks' and the container's tools.
 PACKAGES=(
   build-essential cmake pkg-config
-  libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
+  libfastrtps-dev libfastcdr-dev fastddsgen
   libceres-dev libeigen3-dev libyaml-cpp-dev libsqlite3-dev
-  googletest libgtest-dev libgmock-dev libbenchmark-dev
-  cyclonedds-dev cyclonedds-tools
   libcli11-dev libspdlog-dev libfmt-dev nlohmann-json3-dev
-  clang libclang-rt-14-dev
-  iproute2 util-linux openssl tcpdump
   python3 python3-matplotlib python3-numpy python3-yaml
 )
+if [[ ${1:-all} != demo ]]; then
+  PACKAGES+=(
+    fastdds-tools
+    googletest libgtest-dev libgmock-dev libbenchmark-dev
+    cyclonedds-dev cyclonedds-tools
+    clang libclang-rt-14-dev
+    iproute2 util-linux openssl tcpdump
+  )
+fi
 
 missing=()
 for p in "${PACKAGES[@]}"; do
