@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "load_error.hpp"
 #include "uwb/config/deployment.hpp"
 
 namespace {
@@ -23,16 +24,7 @@ anchors:
 Deployment parse(const std::string& text) { return parse_deployment(text, "site.yaml", "/etc/uwb"); }
 
 // The one-line error for `text`, or "" if it loaded.
-std::string error_of(const std::string& text) {
-  try {
-    parse(text);
-  } catch (const ConfigError& e) {
-    const std::string what = e.what();
-    EXPECT_EQ(what.find('\n'), std::string::npos) << "error must be one line: " << what;
-    return what;
-  }
-  return "";
-}
+std::string error_of(const std::string& text) { return uwb::config::testing::load_error(text, "site.yaml"); }
 
 TEST(Deployment, FullContractExampleLoads) {
   const Deployment d = parse(R"(

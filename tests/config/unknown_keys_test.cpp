@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
+#include "load_error.hpp"
 #include "uwb/config/deployment.hpp"
 #include "uwb/config/known_keys.hpp"
 
@@ -16,14 +17,8 @@ const char* kAnchors = "anchors:\n  - id: 1\n  - id: 2\n  - id: 3\n";
 
 // The one-line error of kAnchors + `text` read as deploy.yaml, or "(loaded)".
 std::string error_of(const std::string& text) {
-  try {
-    parse_deployment(kAnchors + text, "deploy.yaml", "/etc/uwb");
-  } catch (const ConfigError& e) {
-    const std::string what = e.what();
-    EXPECT_EQ(what.find('\n'), std::string::npos) << "error must be one line: " << what;
-    return what;
-  }
-  return "(loaded)";
+  const std::string error = uwb::config::testing::load_error(kAnchors + text, "deploy.yaml");
+  return error.empty() ? "(loaded)" : error;
 }
 
 TEST(UnknownKeys, NearestKeyByEditDistance) {
