@@ -2,7 +2,7 @@
 # unknown_key_exits_2.sh BIN_DIR: every executable that reads the deployment file refuses a misspelt
 # key with status 2 and one line "<program>: <file>: <key path>: unknown key (did you mean <key>?)".
 set -uo pipefail
-bin=$1
+bin=$(cd "$1" && pwd)
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
 failures=0
