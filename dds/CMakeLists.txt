@@ -13,6 +13,7 @@ add_library(uwb_dds STATIC
   src/security_properties.cpp
   src/status_text.cpp
   src/diagnostics.cpp
+  src/node_main.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/builtin_profiles.cpp)
 add_library(uwb::dds ALIAS uwb_dds)
 target_include_directories(uwb_dds

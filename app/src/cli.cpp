@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <mutex>
 
+#include <CLI/CLI.hpp>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 

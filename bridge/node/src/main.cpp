@@ -1,5 +1,6 @@
 // uwb_bridge: the serial devices of the deployment, on DDS (docs/interfaces.md: deployment file,
 // serial protocols, topics).
+#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
 #include "uwb/bridge_node/bridge_node.hpp"

@@ -5,9 +5,13 @@
 #include <chrono>
 #include <string>
 
-#include <CLI/CLI.hpp>
-
 #include "uwb/config/deployment.hpp"
+
+// CLI11 is header-only and costs seconds of compile time in every file that includes it: only the
+// files that build a command line include <CLI/CLI.hpp>.
+namespace CLI {
+class App;
+}
 
 namespace uwb::app {
 
