@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "load_error.hpp"
 #include "uwb/config/deployment.hpp"
 
 namespace {
@@ -23,16 +24,7 @@ anchors:
 Deployment parse(const std::string& text) { return parse_deployment(text, "site.yaml", "/etc/uwb"); }
 
 // The one-line error for `text`, or "" if it loaded.
-std::string error_of(const std::string& text) {
-  try {
-    parse(text);
-  } catch (const ConfigError& e) {
-    const std::string what = e.what();
-    EXPECT_EQ(what.find('\n'), std::string::npos) << "error must be one line: " << what;
-    return what;
-  }
-  return "";
-}
+std::string error_of(const std::string& text) { return uwb::config::testing::load_error(text, "site.yaml"); }
 
 TEST(Deployment, FullContractExampleLoads) {
   const Deployment d = parse(R"(
@@ -319,7 +311,7 @@ TEST(Deployment, TfSection) {
   EXPECT_EQ(error_of(std::string(kAnchors) + "tf: {max_rate_hz: 0}\n"), "site.yaml: tf.max_rate_hz: must be in (0, 1000] Hz");
   EXPECT_EQ(error_of(std::string(kAnchors) + "tf: {max_rate_hz: 5000}\n"), "site.yaml: tf.max_rate_hz: must be in (0, 1000] Hz");
   EXPECT_EQ(error_of(std::string(kAnchors) + "tf: {max_rate: 5}\n"),
-            "site.yaml: tf.max_rate: unknown key (expected anchors, tags or max_rate_hz)");
+            "site.yaml: tf.max_rate: unknown key (did you mean max_rate_hz?)");
   EXPECT_EQ(error_of(std::string(kAnchors) + "tf: {tags: sometimes}\n"),
             "site.yaml: tf.tags: expected true or false, got 'sometimes'");
   EXPECT_EQ(error_of(std::string(kAnchors) + "tf: maybe\n"), "site.yaml: tf: expected true or false, got 'maybe'");
