@@ -57,8 +57,9 @@ struct MapRefiner::Impl {
   std::vector<WindowPair> pairs;
   std::map<std::uint16_t, Eigen::Vector3d> last_counted;  // per tag: where its last counted update was
   std::map<std::uint16_t, double> tag_offset;             // per tag: its offset at its last fix
+  const char* invalid = nullptr;                          // validate_refiner_options(options)
 
-  explicit Impl(const RefinerOptions& o) : options(o), localizer(fix_options(o)) {}
+  explicit Impl(const RefinerOptions& o) : options(o), localizer(fix_options(o)), invalid(validate_refiner_options(o)) {}
 
   double range_sigma(double stddev) const {
     const double s = stddev > 0.0 ? stddev : options.default_stddev_m;
@@ -118,7 +119,7 @@ void MapRefiner::reset(const std::vector<AnchorEstimate>& map, double stamp_s, c
 
 bool MapRefiner::add(const TagUpdate& update) {
   Impl& m = *impl_;
-  if (!m.belief || validate_refiner_options(m.options)) return false;
+  if (!m.belief || m.invalid) return false;
   std::vector<localization::AnchorRange> in;
   std::vector<int> index;
   m.as_fix_input(update, in, index);
@@ -163,8 +164,8 @@ void MapRefiner::add_pairs(const std::vector<PairRange>& ranges) {
 Refinement MapRefiner::refine(double stamp_s) {
   Impl& m = *impl_;
   Refinement out;
-  if (const char* why = validate_refiner_options(m.options)) {
-    out.reason = std::string("invalid refiner options: ") + why;
+  if (m.invalid) {
+    out.reason = std::string("invalid refiner options: ") + m.invalid;
     return out;
   }
   if (!m.belief) {

@@ -215,7 +215,6 @@ void CalibratorNode::on_tag_ranges(const msg::RangeArray& ranges) {
   for (const auto& [tag, update] : by_tag) refine_from_tags(update);
 }
 
-
 void CalibratorNode::on_round(const msg::RangeArray& round) {
   if (round.round() == 0) {
     on_tag_ranges(round);
