@@ -26,8 +26,12 @@ gtest_discover_tests(test_security_config DISCOVERY_TIMEOUT 60 PROPERTIES LABELS
 if(TARGET uwb_calibrator AND TARGET uwb_localizer)
   uwb_security_test(test_security_dds secure_pipeline_test.cpp secure_refusal_test.cpp secure_capture_test.cpp)
   add_dependencies(test_security_dds uwb_calibrator uwb_localizer)
-  # The capture tests filter tcpdump by their own domain's ports, so they may run beside others.
+  # The capture tests filter tcpdump by their own domain's ports, so they could run beside others,
+  # but every test here runs alone (RUN_SERIAL): Fast DDS 2.9's PKI-DH handshake between two
+  # participants now and then never completes when the machine is loaded (beside FaultsKill, 4 of
+  # 40 pipeline runs: one pair unmatched for 40 s, a different pair each time, no error logged),
+  # and 2.9 has no property to tune its resends. Alone, they take a few seconds in all.
   gtest_discover_tests(test_security_dds DISCOVERY_TIMEOUT 60 PROPERTIES
-    LABELS security TIMEOUT 120 FIXTURES_REQUIRED uwb_security_keys
+    LABELS security TIMEOUT 120 FIXTURES_REQUIRED uwb_security_keys RUN_SERIAL TRUE
     ENVIRONMENT UWB_TEST_SECURITY_DIR=${CMAKE_CURRENT_BINARY_DIR})
 endif()

@@ -64,6 +64,9 @@ TEST(SecurePipeline, RightfulParticipantsCalibrateAndLocalize) {
       },
       40s))
       << "ranges readers " << ranges.matched_readers() << ", command readers " << commands.matched_readers()
+      << " (the bridge's command reader: " << bridge_commands.matched_writers() << " writers), fix writers "
+      << fix_reader.matched_writers() << ", map writers " << map_reader.matched_writers() << ", statuses "
+      << statuses.size()
       << "\n--- calibrator\n" << cal.output() << "\n--- localizer\n" << loc.output();
 
   // Operator START -> the bridge sees it -> the bridge's round -> the map of that request.
