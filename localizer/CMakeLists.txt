@@ -7,6 +7,7 @@ add_library(uwb_localization STATIC
   src/localizer.cpp
   src/options.cpp
   src/range_set.cpp
+  src/shape_covariance.cpp
   src/tag_offset_tracker.cpp
 )
 add_library(uwb::localization ALIAS uwb_localization)

@@ -2,6 +2,7 @@
 # degenerate-input tests.
 add_executable(test_localizer
   accuracy_test.cpp
+  shape_covariance_test.cpp
   anchor_offset_learner_test.cpp
   ambiguity_test.cpp
   chi_square_test.cpp
@@ -15,6 +16,7 @@ add_executable(test_localizer
   tag_offset_tracker_test.cpp
 )
 target_link_libraries(test_localizer PRIVATE uwb::localization GTest::gtest_main Threads::Threads)
+target_include_directories(test_localizer PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 uwb_warnings(test_localizer)
 gtest_discover_tests(test_localizer DISCOVERY_TIMEOUT 60)
 

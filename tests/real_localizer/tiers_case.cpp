@@ -59,10 +59,12 @@ ReplayConfig simple_config() {
 const Runs& runs() {
   static const Runs r = [] {
     Runs out;
-    out.product = tag_run(tiers(), maps().product.anchors, split());
+    out.product = tag_run(tiers(), as_the_localizer_reads(maps().product.anchors), split());
     out.simple = tag_run(tiers(), positions_only(maps().simple.anchors), split());
     out.product_score = replay(out.product, node_config());
     out.simple_score = replay(out.simple, simple_config());
+    out.gauge = tag_run(tiers(), maps().product.anchors, split());
+    out.gauge_score = replay(out.gauge, node_config());
     return out;
   }();
   return r;

@@ -32,6 +32,10 @@ ReplayConfig simple_config();
 struct Runs {
   Run product, simple;  // the tags' updates against each map (simple: its positions alone)
   Score product_score, simple_score;
+  // The product with the map's covariances taken as published, in the calibration's gauge (as
+  // uwb_localizer did before it read a gauge map as its shape).
+  Run gauge;
+  Score gauge_score;
 };
 const Runs& runs();
 

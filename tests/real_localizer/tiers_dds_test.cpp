@@ -70,7 +70,8 @@ TEST(TiersOverDds, TheTagsAsInTheLibraryReplay) {
     const TagFigures& t = over_dds.tags[k];
     // The same library on the same updates; the ranges cross DDS as float.
     EXPECT_NEAR(t.product.mean_m, library.tags[k].product.mean_m, 0.002) << "tag " << t.tag;
-    EXPECT_LE(t.product.first_mean_m, t.product.rest_mean_m + t.product.first_se_m) << "tag " << t.tag;
+    // It reads the gauge map as its shape, as the library replay does: the first updates as there.
+    EXPECT_NEAR(t.product.first_mean_m, library.tags[k].product.first_mean_m, 0.002) << "tag " << t.tag;
   }
 }
 

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "rigid_alignment.hpp"
+#include "uwb/localization/shape_covariance.hpp"
 
 namespace uwb::real_data {
 namespace {
@@ -94,6 +95,17 @@ std::vector<calibration::AnchorEstimate> positions_only(std::vector<calibration:
     a.covariance.setZero();
     a.range_offset = a.range_offset_variance = 0.0;
   }
+  return map;
+}
+
+std::vector<calibration::AnchorEstimate> as_the_localizer_reads(std::vector<calibration::AnchorEstimate> map) {
+  std::vector<localization::MapAnchor> anchors;
+  for (const auto& a : map) {
+    if (a.is_fixed) return map;
+    anchors.push_back({a.position, a.covariance});
+  }
+  if (const auto shape = localization::shape_covariances(anchors))
+    for (std::size_t i = 0; i < map.size(); ++i) map[i].covariance = (*shape)[i];
   return map;
 }
 

@@ -36,6 +36,10 @@ config::Deployment tiers_tags_deployment(const TiersSet& set, const TiersSplit& 
 // The map's positions alone: no covariance, no range offsets (what a plain fit takes).
 std::vector<calibration::AnchorEstimate> positions_only(std::vector<calibration::AnchorEstimate> map);
 
+// The map's covariances as uwb_localizer reads them: a map in the calibration's gauge (no fixed
+// anchor) as its shape (uwb/localization/shape_covariance.hpp), any other as it is.
+std::vector<calibration::AnchorEstimate> as_the_localizer_reads(std::vector<calibration::AnchorEstimate> map);
+
 // The tags' updates against `map` (positions, covariances and range offsets as the calibrator
 // publishes them), every update_period_s from the first sample on, each holding the latest range
 // to every anchor heard so far (stddev unknown: 0). TagUpdate::truth is the tag's motion-capture

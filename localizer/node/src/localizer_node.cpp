@@ -16,6 +16,7 @@
 #include "uwb/dds/convert.hpp"
 #include "uwb/dds/stamp.hpp"
 #include "uwb/dds/topics.hpp"
+#include "uwb/localization/shape_covariance.hpp"
 
 namespace uwb::localizer_node {
 
@@ -45,6 +46,31 @@ std::string map_problem(const msg::AnchorMap& m) {
       return "anchor " + std::to_string(a.id()) + " has a non-finite range offset or a negative variance";
   }
   return {};
+}
+
+// The anchors' covariances as fixes take them: a map in the calibration's gauge (no fixed anchor)
+// is read as its shape (uwb/localization/shape_covariance.hpp), any other as it is.
+std::vector<Eigen::Matrix3d> anchor_covariances(const msg::AnchorMap& m) {
+  std::vector<localization::MapAnchor> anchors;
+  bool any_fixed = false;
+  for (const msg::Anchor& a : m.anchors()) {
+    anchors.push_back({dds::to_vector(a.position()), dds::from_row_major(a.covariance())});
+    any_fixed = any_fixed || a.is_fixed();
+  }
+  std::vector<Eigen::Matrix3d> as_given;
+  for (const auto& a : anchors) as_given.push_back(a.covariance);
+  if (any_fixed) return as_given;
+  auto shape = localization::shape_covariances(anchors);
+  if (!shape) return as_given;
+  double before = 0.0, after = 0.0;
+  for (std::size_t i = 0; i < anchors.size(); ++i) {
+    before = std::max(before, std::sqrt(as_given[i].trace()));
+    after = std::max(after, std::sqrt((*shape)[i].trace()));
+  }
+  spdlog::info("anchor map {} is in the calibration's gauge: its covariances are read as the map's shape "
+               "(largest anchor SD {:.3f} m -> {:.3f} m)",
+               m.calibration_id(), before, after);
+  return *shape;
 }
 
 }  // namespace
@@ -176,11 +202,13 @@ void LocalizerNode::on_map(const msg::AnchorMap& m, bool propagated) {
   auto map = std::make_shared<Map>();
   map->calibration_id = m.calibration_id();
   std::vector<localization::AnchorOffsetLearner::MapAnchor> offsets;
-  for (const msg::Anchor& a : m.anchors()) {
+  const std::vector<Eigen::Matrix3d> covariances = anchor_covariances(m);
+  for (std::size_t i = 0; i < m.anchors().size(); ++i) {
+    const msg::Anchor& a = m.anchors()[i];
     localization::AnchorRange ref;
     ref.anchor_id = a.id();
     ref.anchor_position = dds::to_vector(a.position());
-    ref.anchor_covariance = dds::from_row_major(a.covariance());
+    ref.anchor_covariance = covariances[i];
     ref.range_offset_m = a.range_offset();
     ref.range_offset_variance_m2 = a.range_offset_variance();
     map->anchors[a.id()] = ref;
