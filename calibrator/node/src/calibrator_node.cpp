@@ -155,9 +155,11 @@ void CalibratorNode::publish_survey() {
     publish_status(0, st::IDLE, 0.0f, "");
     return;
   }
+  std::unique_lock<std::mutex> in_order(publish_mutex_);
   const StoredMap map = locked([&] { return accept_anchors(*survey, 0, 0.0); });
   keep_and_publish(map);
   refinement_.on_map(map.anchors, nullptr);
+  in_order.unlock();
   spdlog::info("map {} from the deployment's surveyed positions", map.calibration_id);
   publish_status(0, st::IDLE, 0.0f, "map " + std::to_string(map.calibration_id) + " from the surveyed positions");
 }
@@ -262,6 +264,7 @@ void CalibratorNode::keep_survey_frame(const std::vector<calibration::PairRange>
 void CalibratorNode::finish_round(uint32_t round, uint32_t request_id, const calibration::Result& result) {
   const std::string note = result.ok ? done_note(result) : result.reason;
   std::optional<StoredMap> map;
+  std::unique_lock<std::mutex> in_order(publish_mutex_);
   const Coordinator::Actions done = locked([&] {
     coordinator_.stats().ranges_dropped +=
         result.input.dropped_invalid + result.input.dropped_unknown_id + result.input.dropped_self;
@@ -269,12 +272,14 @@ void CalibratorNode::finish_round(uint32_t round, uint32_t request_id, const cal
     return coordinator_.on_solved(request_id, result.ok, note, Clock::now());
   });
   if (!map) {
+    in_order.unlock();
     spdlog::warn("round {} (request {}) not solved: {}", round, request_id, result.reason);
     carry_out(done);
     return;
   }
   keep_and_publish(*map);
   if (!surveyed_frame_) refinement_.on_map(result.anchors, &result.joint_covariance);
+  in_order.unlock();
   carry_out(done);
   spdlog::info("map {} from round {} (request {}): residual {:.3f} m, {} iterations{}{}", map->calibration_id, round,
                request_id, result.residual_rms_m, result.iterations, note.empty() ? "" : "; ", note);
@@ -304,9 +309,14 @@ StoredMap CalibratorNode::accept_anchors(const std::vector<calibration::AnchorEs
 void CalibratorNode::refine_from_tags(const calibration::TagUpdate& update) {
   if (!refinement_.on_tag_update(update)) return;
   std::vector<calibration::AnchorEstimate> published;
-  locked([&] {
-    if (last_map_) published = last_map_->anchors;
-  });
+  uint32_t refined_from = 0;
+  {
+    std::lock_guard<std::mutex> in_order(publish_mutex_);  // not between a round's map and its belief
+    locked([&] {
+      if (last_map_) published = last_map_->anchors;
+      refined_from = last_map_ ? last_map_->calibration_id : 0;
+    });
+  }
   std::string note;
   const auto refined = refinement_.refine(published, note);
   if (!refined) {
@@ -314,13 +324,21 @@ void CalibratorNode::refine_from_tags(const calibration::TagUpdate& update) {
     return;
   }
   bool idle = false;
-  const StoredMap map = locked([&] {
+  std::unique_lock<std::mutex> in_order(publish_mutex_);
+  std::optional<StoredMap> map = locked([&]() -> std::optional<StoredMap> {
+    // A round's map that came out while this refinement ran is newer: it is not overridden.
+    if (last_map_ && last_map_->calibration_id != refined_from) return std::nullopt;
     idle = coordinator_.phase() == Coordinator::Phase::Idle;
     return accept_anchors(*refined, 0, last_map_ ? last_map_->residual_rms : 0.0);
   });
-  keep_and_publish(map);
-  spdlog::info("map {} {}", map.calibration_id, note);
-  if (idle) publish_status(0, st::DONE, 1.0f, "map " + std::to_string(map.calibration_id) + " " + note);
+  if (!map) {
+    spdlog::info("{} (not published: a newer map came out meanwhile)", note);
+    return;
+  }
+  keep_and_publish(*map);
+  in_order.unlock();
+  spdlog::info("map {} {}", map->calibration_id, note);
+  if (idle) publish_status(0, st::DONE, 1.0f, "map " + std::to_string(map->calibration_id) + " " + note);
 }
 
 // Kept before it is published: a calibrator killed in between must not come back with the map

@@ -81,7 +81,7 @@ class CalibratorNode {
   StoredMap accept_map(const calibration::Result& result, uint32_t request_id);  // with mutex_ held
   StoredMap accept_anchors(const std::vector<calibration::AnchorEstimate>& anchors, uint32_t request_id,
                            double residual_rms);  // with mutex_ held
-  void keep_and_publish(const StoredMap& map);
+  void keep_and_publish(const StoredMap& map);  // with publish_mutex_ held
   // Never with mutex_ held (it takes it to remember the last outcome for the diagnostics).
   void publish_status(uint32_t request_id, uint8_t state, float progress, const std::string& message);
   std::vector<dds::Diagnostic> diagnostics();
@@ -95,6 +95,10 @@ class CalibratorNode {
   TagRefinement refinement_;        // thread-safe itself
   const bool surveyed_frame_;       // every anchor surveyed, none fixed: rounds fuse into that frame
 
+  // Held from a map's calibration_id to its publication (before mutex_): a round's map (the solve
+  // thread) and a refined one (the range reader's thread) must reach the state file and the wire
+  // in the order of their ids.
+  std::mutex publish_mutex_;
   mutable std::mutex mutex_;  // guards everything below but solver_
   std::mutex solve_mutex_;
   Coordinator coordinator_;
