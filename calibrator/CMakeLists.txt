@@ -2,6 +2,7 @@
 add_library(uwb_calibration STATIC
   src/ambiguity.cpp
   src/calibrator.cpp
+  src/near_planar.cpp
   src/carried_offsets.cpp
   src/consensus_configuration.cpp
   src/crlb.cpp

@@ -60,6 +60,7 @@ Result Calibrator::Impl::run(const std::vector<AnchorSpec>& anchors, const std::
                              const std::vector<AnchorPosition>* previous) {
   Result out;
   std::string reason;
+  summary.flat = false;
   if (!prepare(anchors, ranges, previous, out, reason)) return refuse(out, reason);
   const Problem p = problem();
   const bool robust = options.method == Method::Robust;
@@ -108,24 +109,43 @@ std::vector<std::size_t> Calibrator::Impl::offset_steps(const Result& alone) con
   return steps;
 }
 
-Result Calibrator::calibrate(const std::vector<AnchorSpec>& anchors, const std::vector<PairRange>& ranges,
-                             const std::vector<AnchorPosition>* previous, const std::vector<CarriedOffset>* carried) {
-  impl_->index_carried(anchors, nullptr);
-  if (!carried || carried->empty()) return impl_->run(anchors, ranges, previous);
-  const Result alone = impl_->run(anchors, ranges, previous);
-  impl_->index_carried(anchors, carried);
-  const std::vector<std::size_t> steps = impl_->offset_steps(alone);
+Result Calibrator::Impl::run_carried(const std::vector<AnchorSpec>& anchors, const std::vector<PairRange>& ranges,
+                                     const std::vector<AnchorPosition>* previous,
+                                     const std::vector<CarriedOffset>* carried) {
+  index_carried(anchors, nullptr);
+  if (!carried || carried->empty()) return run(anchors, ranges, previous);
+  const Result alone = run(anchors, ranges, previous);
+  index_carried(anchors, carried);
+  const std::vector<std::size_t> steps = offset_steps(alone);
   std::vector<std::string> notes;
   for (std::size_t i : steps) {
     notes.push_back("device " + std::to_string(anchors[i].id) + ": range offset " + fmt_m(alone.anchors[i].range_offset) +
-                    " in this round against " + fmt_m(impl_->round.carried[i].mean) +
+                    " in this round against " + fmt_m(round.carried[i].mean) +
                     " carried (re-powered or swapped?): solved without the carried value");
-    impl_->round.carried[i].known = false;
+    round.carried[i].known = false;
   }
-  Result r = impl_->run(anchors, ranges, previous);
+  Result r = run(anchors, ranges, previous);
   for (std::size_t i : steps) r.offset_steps.push_back(anchors[i].id);
   r.notes.insert(r.notes.end(), notes.begin(), notes.end());
   return r;
+}
+
+// A 3-D round refused as coplanar is solved again in the plane when every anchor's height is
+// known (near_planar.cpp): its z then comes from the deployment, with that said in the covariance.
+Result Calibrator::calibrate(const std::vector<AnchorSpec>& anchors, const std::vector<PairRange>& ranges,
+                             const std::vector<AnchorPosition>* previous, const std::vector<CarriedOffset>* carried) {
+  Result r = impl_->run_carried(anchors, ranges, previous, carried);
+  if (r.ok || !impl_->summary.flat || impl_->options.dimensions != 3) return r;
+  if (!heights_known(anchors)) {
+    r.reason += "; give every anchor its height for a map in that plane";
+    return r;
+  }
+  const Options three_d = impl_->options;
+  impl_->options.dimensions = 2;
+  Result planar = impl_->run_carried(anchors, ranges, previous, carried);
+  impl_->options = three_d;
+  if (!planar.ok) return r;
+  return lift_planar_map(std::move(planar), anchors, three_d, r.reason);
 }
 
 Result calibrate(const std::vector<AnchorSpec>& anchors, const std::vector<PairRange>& ranges,

@@ -71,6 +71,7 @@ struct Calibrator::Impl {
     Eigen::MatrixXd cov;                     // over x
     std::size_t kept = 0;                    // ranges the loss kept
     double ss_white = 0.0;                   // their whitened sum of squares
+    bool flat = false;                       // refused: collinear (2-D) / coplanar (3-D)
   } summary;
 
   // ambiguity: an outlier suspected but not located.
@@ -81,6 +82,9 @@ struct Calibrator::Impl {
 
   Result run(const std::vector<AnchorSpec>& anchors, const std::vector<PairRange>& ranges,
              const std::vector<AnchorPosition>* previous);
+  // run() with carried offsets (Calibrator::calibrate's contract, in the options' dimensions).
+  Result run_carried(const std::vector<AnchorSpec>& anchors, const std::vector<PairRange>& ranges,
+                     const std::vector<AnchorPosition>* previous, const std::vector<CarriedOffset>* carried);
   // Carried offsets (calibrate()): the round is solved alone first; a device whose carried offset
   // it contradicts (offset_steps) is dropped from them, and the round solved with the rest.
   void index_carried(const std::vector<AnchorSpec>& anchors, const std::vector<CarriedOffset>* carried);
@@ -155,6 +159,11 @@ void to_params(const FrameModel& frame, const Problem& p, const std::vector<Eige
 
 // "degenerate geometry: the anchors are collinear (...)" for an extent below min_extent_m.
 std::string flat_geometry_reason(int dims, double extent, double min_extent_m);
+
+// Near-coplanar anchors in 3-D (near_planar.cpp).
+bool heights_known(const std::vector<AnchorSpec>& anchors);
+Result lift_planar_map(Result planar, const std::vector<AnchorSpec>& anchors, const Options& options,
+                       const std::string& why_not_3d);
 
 }  // namespace detail
 }  // namespace uwb::calibration

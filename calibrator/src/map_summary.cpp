@@ -29,6 +29,7 @@ bool Calibrator::Impl::normalise_and_check(Result& out, std::string& reason) {
   const double extent = weakest_extent(positions, frame.dims);
   if (extent >= options.min_extent_m) return true;
   reason = flat_geometry_reason(frame.dims, extent, options.min_extent_m);
+  summary.flat = true;
   return false;
 }
 

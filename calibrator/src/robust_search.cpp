@@ -54,6 +54,7 @@ bool Calibrator::Impl::start_from_mds(const std::vector<AnchorSpec>& anchors, co
   if (!mds_configuration(anchors, frame.dims, round.set, search.mds, search.config, extent, reason)) return false;
   if (frame.kind != FrameKind::Pinned && extent < options.min_extent_m) {
     reason = flat_geometry_reason(frame.dims, extent, options.min_extent_m);
+    summary.flat = true;
     return false;
   }
   align_to_frame(frame, anchors, search.config, round.previous());

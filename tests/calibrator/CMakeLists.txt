@@ -6,6 +6,7 @@ add_executable(calibrator_tests
   frame_test.cpp
   map_refiner_test.cpp
   mobile_test.cpp
+  near_planar_test.cpp
   nlos_test.cpp
   refusal_test.cpp
 )

@@ -97,6 +97,9 @@ struct Options {
   double min_extent_m = 0.3;          // RMS distance of the anchors from their best line (2-D) /
                                       // plane (3-D) below which the geometry is refused
   double max_position_sigma_m = 1.0;  // refuse a map with an anchor less certain than this
+  // 3-D anchors too close to one plane (min_extent_m) that all have a known height are solved in
+  // the plane instead, each anchor's z its height with this SD (a tape-measured mounting height).
+  double near_planar_height_sigma_m = 0.1;
 };
 
 struct AnchorEstimate {
