@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <vector>
@@ -61,15 +62,38 @@ cal::Options options(bool estimate_bias, double offset_sigma_m) {
   return o;
 }
 
-void solve(Way& way, const std::vector<cal::AnchorSpec>& specs, const std::vector<cal::PairRange>& ranges,
-           const cal::Options& o, const std::vector<Eigen::Vector2d>& truth) {
+cal::Options least_squares_with_a_common_bias() {
+  cal::Options o;
+  o.dimensions = 2;
+  o.loss = cal::Loss::Trivial;
+  o.estimate_bias = true;
+  o.systematic_sigma_m = 1.0;    // dominates every sample SD: equal weights
+  o.max_position_sigma_m = 1e3;  // (its covariance is in units of that 1 m)
+  return o;
+}
+
+// The round's mean anchor error, or NaN when it was refused.
+double solve(Way& way, const std::vector<cal::AnchorSpec>& specs, const std::vector<cal::PairRange>& ranges,
+             const cal::Options& o, const std::vector<Eigen::Vector2d>& truth) {
   ++way.rounds;
   const cal::Result r = cal::calibrate(specs, ranges, o);
-  if (!r.ok) return;
+  if (!r.ok) return std::nan("");
   std::vector<Eigen::Vector2d> map;
   for (const cal::AnchorEstimate& a : r.anchors) map.push_back(a.position.head<2>());
-  way.mean_error_m += uwb::test::aligned_error_2d(map, truth, true);  // the mirror image is the gauge's choice
+  const double e = uwb::test::aligned_error_2d(map, truth, true);  // the mirror image is the gauge's choice
+  way.mean_error_m += e;
   ++way.answered;
+  return e;
+}
+
+void compare(AgainstSimple& c, double product, double simple) {
+  if (std::isnan(product) || std::isnan(simple)) return;
+  ++c.compared;
+  if (product <= simple) return;
+  ++c.worse;
+  if (product > simple + 0.01) ++c.worse_by_1cm;
+  c.mean_excess_m += product - simple;
+  c.max_excess_m = std::max(c.max_excess_m, product - simple);
 }
 
 }  // namespace
@@ -86,13 +110,15 @@ MonteCarlo dwm1001_monte_carlo(int anchors, int runs, int samples, std::uint64_t
     }
     const sim::RangingRound round = world.anchor_round(samples);
     const std::vector<cal::PairRange> measured = ranges_of(world, round, false);
-    solve(mc.estimated, specs, measured, options(true, 0.06), truth);
+    const double product = solve(mc.estimated, specs, measured, options(true, 0.06), truth);
+    compare(mc.against_simple, product, solve(mc.simple, specs, measured, least_squares_with_a_common_bias(), truth));
     solve(mc.oracle, specs, ranges_of(world, round, true), options(false, 0.0), truth);
     solve(mc.common, specs, measured, options(true, 0.0), truth);
     solve(mc.no_offsets, specs, measured, options(false, 0.0), truth);
   }
-  for (Way* w : {&mc.estimated, &mc.oracle, &mc.common, &mc.no_offsets})
+  for (Way* w : {&mc.estimated, &mc.oracle, &mc.common, &mc.no_offsets, &mc.simple})
     if (w->answered) w->mean_error_m /= static_cast<double>(w->answered);
+  if (mc.against_simple.worse) mc.against_simple.mean_excess_m /= static_cast<double>(mc.against_simple.worse);
   return mc;
 }
 
