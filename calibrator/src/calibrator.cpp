@@ -130,22 +130,27 @@ Result Calibrator::Impl::run_carried(const std::vector<AnchorSpec>& anchors, con
   return r;
 }
 
-// A 3-D round refused as coplanar is solved again in the plane when every anchor's height is
-// known (near_planar.cpp): its z then comes from the deployment, with that said in the covariance.
+// A 3-D round refused as coplanar is solved again in the plane (near_planar.cpp): each anchor's z
+// its height where every anchor's is known, else the anchors' plane itself; the covariance says
+// how little the ranges told about z.
 Result Calibrator::calibrate(const std::vector<AnchorSpec>& anchors, const std::vector<PairRange>& ranges,
                              const std::vector<AnchorPosition>* previous, const std::vector<CarriedOffset>* carried) {
   Result r = impl_->run_carried(anchors, ranges, previous, carried);
   if (r.ok || !impl_->summary.flat || impl_->options.dimensions != 3) return r;
-  if (!heights_known(anchors)) {
-    r.reason += "; give every anchor its height for a map in that plane";
+  const std::optional<PlaneHeights> heights = plane_heights(anchors, impl_->options);
+  if (!heights) {
+    r.reason += "; with fixed or surveyed anchors, give every anchor its height for a map in that plane";
     return r;
   }
   const Options three_d = impl_->options;
   impl_->options.dimensions = 2;
-  Result planar = impl_->run_carried(anchors, ranges, previous, carried);
+  Result planar = impl_->run_carried(heights->specs, ranges, previous, carried);
   impl_->options = three_d;
-  if (!planar.ok) return r;
-  return lift_planar_map(std::move(planar), anchors, three_d, r.reason);
+  if (!planar.ok) {
+    r.reason += "; solved in the plane instead: " + planar.reason;
+    return r;
+  }
+  return lift_planar_map(std::move(planar), anchors, *heights, r.reason);
 }
 
 Result calibrate(const std::vector<AnchorSpec>& anchors, const std::vector<PairRange>& ranges,

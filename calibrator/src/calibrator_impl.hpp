@@ -160,9 +160,15 @@ void to_params(const FrameModel& frame, const Problem& p, const std::vector<Eige
 // "degenerate geometry: the anchors are collinear (...)" for an extent below min_extent_m.
 std::string flat_geometry_reason(int dims, double extent, double min_extent_m);
 
-// Near-coplanar anchors in 3-D (near_planar.cpp).
-bool heights_known(const std::vector<AnchorSpec>& anchors);
-Result lift_planar_map(Result planar, const std::vector<AnchorSpec>& anchors, const Options& options,
+// Near-coplanar anchors in 3-D (near_planar.cpp): the anchors as the planar solve takes them, and
+// the SD of each one's z.
+struct PlaneHeights {
+  std::vector<AnchorSpec> specs;
+  double sigma_m = 0.0;
+  bool from_heights = false;  // every anchor's height given; else z is the anchors' plane
+};
+std::optional<PlaneHeights> plane_heights(const std::vector<AnchorSpec>& anchors, const Options& options);
+Result lift_planar_map(Result planar, const std::vector<AnchorSpec>& anchors, const PlaneHeights& heights,
                        const std::string& why_not_3d);
 
 }  // namespace detail

@@ -1,5 +1,5 @@
-// 3-D anchors near one plane (issue #25 item 5): refused as coplanar without heights; with every
-// anchor's height, a map in the plane whose z comes from the heights, said so in the covariance.
+// 3-D anchors near one plane (issue #25 item 5): a map in the plane, whose z comes from the
+// anchors' heights where every one is given, else is the anchors' plane; said so in the covariance.
 #include "range_simulation.hpp"
 #include "uwb/calibration/calibrator.hpp"
 
@@ -42,9 +42,34 @@ std::vector<Eigen::Vector2d> truth_in_gauge(const std::vector<Eigen::Vector3d>& 
   return out;
 }
 
-TEST(NearPlanar, WithoutHeightsTheRoundIsRefusedSayingWhatWouldDecideIt) {
+bool noted(const Result& r, const std::string& words) {
+  for (const auto& n : r.notes)
+    if (n.find(words) != std::string::npos) return true;
+  return false;
+}
+
+// No heights: the plane of the anchors is the map's xy-plane, z 0 with min_extent_m's SD.
+TEST(NearPlanar, WithoutHeightsAMapInTheAnchorsPlane) {
   auto a = sim::anchor_specs(kRoom.size());
   std::mt19937 rng(1);
+  const Options o = three_d();
+  const Result r = calibrate(a, ranges_of(a, kRoom, 0.05, rng), o);
+  ASSERT_TRUE(r.ok) << r.reason;
+  EXPECT_TRUE(noted(r, "heights unknown"));
+  const auto truth = truth_in_gauge(kRoom);
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(r.anchors[i].position.z(), 0.0);
+    EXPECT_DOUBLE_EQ(r.anchors[i].covariance(2, 2), i == 0 ? 0.0 : 2.0 * o.min_extent_m * o.min_extent_m);
+    EXPECT_LT((r.anchors[i].position.head<2>() - truth[i]).norm(), 0.1) << "anchor " << i;
+  }
+}
+
+// With a fixed anchor the frame is its, and its z is not in the anchors' plane: heights needed.
+TEST(NearPlanar, WithAFixedAnchorAndNoHeightsTheRefusalSaysWhatWouldDecideIt) {
+  auto a = sim::anchor_specs(kRoom.size());
+  a[0].fixed = true;
+  a[0].position = kRoom[0];
+  std::mt19937 rng(5);
   const Result r = calibrate(a, ranges_of(a, kRoom, 0.05, rng), three_d());
   EXPECT_FALSE(r.ok);
   EXPECT_NE(r.reason.find("coplanar"), std::string::npos) << r.reason;
@@ -58,9 +83,7 @@ TEST(NearPlanar, WithHeightsAMapInThePlaneWithItsZFromThem) {
   Options o = three_d();
   const Result r = calibrate(a, ranges_of(a, kRoom, 0.05, rng), o);
   ASSERT_TRUE(r.ok) << r.reason;
-  bool noted = false;
-  for (const auto& n : r.notes) noted = noted || n.find("near one plane") != std::string::npos;
-  EXPECT_TRUE(noted);
+  EXPECT_TRUE(noted(r, "each anchor's z its height"));
   const auto truth = truth_in_gauge(kRoom);
   const double var = o.near_planar_height_sigma_m * o.near_planar_height_sigma_m;
   for (std::size_t i = 0; i < a.size(); ++i) {
@@ -106,7 +129,7 @@ TEST(NearPlanar, AnchorsWellOffOnePlaneAreSolvedIn3d) {
   std::mt19937 rng(4);
   const Result r = calibrate(a, ranges_of(a, p, 0.05, rng), three_d());
   ASSERT_TRUE(r.ok) << r.reason;
-  for (const auto& n : r.notes) EXPECT_EQ(n.find("near one plane"), std::string::npos) << n;
+  EXPECT_FALSE(noted(r, "near one plane"));
   EXPECT_GT(r.anchors[3].covariance(2, 2), 0.0);  // z from the ranges
   EXPECT_LT(r.anchors[3].covariance(2, 2), 2.0 * 0.01);
 }

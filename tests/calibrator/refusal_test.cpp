@@ -39,12 +39,15 @@ TEST(Refusal, CollinearAnchorsIn2d) {
   expect_refused(calibrate(a, exact_ranges(a, p)), "collinear");
 }
 
-TEST(Refusal, CoplanarAnchorsIn3d) {
-  auto a = sim::anchor_specs(6);
-  std::vector<Eigen::Vector3d> p = {{0, 0, 1}, {10, 0, 1}, {10, 8, 1}, {0, 9, 1}, {5, 4, 1}, {3, 7, 1}};
+// Coplanar anchors in 3-D get a map in their plane (near_planar_test.cpp); collinear ones nothing.
+TEST(Refusal, CollinearAnchorsIn3d) {
+  auto a = sim::anchor_specs(5);
+  std::vector<Eigen::Vector3d> p = {{0, 0, 1}, {4, 0, 1.05}, {9, 0.05, 0.95}, {13, 0, 1}, {20, -0.05, 1}};
   Options o;
   o.dimensions = 3;
-  expect_refused(calibrate(a, exact_ranges(a, p), o), "coplanar");
+  const Result r = calibrate(a, exact_ranges(a, p), o);
+  expect_refused(r, "coplanar");
+  expect_refused(r, "collinear");
 }
 
 TEST(Refusal, DisconnectedRangeGraph) {
