@@ -80,8 +80,7 @@ int gauge_dimensions(const std::vector<MapAnchor>& anchors) {
   const MapAnchor& a0 = anchors[0];
   const MapAnchor& a1 = anchors[1];
   if (a0.position.head<2>().norm() > kOnAxis || std::abs(a1.position.y()) > kOnAxis) return 0;
-  if (fixed_coordinate(a1.covariance, 0) || !fixed_coordinate(a1.covariance, 1) || !fixed_coordinate(a1.covariance, 2))
-    return 0;
+  if (fixed_coordinate(a1.covariance, 0) || !fixed_coordinate(a1.covariance, 1)) return 0;
   bool plane = false, height = false;
   for (std::size_t i = 2; i < anchors.size(); ++i) {
     const Eigen::Matrix3d& c = anchors[i].covariance;
@@ -89,7 +88,8 @@ int gauge_dimensions(const std::vector<MapAnchor>& anchors) {
     height = height || !fixed_coordinate(c, 2);
   }
   if (!plane) return 0;
-  if (!height) return 2;
+  // A planar solve's z (heights, or a near-planar 3-D round's) may carry its own variance.
+  if (!height || !fixed_coordinate(a1.covariance, 2)) return 2;
   const MapAnchor& a2 = anchors[2];
   const bool in_gauge = anchors.size() >= 4 && std::abs(a0.position.z()) <= kOnAxis &&
                         std::abs(a1.position.z()) <= kOnAxis && std::abs(a2.position.z()) <= kOnAxis &&
@@ -121,7 +121,11 @@ std::optional<std::vector<Eigen::Matrix3d>> shape_covariances(const std::vector<
   const Eigen::VectorXd s = nonnegative_least_squares(m, c);
   if (!(s.maxCoeff() > 0.0)) return std::nullopt;
   std::vector<Eigen::Matrix3d> out(anchors.size(), Eigen::Matrix3d::Zero());
-  for (int j = 0; j < n; ++j) out[static_cast<std::size_t>(j)].topLeftCorner(dims, dims).diagonal().setConstant(s(j));
+  for (int j = 0; j < n; ++j) {
+    Eigen::Matrix3d& cj = out[static_cast<std::size_t>(j)];
+    cj.topLeftCorner(dims, dims).diagonal().setConstant(s(j));
+    if (dims == 2) cj(2, 2) = anchors[static_cast<std::size_t>(j)].covariance(2, 2);  // the heights' own
+  }
   return out;
 }
 

@@ -122,6 +122,16 @@ TEST(ShapeCovariance, OnlyAMapInTheGaugeIsRead) {
   for (auto& a : exact) a.covariance.setZero();
   EXPECT_EQ(gauge_dimensions(exact), 0);
 
+  std::vector<MapAnchor> heights = gauge.anchors;  // a near-planar 3-D round: z from heights, its own SD
+  for (std::size_t i = 1; i < heights.size(); ++i) heights[i].covariance(2, 2) = 0.02;
+  EXPECT_EQ(gauge_dimensions(heights), 2);
+  const auto with_heights = shape_covariances(heights);
+  ASSERT_TRUE(with_heights);
+  for (std::size_t i = 0; i < heights.size(); ++i) {
+    EXPECT_EQ((*with_heights)[i](2, 2), heights[i].covariance(2, 2));
+    EXPECT_EQ((*with_heights)[i](0, 0), (*shape_covariances(gauge.anchors))[i](0, 0));
+  }
+
   std::vector<MapAnchor> two(gauge.anchors.begin(), gauge.anchors.begin() + 2);
   EXPECT_EQ(gauge_dimensions(two), 0);
 }

@@ -13,7 +13,8 @@
 // e_j ~ N(0, s_j^2 I), whose image in the gauge is g = (I - G (K G)^-1 K) e, with G the rigid
 // motions of the map at its anchors (translations, rotations about the centroid) and K the
 // coordinates the gauge fixes. It fits the s_j^2 >= 0 to the given covariance blocks (non-negative
-// least squares over their entries) and returns s_j^2 I for each anchor. A tag fixed against those
+// least squares over their entries) and returns s_j^2 I for each anchor (in 2-D with z's variance
+// as given). A tag fixed against those
 // is fixed, and its covariance stated, relative to the anchors as a whole: the frame in which a map
 // made from ranges alone can be compared with anything (after aligning it by its anchors).
 #pragma once
@@ -33,7 +34,8 @@ struct MapAnchor {
 // 2 or 3 when `anchors` (in the map's order) are in the paper's gauge: anchor 0 at the origin with
 // zero covariance, anchor 1 on +x known only along x (and, in 3-D, anchor 2 in the xy-plane known
 // only in it), some other anchor uncertain in x and y (and z: 3-D); 0 otherwise (fixed anchors, a
-// survey, a map without covariances, fewer than 3 anchors).
+// survey, a map without covariances, fewer than 3 anchors). A planar gauge whose z carries a
+// variance (heights of a near-planar 3-D round, anchor 1's z among them) is 2: its z is kept.
 int gauge_dimensions(const std::vector<MapAnchor>& anchors);
 
 // The anchors' covariances as the shape's (see above), in the map's order; nullopt when the map is
