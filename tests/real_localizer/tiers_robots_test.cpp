@@ -78,6 +78,9 @@ TEST(TiersTags, TheProductAgainstTheSimpleFit) {
   print(now);
   print(before, "before #25");
   print_limits();
+  std::printf("[tiers] 3-sigma coverage x / y: product %.1f / %.1f %%, with the gauge covariances %.1f / %.1f %%\n",
+              100.0 * r.product_score.coverage[0], 100.0 * r.product_score.coverage[1],
+              100.0 * r.gauge_score.coverage[0], 100.0 * r.gauge_score.coverage[1]);
   EXPECT_EQ(r.product_score.fixed, r.product_score.updates);
   for (std::size_t k = 0; k < now.tags.size(); ++k) {
     EXPECT_LE(now.tags[k].product.mean_m, before.tags[k].product.mean_m + 1e-3) << "tag " << now.tags[k].tag;
