@@ -4,6 +4,8 @@
 #include "uwb/calibration/map_frame.hpp"
 
 #include <Eigen/Geometry>
+#include <cmath>
+#include <cstdio>
 #include <gtest/gtest.h>
 
 namespace uwb::calibration {
@@ -14,6 +16,24 @@ std::vector<RangeSigma> one_range_per_pair(const std::vector<AnchorSpec>& a, dou
   for (std::size_t i = 0; i < a.size(); ++i)
     for (std::size_t j = i + 1; j < a.size(); ++j) r.push_back({a[i].id, a[j].id, sigma});
   return r;
+}
+
+// What `make demo` can reach from one round (issue #25's goal: anchors <= 0.12 m mean): its 4 robots
+// start on an 8 m x 6 m rectangle; each range errs by both devices' offsets (dwm1001: 0.055 m SD
+// each, the demo's range_offset being one common value) and the pair's own 0.07 m, 0.105 m in all,
+// with no bias estimated. One round of 6 pairs for 5 coordinates bounds the mean error of the
+// anchors the report counts (2-4) at about 0.12 m (the mean norm of a 2-D Gaussian being about
+// 0.89 of its RMS) before NLOS pairs and the robots' motion between a round and its scoring.
+TEST(Crlb, TheDemosRoundIsBoundedAtAbout12cm) {
+  const auto anchors = sim::anchor_specs(4);
+  const std::vector<Eigen::Vector3d> start = {{0, 0, 0.3}, {8, 0, 0.3}, {8, 6, 0.3}, {0, 6, 0.3}};
+  const CrlbResult c = crlb(anchors, start, one_range_per_pair(anchors, std::hypot(0.07, 0.055 * std::sqrt(2.0))), 2);
+  ASSERT_TRUE(c.ok) << c.reason;
+  double mean = 0.0;
+  for (std::size_t i = 1; i < 4; ++i) mean += 0.886 * std::sqrt(c.covariance[i].trace()) / 3.0;
+  std::printf("[crlb] make demo's round: anchors 2-4 mean error >= %.3f m (RMS per anchor %.3f m)\n", mean,
+              c.rms_per_anchor_m);
+  EXPECT_GT(mean, 0.11);
 }
 
 TEST(Crlb, TenMetreSquareMatchesFieldNotes) {
