@@ -116,14 +116,16 @@ TEST(LocalizerEndToEnd, FixesWithinThreeSigmaAndNothingForTwoAnchors) {
   const Eigen::Vector3d truth(3.0, 4.0, 1.2);
   const double sigma = 0.05;
   const int n = 40;
-  // The localizer gets the map from transient local history: wait until fixes come back.
+  // The localizer gets the map from transient local history: wait until fixes come back, and
+  // poses too: the tag's pose writer is made after its first fix, and sends nothing until it has
+  // matched a reader (publish_if_read); from the first pose received on, none is lost.
   ASSERT_TRUE(eventually(
       [&] {
         ranges.publish(tag_ranges(0x00a3, truth, 5, sigma, rng));
-        return rx.fix_count() > 0;
+        return rx.fix_count() > 0 && rx.pose_count() > 0;
       },
       10s))
-      << localizer.output();
+      << "fixes " << rx.fix_count() << " poses " << rx.pose_count() << "\n" << localizer.output();
   for (int i = 0; i < n; ++i) {
     ASSERT_TRUE(ranges.publish(tag_ranges(0x00a3, truth, 5, sigma, rng)));
     ASSERT_TRUE(ranges.publish(tag_ranges(0x00b4, truth, 2, sigma, rng)));  // 2 anchors: no fix
