@@ -44,12 +44,15 @@ std::vector<int> gauge_coordinates(int dims) {
 }
 
 // A = I - G (K G)^-1 K: an error about the best-fit frame -> the same error seen in the gauge.
-Eigen::MatrixXd to_gauge(const std::vector<MapAnchor>& anchors, int dims) {
+// nullopt when the gauge's anchors do not fix the frame (anchors 0-2 on one line).
+std::optional<Eigen::MatrixXd> to_gauge(const std::vector<MapAnchor>& anchors, int dims) {
   const Eigen::MatrixXd g = rigid_motions(anchors, dims);
   const std::vector<int> k = gauge_coordinates(dims);
   Eigen::MatrixXd kg(static_cast<int>(k.size()), g.cols());
   for (std::size_t row = 0; row < k.size(); ++row) kg.row(static_cast<int>(row)) = g.row(k[row]);
-  const Eigen::MatrixXd t = g * kg.fullPivLu().inverse();
+  const Eigen::FullPivLU<Eigen::MatrixXd> lu(kg);
+  if (lu.rank() < kg.cols()) return std::nullopt;
+  const Eigen::MatrixXd t = g * lu.inverse();
   Eigen::MatrixXd a = Eigen::MatrixXd::Identity(g.rows(), g.rows());
   for (std::size_t col = 0; col < k.size(); ++col) a.col(k[col]) -= t.col(static_cast<int>(col));
   return a;
@@ -101,7 +104,9 @@ std::optional<std::vector<Eigen::Matrix3d>> shape_covariances(const std::vector<
   const int dims = gauge_dimensions(anchors);
   if (dims == 0) return std::nullopt;
   const int n = static_cast<int>(anchors.size());
-  const Eigen::MatrixXd a = to_gauge(anchors, dims);
+  const std::optional<Eigen::MatrixXd> gauge = to_gauge(anchors, dims);
+  if (!gauge) return std::nullopt;
+  const Eigen::MatrixXd& a = *gauge;
   // One row per entry (r <= c) of each anchor's block: sum_j s_j^2 (A_ij A_ij^T)(r, c) = C_i(r, c).
   const int entries = dims * (dims + 1) / 2;
   Eigen::MatrixXd m = Eigen::MatrixXd::Zero(n * entries, n);
@@ -119,7 +124,7 @@ std::optional<std::vector<Eigen::Matrix3d>> shape_covariances(const std::vector<
       }
   }
   const Eigen::VectorXd s = nonnegative_least_squares(m, c);
-  if (!(s.maxCoeff() > 0.0)) return std::nullopt;
+  if (!s.allFinite() || !(s.maxCoeff() > 0.0)) return std::nullopt;
   std::vector<Eigen::Matrix3d> out(anchors.size(), Eigen::Matrix3d::Zero());
   for (int j = 0; j < n; ++j) {
     Eigen::Matrix3d& cj = out[static_cast<std::size_t>(j)];

@@ -132,6 +132,14 @@ TEST(ShapeCovariance, OnlyAMapInTheGaugeIsRead) {
     EXPECT_EQ((*with_heights)[i](0, 0), (*shape_covariances(gauge.anchors))[i](0, 0));
   }
 
+  // 3-D, anchors 0-2 on one line: the gauge does not fix the frame, nothing to read.
+  const std::vector<MapAnchor> line = {{{0, 0, 0}, Eigen::Matrix3d::Zero()},
+                                       {{5, 0, 0}, Eigen::Vector3d(0.01, 0, 0).asDiagonal()},
+                                       {{10, 0, 0}, Eigen::Vector3d(0.01, 0.01, 0).asDiagonal()},
+                                       {{3, 4, 2}, Eigen::Matrix3d::Identity() * 0.01}};
+  EXPECT_EQ(gauge_dimensions(line), 3);
+  EXPECT_FALSE(shape_covariances(line));
+
   std::vector<MapAnchor> two(gauge.anchors.begin(), gauge.anchors.begin() + 2);
   EXPECT_EQ(gauge_dimensions(two), 0);
 }
