@@ -80,6 +80,8 @@ Eigen::VectorXd nonnegative_least_squares(const Eigen::MatrixXd& m, const Eigen:
 
 int gauge_dimensions(const std::vector<MapAnchor>& anchors) {
   if (anchors.size() < 3 || !pinned(anchors[0])) return 0;
+  for (const MapAnchor& a : anchors)
+    if (a.is_fixed) return 0;
   const MapAnchor& a0 = anchors[0];
   const MapAnchor& a1 = anchors[1];
   if (a0.position.head<2>().norm() > kOnAxis || std::abs(a1.position.y()) > kOnAxis) return 0;

@@ -114,6 +114,10 @@ TEST(ShapeCovariance, OnlyAMapInTheGaugeIsRead) {
   two_fixed[1].covariance.setZero();
   EXPECT_EQ(gauge_dimensions(two_fixed), 0);
 
+  std::vector<MapAnchor> fixed = gauge.anchors;  // the frame of a fixed anchor, not a gauge
+  fixed[0].is_fixed = true;
+  EXPECT_EQ(gauge_dimensions(fixed), 0);
+
   std::vector<MapAnchor> moved = gauge.anchors;  // anchor 0 away from the origin
   moved[0].position.x() += 1.0;
   EXPECT_EQ(gauge_dimensions(moved), 0);

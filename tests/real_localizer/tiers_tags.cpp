@@ -100,10 +100,7 @@ std::vector<calibration::AnchorEstimate> positions_only(std::vector<calibration:
 
 std::vector<calibration::AnchorEstimate> as_the_localizer_reads(std::vector<calibration::AnchorEstimate> map) {
   std::vector<localization::MapAnchor> anchors;
-  for (const auto& a : map) {
-    if (a.is_fixed) return map;
-    anchors.push_back({a.position, a.covariance});
-  }
+  for (const auto& a : map) anchors.push_back({a.position, a.covariance, a.is_fixed});
   if (const auto shape = localization::shape_covariances(anchors))
     for (std::size_t i = 0; i < map.size(); ++i) map[i].covariance = (*shape)[i];
   return map;

@@ -52,19 +52,17 @@ std::string map_problem(const msg::AnchorMap& m) {
 // is read as its shape (uwb/localization/shape_covariance.hpp), any other as it is.
 std::vector<Eigen::Matrix3d> anchor_covariances(const msg::AnchorMap& m) {
   std::vector<localization::MapAnchor> anchors;
-  bool any_fixed = false;
-  for (const msg::Anchor& a : m.anchors()) {
-    anchors.push_back({dds::to_vector(a.position()), dds::from_row_major(a.covariance())});
-    any_fixed = any_fixed || a.is_fixed();
-  }
-  std::vector<Eigen::Matrix3d> as_given;
-  for (const auto& a : anchors) as_given.push_back(a.covariance);
-  if (any_fixed) return as_given;
+  for (const msg::Anchor& a : m.anchors())
+    anchors.push_back({dds::to_vector(a.position()), dds::from_row_major(a.covariance()), a.is_fixed()});
   auto shape = localization::shape_covariances(anchors);
-  if (!shape) return as_given;
+  if (!shape) {
+    std::vector<Eigen::Matrix3d> as_given;
+    for (const auto& a : anchors) as_given.push_back(a.covariance);
+    return as_given;
+  }
   double before = 0.0, after = 0.0;
   for (std::size_t i = 0; i < anchors.size(); ++i) {
-    before = std::max(before, std::sqrt(as_given[i].trace()));
+    before = std::max(before, std::sqrt(anchors[i].covariance.trace()));
     after = std::max(after, std::sqrt((*shape)[i].trace()));
   }
   spdlog::info("anchor map {} is in the calibration's gauge: its covariances are read as the map's shape "

@@ -29,12 +29,13 @@ namespace uwb::localization {
 struct MapAnchor {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+  bool is_fixed = false;  // Anchor.is_fixed: the map frame is the fixed anchors', not a gauge
 };
 
 // 2 or 3 when `anchors` (in the map's order) are in the paper's gauge: anchor 0 at the origin with
 // zero covariance, anchor 1 on +x known only along x (and, in 3-D, anchor 2 in the xy-plane known
-// only in it), some other anchor uncertain in x and y (and z: 3-D); 0 otherwise (fixed anchors, a
-// survey, a map without covariances, fewer than 3 anchors). A planar gauge whose z carries a
+// only in it), some other anchor uncertain in x and y (and z: 3-D); 0 otherwise (an anchor
+// is_fixed, a survey, a map without covariances, fewer than 3 anchors). A planar gauge whose z carries a
 // variance (heights of a near-planar 3-D round, anchor 1's z among them) is 2: its z is kept.
 int gauge_dimensions(const std::vector<MapAnchor>& anchors);
 
