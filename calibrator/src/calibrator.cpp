@@ -34,13 +34,18 @@ void to_params(const FrameModel& frame, const Problem& p, const std::vector<Eige
   if (nt > 0) out.tail(nt) = keep;
 }
 
-std::string flat_geometry_reason(int dims, double extent, double min_extent_m) {
-  return std::string("degenerate geometry: the anchors are ") + (dims == 2 ? "collinear" : "coplanar") +
-         " (RMS distance from their best " + (dims == 2 ? "line " : "plane ") + fmt_m(extent) +
-         ", below min_extent_m " + fmt_m(min_extent_m) + ")";
-}
-
 }  // namespace detail
+
+// Collinear (2-D) / coplanar (3-D) anchors: the reason, and summary.flat for calibrate()'s retry in
+// the plane. Returns false (refused).
+bool Calibrator::Impl::refuse_flat(double extent, std::string& reason) {
+  const int dims = round.frame.dims;
+  reason = std::string("degenerate geometry: the anchors are ") + (dims == 2 ? "collinear" : "coplanar") +
+           " (RMS distance from their best " + (dims == 2 ? "line " : "plane ") + fmt_m(extent) +
+           ", below min_extent_m " + fmt_m(options.min_extent_m) + ")";
+  summary.flat = true;
+  return false;
+}
 
 namespace {
 

@@ -131,6 +131,7 @@ struct Calibrator::Impl {
 
   // summary
   bool normalise_and_check(Result& out, std::string& reason);
+  bool refuse_flat(double extent, std::string& reason);
   bool summarize_residuals(const std::vector<AnchorSpec>& anchors, const detail::Problem& p,
                            const detail::LossSpec& used_loss, Result& out, std::string& reason);
   bool covariance(const std::vector<AnchorSpec>& anchors, const detail::Problem& p,
@@ -156,9 +157,6 @@ std::string fmt_m(double v);
 // range-offset part (bias, devices' offsets) copied from `tail` or zero.
 void to_params(const FrameModel& frame, const Problem& p, const std::vector<Eigen::Vector3d>& positions,
                const Eigen::VectorXd* tail, Eigen::VectorXd& out);
-
-// "degenerate geometry: the anchors are collinear (...)" for an extent below min_extent_m.
-std::string flat_geometry_reason(int dims, double extent, double min_extent_m);
 
 // Near-coplanar anchors in 3-D (near_planar.cpp): the anchors as the planar solve takes them, and
 // the SD of each one's z.

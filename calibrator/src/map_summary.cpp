@@ -28,9 +28,7 @@ bool Calibrator::Impl::normalise_and_check(Result& out, std::string& reason) {
   if (frame.kind == FrameKind::Pinned) return true;
   const double extent = weakest_extent(positions, frame.dims);
   if (extent >= options.min_extent_m) return true;
-  reason = flat_geometry_reason(frame.dims, extent, options.min_extent_m);
-  summary.flat = true;
-  return false;
+  return refuse_flat(extent, reason);
 }
 
 // Residual RMS over the kept and over all ranges, the discounted pairs (the worst range of each),

@@ -52,11 +52,7 @@ bool Calibrator::Impl::start_from_mds(const std::vector<AnchorSpec>& anchors, co
   const FrameModel& frame = round.frame;
   double extent = 0.0;
   if (!mds_configuration(anchors, frame.dims, round.set, search.mds, search.config, extent, reason)) return false;
-  if (frame.kind != FrameKind::Pinned && extent < options.min_extent_m) {
-    reason = flat_geometry_reason(frame.dims, extent, options.min_extent_m);
-    summary.flat = true;
-    return false;
-  }
+  if (frame.kind != FrameKind::Pinned && extent < options.min_extent_m) return refuse_flat(extent, reason);
   align_to_frame(frame, anchors, search.config, round.previous());
   to_params(frame, p, search.config, nullptr, out);
   return true;
