@@ -1,7 +1,7 @@
 # The calibrator on real DWM1001/DW1000 ranges with motion-capture truth (tests/data/real).
 add_library(uwb_real_data STATIC tiers_data.cpp)  # also read by tests/integration (the real process)
 target_include_directories(uwb_real_data PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(uwb_real_data PUBLIC uwb::calibration uwb_config PRIVATE uwb_test_support)
+target_link_libraries(uwb_real_data PUBLIC uwb::calibration uwb_config uwb_test_support)
 uwb_warnings(uwb_real_data)
 add_executable(real_calibrator_tests tiers_calibration_test.cpp)
 target_compile_definitions(real_calibrator_tests PRIVATE UWB_REAL_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data/real")

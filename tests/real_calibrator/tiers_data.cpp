@@ -74,15 +74,6 @@ std::vector<calibration::PairRange> window_round(const TiersSet& set, double t0_
   return round;
 }
 
-calibration::Options least_squares(bool with_bias) {
-  calibration::Options o;
-  o.loss = calibration::Loss::Trivial;
-  o.estimate_bias = with_bias;
-  o.systematic_sigma_m = 1.0;    // dominates every sample SD: equal weights
-  o.max_position_sigma_m = 1e3;  // (its covariance is in units of that 1 m)
-  return o;
-}
-
 double rigid_error_2d(const std::vector<calibration::AnchorEstimate>& map,
                       const std::map<std::uint16_t, Eigen::Vector3d>& truth) {
   std::vector<Eigen::Vector2d> m, t;

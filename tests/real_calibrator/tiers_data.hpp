@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 
+#include "simple_fit.hpp"
 #include "uwb/calibration/types.hpp"
 
 namespace uwb::real_data {
@@ -32,7 +33,7 @@ TiersSet load_tiers(const std::string& dir);
 std::vector<calibration::PairRange> window_round(const TiersSet& set, double t0_s, double length_s);
 
 // Plain (unweighted) least squares, with or without one common range bias: the reference fits.
-calibration::Options least_squares(bool with_bias);
+using test::least_squares;
 
 // Mean distance of the map's anchors from the truth after the best 2-D rigid alignment
 // (rotation and translation of the map's xy onto the truth's, no mirror image).

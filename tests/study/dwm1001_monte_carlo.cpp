@@ -1,6 +1,7 @@
 #include "dwm1001_monte_carlo.hpp"
 
 #include "rigid_alignment.hpp"
+#include "simple_fit.hpp"
 
 #include <uwb/calibration/calibrator.hpp>
 #include <uwb/sim/dwm1001.hpp>
@@ -62,16 +63,6 @@ cal::Options options(bool estimate_bias, double offset_sigma_m) {
   return o;
 }
 
-cal::Options least_squares_with_a_common_bias() {
-  cal::Options o;
-  o.dimensions = 2;
-  o.loss = cal::Loss::Trivial;
-  o.estimate_bias = true;
-  o.systematic_sigma_m = 1.0;    // dominates every sample SD: equal weights
-  o.max_position_sigma_m = 1e3;  // (its covariance is in units of that 1 m)
-  return o;
-}
-
 // The round's mean anchor error, or NaN when it was refused.
 double solve(Way& way, const std::vector<cal::AnchorSpec>& specs, const std::vector<cal::PairRange>& ranges,
              const cal::Options& o, const std::vector<Eigen::Vector2d>& truth) {
@@ -111,7 +102,7 @@ MonteCarlo dwm1001_monte_carlo(int anchors, int runs, int samples, std::uint64_t
     const sim::RangingRound round = world.anchor_round(samples);
     const std::vector<cal::PairRange> measured = ranges_of(world, round, false);
     const double product = solve(mc.estimated, specs, measured, options(true, 0.06), truth);
-    compare(mc.against_simple, product, solve(mc.simple, specs, measured, least_squares_with_a_common_bias(), truth));
+    compare(mc.against_simple, product, solve(mc.simple, specs, measured, uwb::test::least_squares(true), truth));
     solve(mc.oracle, specs, ranges_of(world, round, true), options(false, 0.0), truth);
     solve(mc.common, specs, measured, options(true, 0.0), truth);
     solve(mc.no_offsets, specs, measured, options(false, 0.0), truth);

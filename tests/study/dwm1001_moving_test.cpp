@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "rigid_alignment.hpp"
+#include "simple_fit.hpp"
 
 #include <uwb/calibration/calibrator.hpp>
 #include <uwb/sim/dwm1001.hpp>
@@ -78,16 +79,6 @@ cal::Options deployment_defaults() {
   return o;
 }
 
-// Plain least squares with one common bias, equal weights: the reference a map must not lose to.
-cal::Options least_squares_with_bias() {
-  cal::Options o;
-  o.loss = cal::Loss::Trivial;
-  o.estimate_bias = true;
-  o.systematic_sigma_m = 1.0;
-  o.max_position_sigma_m = 1e3;
-  return o;
-}
-
 TEST(Dwm1001Moving, DrivingRobotsAreAllAnsweredInOneFrameWithoutFlips) {
   int rounds = 0, answered = 0;
   double sum = 0.0, worst = 0.0, sum_ls = 0.0;
@@ -101,7 +92,7 @@ TEST(Dwm1001Moving, DrivingRobotsAreAllAnsweredInOneFrameWithoutFlips) {
       for (int s = 0; s < 10; ++s) world.step();
       const auto ranges = ranges_of(world.anchor_round(5));
       const cal::Result map = calibrator.calibrate(specs, ranges, previous.empty() ? nullptr : &previous);
-      const cal::Result ls = cal::calibrate(specs, ranges, least_squares_with_bias());
+      const cal::Result ls = cal::calibrate(specs, ranges, uwb::test::least_squares(true));
       // (Solved without the previous map, so its mirror image is the gauge's: compared by shape.)
       if (ls.ok) sum_ls += rigid_error(ls.anchors, world.anchor_positions(), true);
       ASSERT_TRUE(map.ok) << "seed " << seed << " round " << r << ": " << map.reason;
