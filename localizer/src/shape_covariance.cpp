@@ -113,18 +113,18 @@ std::optional<std::vector<Eigen::Matrix3d>> shape_covariances(const std::vector<
   const int entries = dims * (dims + 1) / 2;
   Eigen::MatrixXd m = Eigen::MatrixXd::Zero(n * entries, n);
   Eigen::VectorXd c = Eigen::VectorXd::Zero(n * entries);
-  for (int i = 0; i < n; ++i) {
-    int row = i * entries;
-    for (int r = 0; r < dims; ++r)
-      for (int k = r; k < dims; ++k, ++row) {
-        const double w = r == k ? 1.0 : std::sqrt(2.0);  // the Frobenius norm of the block
-        c(row) = w * anchors[static_cast<std::size_t>(i)].covariance(r, k);
-        for (int j = 0; j < n; ++j) {
-          const Eigen::MatrixXd aij = a.block(dims * i, dims * j, dims, dims);
-          m(row, j) = w * (aij * aij.transpose())(r, k);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const Eigen::MatrixXd aij = a.block(dims * i, dims * j, dims, dims);
+      const Eigen::MatrixXd spread = aij * aij.transpose();  // what s_j^2 adds to anchor i's block
+      int row = i * entries;
+      for (int r = 0; r < dims; ++r)
+        for (int k = r; k < dims; ++k, ++row) {
+          const double w = r == k ? 1.0 : std::sqrt(2.0);  // the Frobenius norm of the block
+          m(row, j) = w * spread(r, k);
+          if (j == 0) c(row) = w * anchors[static_cast<std::size_t>(i)].covariance(r, k);
         }
-      }
-  }
+    }
   const Eigen::VectorXd s = nonnegative_least_squares(m, c);
   if (!s.allFinite() || !(s.maxCoeff() > 0.0)) return std::nullopt;
   std::vector<Eigen::Matrix3d> out(anchors.size(), Eigen::Matrix3d::Zero());
