@@ -14,6 +14,9 @@ add_library(uwb_dds STATIC
   src/status_text.cpp
   src/diagnostics.cpp
   src/node_main.cpp
+  src/tag_shards.cpp
+  src/tag_shard_filter.cpp
+  src/presence.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/builtin_profiles.cpp)
 add_library(uwb::dds ALIAS uwb_dds)
 target_include_directories(uwb_dds

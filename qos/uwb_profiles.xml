@@ -545,5 +545,41 @@
         </durability>
       </qos>
     </data_reader>
+    <!-- /uwb/localizer/shards (diagnostic_msgs/msg/DiagnosticStatus, beside the contract): each
+         localizer shard says ten times a second that it is there; one not heard from for 0.5 s is
+         gone, and the others take its tags (uwb/dds/presence.hpp says why not DDS liveliness).
+         Transient local, keep last 1: a shard that starts hears the others' last word at once. -->
+    <data_writer profile_name="localizer_shards_writer">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>1</depth>
+        </historyQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>TRANSIENT_LOCAL</kind>
+        </durability>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="localizer_shards_reader">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>1</depth>
+        </historyQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>TRANSIENT_LOCAL</kind>
+        </durability>
+      </qos>
+    </data_reader>
   </profiles>
 </dds>

@@ -114,6 +114,8 @@ TAGS='rt/uwb/tags rt/uwb/tags/*'
 DIAGNOSTICS=rt/diagnostics
 # tf2's frames: the calibrator's anchors, the localizer's tags (their markers are under rt/uwb/anchors/*).
 TF=rt/tf
+# Sharded localizers (localizer.shards > 1) say to each other that they are there.
+SHARDS=rt/uwb/localizer/shards
 
 # identity  publish  subscribe
 identity() {
@@ -165,8 +167,8 @@ identity bridge "$RANGES $DIAGNOSTICS" "$COMMAND"
 # periodic START, its health and the anchors' frames on /tf.
 identity calibrator "$STATUS $ANCHORS $COMMAND $DIAGNOSTICS $TF" "$RANGES $COMMAND $ODOMETRY $DIAGNOSTICS"
 # The localizer reads maps and tag ranges, publishes fixes, the per-tag pose topics, its health and the
-# tags' frames.
-identity localizer "$TAGS $DIAGNOSTICS $TF" "$ANCHORS $RANGES"
+# tags' frames; sharded, its presence to the other shards.
+identity localizer "$TAGS $DIAGNOSTICS $TF $SHARDS" "$ANCHORS $RANGES $SHARDS"
 # The operator (uwb_ctl) sends commands and may watch every topic (uwb_ctl echo ...).
 identity operator "$COMMAND" "rt/uwb/* $DIAGNOSTICS $TF"
 # uwb_launch's demo monitor only watches maps, fixes, status and commands.

@@ -218,7 +218,7 @@ RangeModelConfig read_range_model(const Reader& r, const YAML::Node& n) {
   return m;
 }
 
-const KnownKeys kLocalizerKeys = {"dimensions", "tag_height", "height_prior_sigma_m", "use_propagated_map"};
+const KnownKeys kLocalizerKeys = {"dimensions", "tag_height", "height_prior_sigma_m", "use_propagated_map", "shards"};
 
 LocalizerConfig read_localizer(const Reader& r, const YAML::Node& n) {
   LocalizerConfig l;
@@ -233,6 +233,7 @@ LocalizerConfig read_localizer(const Reader& r, const YAML::Node& n) {
   }
   if (n["use_propagated_map"])
     l.use_propagated_map = r.boolean(n["use_propagated_map"], "localizer.use_propagated_map");
+  if (n["shards"]) l.shards = static_cast<int>(r.integer(n["shards"], "localizer.shards", 1, 64));
   return l;
 }
 

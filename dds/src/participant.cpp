@@ -9,6 +9,7 @@
 #include "builtin_profiles.hpp"
 #include "shared_memory_check.hpp"
 #include "uwb/dds/security.hpp"
+#include "uwb/dds/tag_shard_filter.hpp"
 
 namespace uwb::dds {
 namespace fdds = eprosima::fastdds::dds;
@@ -73,11 +74,13 @@ Participant::Participant(const ParticipantOptions& options) : owned_(true) {
                              (options.security ? " with DDS Security (check that certificate, key and "
                                                  "permissions belong together and are signed by the CAs)"
                                                : std::string()));
+  register_tag_shard_filter(participant_);
 }
 
 Participant::Participant(fdds::DomainParticipant* external) : participant_(external), owned_(false) {
   if (participant_ == nullptr) throw std::invalid_argument("Participant: null DomainParticipant");
   load_profiles("");
+  register_tag_shard_filter(participant_);
 }
 
 Participant::~Participant() {

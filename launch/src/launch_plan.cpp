@@ -97,8 +97,15 @@ std::vector<ProcessSpec> default_processes(const config::Deployment& d, const st
     p.wait_for_ports = sim;
     out.push_back(p);
   }
-  for (const char* node : {"uwb_calibrator", "uwb_localizer"}) {
-    ProcessSpec p = node_process(node, node, d, bin_dir, {});
+  ProcessSpec calibrator = node_process("uwb_calibrator", "uwb_calibrator", d, bin_dir, {});
+  calibrator.wait_for_ports = sim;
+  out.push_back(calibrator);
+  // localizer.shards: N processes, each serving its share of the tags.
+  const int shards = d.localizer.shards;
+  for (int k = 0; k < shards; ++k) {
+    ProcessSpec p = shards == 1 ? node_process("uwb_localizer", "uwb_localizer", d, bin_dir, {})
+                                : node_process("uwb_localizer_shard" + std::to_string(k), "uwb_localizer", d,
+                                               bin_dir, {"--shard", std::to_string(k)});
     p.wait_for_ports = sim;
     out.push_back(p);
   }

@@ -8,3 +8,9 @@ target_link_libraries(test_dds_env_profile PRIVATE uwb_dds uwb_test_support GTes
 uwb_warnings(test_dds_env_profile)
 gtest_discover_tests(test_dds_env_profile DISCOVERY_TIMEOUT 60 PROPERTIES LABELS dds
   ENVIRONMENT "FASTRTPS_DEFAULT_PROFILES_FILE=${CMAKE_CURRENT_SOURCE_DIR}/env_profiles.xml")
+
+# Localizer shards: the tag -> shard assignment and the /uwb/ranges content filter (no DDS traffic).
+add_executable(test_tag_shards tag_shards_test.cpp)
+target_link_libraries(test_tag_shards PRIVATE uwb_dds GTest::gtest_main)
+uwb_warnings(test_tag_shards)
+gtest_discover_tests(test_tag_shards DISCOVERY_TIMEOUT 60 PROPERTIES LABELS dds)

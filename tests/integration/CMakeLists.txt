@@ -9,6 +9,8 @@ endfunction()
 if(TARGET uwb_localizer)
   uwb_integration_test(test_localizer_e2e localizer_e2e_test.cpp)
   add_dependencies(test_localizer_e2e uwb_localizer)
+  uwb_integration_test(test_localizer_shards localizer_shards_test.cpp)
+  add_dependencies(test_localizer_shards uwb_localizer)
 endif()
 
 if(TARGET uwb_calibrator)

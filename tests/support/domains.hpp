@@ -31,6 +31,8 @@ inline constexpr int kInProcess = 152;
 inline constexpr int kThreeProcess = 153;
 inline constexpr int kOdometry = 154;           // tests/integration/odometry_e2e_test.cpp
 inline constexpr int kOdometryLocalizer = 155;
+inline constexpr int kLocalizerShards = 156;          // tests/integration/localizer_shards_test.cpp
+inline constexpr int kLocalizerShardsTakeover = 157;
 // tests/deploy (shell scripts; tests/deploy/CMakeLists.txt passes these numbers)
 inline constexpr int kDeploySeveralHostsMulticast = 180;
 inline constexpr int kDeploySeveralHostsDiscoveryServer = 181;

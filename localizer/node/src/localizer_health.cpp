@@ -29,6 +29,13 @@ dds::Diagnostic localizer_health(const LocalizerFacts& f) {
   d.add("fix_rate_hz", fmt::format("{:.1f}", fix_rate));
   d.add("tags", std::to_string(f.tags));
   d.add("calibration_id", f.has_map ? std::to_string(f.now.calibration_id) : "none");
+  if (f.shards > 1) {
+    d.name += fmt::format(" shard {}", f.shard);
+    d.add("shard", std::to_string(f.shard));
+    d.add("shards", std::to_string(f.shards));
+    d.add("shards_alive", dds::shard_list(f.shards_alive));
+    d.add("not_served", std::to_string(f.now.not_served));
+  }
   add_counters(d, f.now);
   if (!f.has_map) {
     d.level = dds::Diagnostic::Warn;
@@ -41,6 +48,9 @@ dds::Diagnostic localizer_health(const LocalizerFacts& f) {
   } else {
     d.message = fmt::format("{:.1f} fixes/s, {} tags, map {}", fix_rate, f.tags, f.now.calibration_id);
   }
+  if (f.shards > 1)
+    d.message += fmt::format(" (shard {} of {}, serving with shards {})", f.shard, f.shards,
+                             dds::shard_list(f.shards_alive));
   return d;
 }
 

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -15,6 +16,7 @@
 
 #include "uwb/dds/convert.hpp"
 #include "uwb/dds/stamp.hpp"
+#include "uwb/dds/tag_shard_filter.hpp"
 #include "uwb/dds/topics.hpp"
 #include "uwb/localization/shape_covariance.hpp"
 
@@ -111,10 +113,30 @@ localization::AnchorOffsetOptions anchor_offset_options(const config::Deployment
   return o;
 }
 
-LocalizerNode::LocalizerNode(dds::Participant& participant, const config::Deployment& deployment)
+namespace {
+
+// A shard's reader takes only its share of /uwb/ranges: the writers filter for it.
+std::optional<dds::ContentFilter> shard_filter(int shard, int shards) {
+  if (shard < 0 || shard >= shards)
+    throw std::invalid_argument(fmt::format("--shard {}: localizer.shards is {}, so the shard must be in 0..{}", shard,
+                                            shards, shards - 1));
+  if (shards == 1) return std::nullopt;
+  return dds::ContentFilter{dds::kTagShardFilterClass, dds::kTagShardExpression,
+                            dds::tag_shard_filter_parameters(shard, dds::all_shards(shards))};
+}
+
+// How long a shard that starts counts the shards it has not heard from as alive (ShardView).
+constexpr std::chrono::milliseconds kShardGrace{1500};
+
+}  // namespace
+
+LocalizerNode::LocalizerNode(dds::Participant& participant, const config::Deployment& deployment, int shard)
     : participant_(participant),
       network_(deployment.network),
       solver_(solver_options(deployment)),
+      shard_(shard),
+      shards_(deployment.localizer.shards),
+      shards_alive_(dds::all_shards(deployment.localizer.shards)),
       offsets_(tag_offset_options(deployment)),
       learn_anchor_offsets_(deployment.range_model.offset_sigma_m > 0.0),
       anchor_offsets_(learn_anchor_offsets_ ? anchor_offset_options(deployment)
@@ -126,7 +148,7 @@ LocalizerNode::LocalizerNode(dds::Participant& participant, const config::Deploy
       // On the receive thread: a fix is a few microseconds of CPU and non-blocking writes, and the
       // hand-off to a worker would cost more than the fix (issue #19).
       range_reader_(participant, dds::kRanges, [this](const msg::RangeArray& r) { on_ranges(r); },
-                    dds::Delivery::InListener) {
+                    dds::Delivery::InListener, shard_filter(shard, deployment.localizer.shards)) {
   if (const char* why = localization::validate_options(solver_.options()))
     throw std::invalid_argument(std::string("localizer options: ") + why);
   if (const char* why = localization::validate_anchor_offset_options(anchor_offsets_.options()))
@@ -134,7 +156,24 @@ LocalizerNode::LocalizerNode(dds::Participant& participant, const config::Deploy
   if (deployment.localizer.use_propagated_map)
     propagated_reader_ = std::make_unique<dds::Reader<msg::AnchorMapPubSubType>>(
         participant, dds::kAnchorsPropagated, [this](const msg::AnchorMap& m) { on_map(m, true); });
+  if (shards_ > 1) {
+    auto sharding = std::make_unique<ShardServing>(participant, network_, shard_, shards_, kShardGrace,
+                                                   [this](dds::ShardMask alive) { on_shards_alive(alive); });
+    std::lock_guard<std::mutex> lock(mutex_);  // on_map() reads sharding_ under it
+    sharding_ = std::move(sharding);
+    if (map_) sharding_->ready();  // the map came first
+  }
   diagnostics_ = std::make_unique<dds::DiagnosticsPublisher>(participant, network_, [this] { return diagnostics(); });
+}
+
+void LocalizerNode::on_shards_alive(dds::ShardMask alive) {
+  shards_alive_.store(alive, std::memory_order_relaxed);
+  if (!range_reader_.set_filter_parameters(dds::tag_shard_filter_parameters(shard_, alive)))
+    spdlog::error("shard {}: the /uwb/ranges filter refused shards {}", shard_, dds::shard_list(alive));
+  const dds::ShardMask gone = dds::all_shards(shards_) & ~alive;
+  spdlog::info("shard {} of {}: serving with shards {}{}", shard_, shards_, dds::shard_list(alive),
+               gone == 0 ? std::string(" (all)")
+                         : fmt::format("; taking its part of the tags of shards {} (gone)", dds::shard_list(gone)));
 }
 
 std::vector<dds::Diagnostic> LocalizerNode::diagnostics() {
@@ -149,12 +188,23 @@ std::vector<dds::Diagnostic> LocalizerNode::diagnostics() {
     f.has_map = map_ != nullptr;
     f.tags = last_update_.size();
   }
+  f.shard = shard_;
+  f.shards = shards_;
+  f.shards_alive = shards_alive_.load(std::memory_order_relaxed);
   diagnosed_ = f.now;
   diagnosed_at_ = now;
   return {localizer_health(f)};
 }
 
-LocalizerNode::~LocalizerNode() = default;
+LocalizerNode::~LocalizerNode() {
+  // The shards' thread first, while the range reader it re-filters still exists; no map reaches it
+  // after this (on_map() takes sharding_ under mutex_).
+  std::unique_ptr<ShardServing> sharding;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    sharding = std::move(sharding_);
+  }
+}
 
 Stats LocalizerNode::stats() const {
   std::lock_guard<std::mutex> lock(mutex_);
@@ -222,6 +272,7 @@ void LocalizerNode::on_map(const msg::AnchorMap& m, bool propagated) {
     }
     set_learner_map(offsets, m.calibration_id());
     map_ = std::move(map);
+    if (sharding_) sharding_->ready();
     ++stats_.propagated_maps;
     spdlog::debug("propagated anchor map of calibration {}", m.calibration_id());
     return;
@@ -232,6 +283,7 @@ void LocalizerNode::on_map(const msg::AnchorMap& m, bool propagated) {
                  m.calibration_id(), map_->calibration_id);
   set_learner_map(offsets, m.calibration_id());
   map_ = std::move(map);
+  if (sharding_) sharding_->ready();
   ++stats_.maps;
   stats_.calibration_id = m.calibration_id();
   spdlog::info("anchor map {} with {} anchors (residual {:.3f} m)", m.calibration_id(), m.anchors().size(),
@@ -246,11 +298,23 @@ void LocalizerNode::on_ranges(const msg::RangeArray& r) {
     if (range.kind() == msg::Range_Constants::KIND_ANCHOR_TAG) by_tag[range.initiator()].push_back(&range);
     else ++ignored;
   }
+  // Sharded: a sample may hold other shards' tags too (or reach us while the writers' filters
+  // catch up with a change of the shards alive); those are theirs.
+  uint64_t not_served = 0;
+  for (auto it = by_tag.begin(); it != by_tag.end();) {
+    if (serves(it->first)) {
+      ++it;
+      continue;
+    }
+    not_served += 1;
+    it = by_tag.erase(it);
+  }
   std::shared_ptr<const Map> map;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     map = map_;
     stats_.ignored_ranges += ignored;
+    stats_.not_served += not_served;
     stats_.tag_updates += by_tag.size();
     if (!map) {
       stats_.no_map += by_tag.size();

@@ -97,6 +97,8 @@ struct LocalizerConfig {
   // default 0.3 m when tag_height is given in 3-D, else none (0); the key overrides.
   double height_prior_sigma_m = 0.0;
   bool use_propagated_map = true;  // also take /uwb/anchors/propagated (odometry between calibrations)
+  // Localizer processes sharing the tags (1..64); each is started with --shard K (0..shards-1).
+  int shards = 1;
 };
 
 // tf: the anchors' and tags' frames on /tf (tf2_msgs/msg/TFMessage), below the map frame `network`.

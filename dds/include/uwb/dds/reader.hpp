@@ -11,6 +11,9 @@
 //   delivers on its own thread (Fast DDS's intra-process delivery): its write() returns after the
 //   handler did.
 // Either way the handler is never called twice at once, and not after the destructor began.
+//
+// With a ContentFilter the reader subscribes a ContentFilteredTopic of its topic: writers that know
+// the filter's class leave out what it refuses (uwb/dds/tag_shard_filter.hpp).
 #pragma once
 
 #include <atomic>
@@ -18,19 +21,28 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/ContentFilteredTopic.hpp>
 
 #include "uwb/dds/participant.hpp"
 #include "uwb/dds/topics.hpp"
 
 namespace uwb::dds {
+
+struct ContentFilter {
+  std::string class_name;  // a factory registered on the participant
+  std::string expression;
+  std::vector<std::string> parameters;
+};
 
 enum class Delivery {
   Worker,      // on a thread of the reader's own: the handler may block
@@ -44,32 +56,46 @@ class Reader : private eprosima::fastdds::dds::DataReaderListener {
   using Handler = std::function<void(const Message&)>;
 
   Reader(Participant& participant, const std::string& ros_name, const std::string& profile, Handler handler,
-         Delivery delivery = Delivery::Worker)
+         Delivery delivery = Delivery::Worker, const std::optional<ContentFilter>& filter = std::nullopt)
       : participant_(participant), handler_(std::move(handler)), delivery_(delivery) {
     namespace fdds = eprosima::fastdds::dds;
     topic_ = participant.topic(wire_topic_name(ros_name), fdds::TypeSupport(new PubSubType()));
+    fdds::TopicDescription* subscribed = topic_.get();
+    if (filter) subscribed = filtered_ = create_filtered(ros_name, *filter);
     subscriber_ = participant.get()->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
-    if (subscriber_ == nullptr) throw std::runtime_error("cannot create a subscriber for " + ros_name);
+    if (subscriber_ == nullptr) {
+      delete_filtered();
+      throw std::runtime_error("cannot create a subscriber for " + ros_name);
+    }
     // Samples may arrive (transient local) before the worker runs: it looks once at start. Set
     // before the reader exists, since from then on the listener thread writes it (under mutex_).
     pending_ = true;
-    reader_ = subscriber_->create_datareader_with_profile(topic_.get(), profile + "_reader", this,
+    reader_ = subscriber_->create_datareader_with_profile(subscribed, profile + "_reader", this,
                                                           fdds::StatusMask::data_available());
     if (reader_ == nullptr) {
       participant.get()->delete_subscriber(subscriber_);
+      delete_filtered();
       throw std::runtime_error("cannot create the reader of " + ros_name + " from QoS profile '" +
                                profile + "_reader' (is it in the XML profiles?)");
     }
     if (delivery_ == Delivery::Worker) worker_ = std::thread([this] { run(); });
   }
-  Reader(Participant& participant, const TopicSpec& spec, Handler handler, Delivery delivery = Delivery::Worker)
-      : Reader(participant, spec.ros_name, spec.profile, std::move(handler), delivery) {}
+  Reader(Participant& participant, const TopicSpec& spec, Handler handler, Delivery delivery = Delivery::Worker,
+         const std::optional<ContentFilter>& filter = std::nullopt)
+      : Reader(participant, spec.ros_name, spec.profile, std::move(handler), delivery, filter) {}
 
   ~Reader() override {
     reader_->set_listener(nullptr);
     stop_worker();  // InListener: waits for a handler in progress (mutex_), and no other starts
     subscriber_->delete_datareader(reader_);
     participant_.get()->delete_subscriber(subscriber_);
+    delete_filtered();
+  }
+
+  // A filtered reader's new parameters (discovery tells the writers). False when the filter
+  // refuses them, or the reader has no filter.
+  bool set_filter_parameters(const std::vector<std::string>& parameters) {
+    return filtered_ != nullptr && filtered_->set_expression_parameters(parameters) == ReturnCode_t::RETCODE_OK;
   }
   Reader(const Reader&) = delete;
   Reader& operator=(const Reader&) = delete;
@@ -130,11 +156,27 @@ class Reader : private eprosima::fastdds::dds::DataReaderListener {
 
   using ReturnCode_t = eprosima::fastrtps::types::ReturnCode_t;
 
+  eprosima::fastdds::dds::ContentFilteredTopic* create_filtered(const std::string& ros_name, const ContentFilter& f) {
+    // A name of its own per reader: a participant may hold several filtered readers of one topic.
+    static std::atomic<unsigned> count{0};
+    const std::string name = wire_topic_name(ros_name) + "/filtered_" + std::to_string(++count);
+    auto* filtered = participant_.get()->create_contentfilteredtopic(name, topic_.get(), f.expression, f.parameters,
+                                                                    f.class_name.c_str());
+    if (filtered == nullptr)
+      throw std::runtime_error("cannot create the content filter '" + f.class_name + "' of " + ros_name);
+    return filtered;
+  }
+  void delete_filtered() {
+    if (filtered_ != nullptr) participant_.get()->delete_contentfilteredtopic(filtered_);
+    filtered_ = nullptr;
+  }
+
   Participant& participant_;
   Handler handler_;
   const Delivery delivery_;
   Message listener_msg_;  // InListener: every sample is taken into this one (its buffers reused)
   std::shared_ptr<eprosima::fastdds::dds::Topic> topic_;
+  eprosima::fastdds::dds::ContentFilteredTopic* filtered_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
   eprosima::fastdds::dds::DataReader* reader_ = nullptr;
   std::thread worker_;

@@ -38,6 +38,11 @@ inline constexpr TopicSpec kCalibrationStatusLog{"/uwb/calibration/status", "cal
 // (a device unplugged, a START held), and the calibrator's FAILED message quotes it.
 inline constexpr TopicSpec kDiagnostics{"/diagnostics", "diagnostics"};
 
+// Beside the contract: each localizer shard's presence (localizer.shards > 1), a
+// diagnostic_msgs/msg/DiagnosticStatus with hardware_id = network and values shard, shards; its
+// liveliness lease tells the other shards within a fraction of a second that it is gone.
+inline constexpr TopicSpec kLocalizerShards{"/uwb/localizer/shards", "localizer_shards"};
+
 // "/uwb/anchors" -> "rt/uwb/anchors"
 std::string wire_topic_name(const std::string& ros_name);
 // "/uwb/tags/tag_00a3/pose" for tag 0x00A3 (lower-case hex, four digits).

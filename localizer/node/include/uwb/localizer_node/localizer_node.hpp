@@ -31,6 +31,8 @@
 #include "uwb/localization/anchor_offset_learner.hpp"
 #include "uwb/localization/localizer.hpp"
 #include "uwb/localization/tag_offset_tracker.hpp"
+#include "uwb/dds/tag_shards.hpp"
+#include "uwb/localizer_node/shard_serving.hpp"
 #include "uwb/localizer_node/tag_pose_writers.hpp"
 #include "uwb/localizer_node/tag_tf.hpp"
 
@@ -52,13 +54,15 @@ struct Stats {
   uint64_t duplicate_ranges = 0;       // a second range to the same anchor in one update (dropped)
   uint64_t stale_updates = 0;          // tag updates older than the tag's last one, or repeated (dropped)
   uint64_t maps_refused = 0;           // anchor maps with non-finite or repeated anchors (last map kept)
+  uint64_t not_served = 0;             // tag updates of another shard's tags (sharded: left to it)
   uint64_t anchor_offset_fixes = 0;    // fixes the anchor offset learner learnt from (since its last reset)
   uint32_t calibration_id = 0;         // the map in use
 };
 
 class LocalizerNode {
  public:
-  LocalizerNode(dds::Participant& participant, const config::Deployment& deployment);
+  // `shard`: this process's share of the tags when localizer.shards > 1 (0..shards-1).
+  LocalizerNode(dds::Participant& participant, const config::Deployment& deployment, int shard = 0);
   ~LocalizerNode();
   LocalizerNode(const LocalizerNode&) = delete;
   LocalizerNode& operator=(const LocalizerNode&) = delete;
@@ -93,10 +97,18 @@ class LocalizerNode {
   void publish_fix(uint16_t tag, const builtin_interfaces::msg::Time& stamp, const localization::Fix& fix,
                    uint32_t calibration_id);
   std::vector<dds::Diagnostic> diagnostics();  // on the diagnostics publisher's thread
+  // Sharded: the range reader's filter and the log follow the shards alive.
+  void on_shards_alive(dds::ShardMask alive);
+  bool serves(uint16_t tag) const {
+    return shards_ == 1 || dds::shard_of(tag, shards_alive_.load(std::memory_order_relaxed)) == shard_;
+  }
 
   dds::Participant& participant_;
   const std::string network_;
   const localization::Localizer solver_;
+  const int shard_;
+  const int shards_;
+  std::atomic<dds::ShardMask> shards_alive_;
   static constexpr double kOffsetLogPeriodS = 30.0;  // log each tag's offset estimate this often
   std::mutex offset_mutex_;  // guards offsets_, anchor_offsets_ and the log stamps
   localization::TagOffsetTracker offsets_;           // per tag: the metres its ranges read long
@@ -108,7 +120,7 @@ class LocalizerNode {
   std::vector<uint16_t> map_anchor_ids_;             // of the learner's map, for the log
   std::atomic<uint64_t> anchor_offset_fixes_{0};     // Stats::anchor_offset_fixes
 
-  mutable std::mutex mutex_;  // guards map_, stats_, last_update_
+  mutable std::mutex mutex_;  // guards map_, stats_, last_update_, sharding_
   std::shared_ptr<const Map> map_;
   Stats stats_;
   struct LastUpdate {
@@ -124,6 +136,7 @@ class LocalizerNode {
   dds::Reader<uwb_msgs::msg::AnchorMapPubSubType> map_reader_;
   dds::Reader<uwb_msgs::msg::RangeArrayPubSubType> range_reader_;
   std::unique_ptr<dds::Reader<uwb_msgs::msg::AnchorMapPubSubType>> propagated_reader_;
+  std::unique_ptr<ShardServing> sharding_;  // localizer.shards > 1; under mutex_ (on_map)
   Stats diagnosed_;  // the counters at the last diagnostics (the publisher's thread only)
   std::chrono::steady_clock::time_point diagnosed_at_{std::chrono::steady_clock::now()};
   std::unique_ptr<dds::DiagnosticsPublisher> diagnostics_;  // last: stops first

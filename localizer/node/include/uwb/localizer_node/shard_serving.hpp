@@ -1,0 +1,54 @@
+// A localizer shard's share of the tags, kept current: a thread that says the shard is there
+// (once it is ready), watches which other shards are (uwb/dds/presence.hpp), and hands every
+// change of the shards alive to `on_change` (the node re-filters its /uwb/ranges reader there, and
+// logs who serves what). A shard gone is noticed kLease after its last word; one that comes back,
+// within kTick of its first.
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <functional>
+#include <mutex>
+#include <string>
+#include <thread>
+
+#include "uwb/dds/presence.hpp"
+#include "uwb/localizer_node/shard_view.hpp"
+
+namespace uwb::localizer_node {
+
+class ShardServing {
+ public:
+  static constexpr std::chrono::milliseconds kTick{50};
+  static constexpr std::chrono::milliseconds kAnnouncePeriod{100};
+  static constexpr std::chrono::milliseconds kLease{500};
+
+  using OnChange = std::function<void(dds::ShardMask alive)>;
+  // `on_change` is called once from the constructor with the first view, then on the thread.
+  ShardServing(dds::Participant& participant, const std::string& network, int shard, int shards,
+               ShardView::Clock::duration grace, OnChange on_change);
+  ~ShardServing();
+  ShardServing(const ShardServing&) = delete;
+  ShardServing& operator=(const ShardServing&) = delete;
+
+  dds::ShardMask alive() const { return alive_.load(); }
+  // The shard can fix its tags (it has a map): from now on it says so, and the others leave its
+  // tags to it.
+  void ready() { ready_ = true; }
+
+ private:
+  void run();
+
+  ShardView view_;
+  OnChange on_change_;
+  dds::Presence presence_;
+  std::atomic<dds::ShardMask> alive_{0};
+  std::atomic<bool> ready_{false};
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  bool stopping_ = false;
+  std::thread thread_;
+};
+
+}  // namespace uwb::localizer_node
