@@ -5,7 +5,8 @@ Usage: /usr/bin/python3 scripts/performance_report.py BENCH_DIR docs/performance
 
 BENCH_DIR holds the Google Benchmark JSON (bench_calibrator, bench_localizer, uwb_sim_bench),
 bench_pipeline.json, bench_calibration.json, commands.txt and machine.txt (bench.sh writes them),
-and any *.md fragments of other benchmarks (bench_scale's scale.md), appended as they are.
+and any *.md fragments of other benchmarks (bench_scale's scale.md), appended as they are, then the
+hand-written findings of docs/performance/findings/*.md.
 The plots go to docs/performance/ next to the markdown file; without matplotlib the report is
 written without them and says so.
 """
@@ -361,6 +362,14 @@ if c:
 
 for fragment in sorted(glob.glob(os.path.join(src, "*.md"))):
     lines += [open(fragment).read().rstrip(), ""]
+
+# Measured findings written by hand (docs/performance/findings/*.md, in name order): each says how it
+# was measured and how to measure it again, so a make bench keeps them rather than dropping them.
+findings = sorted(glob.glob(os.path.join(os.path.dirname(os.path.abspath(dst)), "performance", "findings", "*.md")))
+if findings:
+    lines += ["## Findings (kept between runs of make bench)", ""]
+    for fragment in findings:
+        lines += [open(fragment).read().rstrip(), ""]
 
 if plt is None:
     lines += ["(matplotlib is not installed: no plots; `apt-get install python3-matplotlib`)", ""]

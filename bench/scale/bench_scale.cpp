@@ -2,7 +2,7 @@
 // pseudo-terminals -> uwb_bridge processes -> uwb_localizer -> TagFix received here), with CPU and
 // resident memory of every process sampled from /proc once a second.
 //
-//   bench_scale [--anchors 64] [--tags 1000] [--rate-hz 10] [--duration-s 60] [--devices-per-bridge 50]
+//   bench_scale [--anchors 64] [--tags 1000] [--rate-hz 10] [--duration-s 60] [--devices-per-bridge 50] [--shards 1]
 //               [--json FILE] [--markdown FILE] [--plot-dir DIR] [--plot-name NAME] [--link-base DIR]
 //
 // Exit 0 when the run was measured (the goal is reported, not enforced: the machine may be shared),
@@ -36,6 +36,7 @@
 #include "scale_report.hpp"
 #include "uwb/dds/convert.hpp"
 #include "uwb/dds/stamp.hpp"
+#include "uwb/dds/tag_shards.hpp"
 #include "uwb/dds/writer.hpp"
 
 namespace {
@@ -92,20 +93,24 @@ msg::AnchorMap anchor_map(const uwb::bench::ScaleDeployment& d) {
 
 // The processes of the pipeline, stopped together (SIGTERM to all first, then each waited for).
 struct Pipeline {
-  std::unique_ptr<uwb::test::Process> sim, localizer;
-  std::vector<std::unique_ptr<uwb::test::Process>> bridges;
+  std::unique_ptr<uwb::test::Process> sim;
+  std::vector<std::unique_ptr<uwb::test::Process>> bridges, localizers;
   void stop() {
     for (auto* p : all()) p->signal(SIGTERM);
     for (auto* p : all()) p->stop(5000ms);
   }
   std::vector<uwb::test::Process*> all() {
     std::vector<uwb::test::Process*> out;
-    if (localizer) out.push_back(localizer.get());
+    for (auto& l : localizers) out.push_back(l.get());
     for (auto& b : bridges) out.push_back(b.get());
     if (sim) out.push_back(sim.get());
     return out;
   }
 };
+
+std::string localizer_name(int shard, int shards) {
+  return shards == 1 ? "uwb_localizer" : fmt::format("uwb_localizer shard {}", shard);
+}
 
 std::string tail_of(const std::string& s, std::size_t n = 2000) { return s.size() <= n ? s : s.substr(s.size() - n); }
 
@@ -129,6 +134,7 @@ int run(const Options& o, const std::string& command) {
   r.devices_per_bridge = o.devices_per_bridge;
   r.max_anchors = layout.max_anchors;
   r.reader_depth = o.reader_depth;
+  r.shards = layout.shards;
   r.cores = static_cast<int>(std::thread::hardware_concurrency());
   r.load_average_start = load_average();
 
@@ -154,13 +160,18 @@ int run(const Options& o, const std::string& command) {
         "uwb_bridge", args, dir.file(fmt::format("bridge{}.log", pipe.bridges.size() + 1)), env));
   }
   r.bridges = static_cast<int>(pipe.bridges.size());
-  pipe.localizer = std::make_unique<uwb::test::Process>(
-      "uwb_localizer", std::vector<std::string>{"--config", cfg, "--log-level", o.log_level}, dir.file("localizer.log"), env);
+  for (int k = 0; k < layout.shards; ++k) {
+    std::vector<std::string> args{"--config", cfg, "--log-level", o.log_level};
+    if (layout.shards > 1) args.insert(args.end(), {"--shard", std::to_string(k)});
+    pipe.localizers.push_back(
+        std::make_unique<uwb::test::Process>("uwb_localizer", args, dir.file(fmt::format("localizer{}.log", k)), env));
+  }
 
   std::vector<uwb::bench::ProcSampler::Watched> watched{{"uwb_sim", pipe.sim->pid()}};
   for (std::size_t i = 0; i < pipe.bridges.size(); ++i)
     watched.push_back({fmt::format("uwb_bridge {}", i + 1), pipe.bridges[i]->pid()});
-  watched.push_back({"uwb_localizer", pipe.localizer->pid()});
+  for (int k = 0; k < layout.shards; ++k)
+    watched.push_back({localizer_name(k, layout.shards), pipe.localizers[static_cast<std::size_t>(k)]->pid()});
   watched.push_back({"bench_scale (subscriber)", ::getpid()});
   uwb::bench::ProcSampler sampler(watched, 1000ms);
 
@@ -247,6 +258,12 @@ int run(const Options& o, const std::string& command) {
     names.push_back(watched[i].name);
     r.processes.push_back(uwb::bench::summarize(watched[i].name, samples, i, begin_axis, end_axis));
   }
+  // Each localizer's fixes: those of the tags its shard serves (all shards stay up in the window).
+  for (std::size_t t = 0; t < per_tag.size(); ++t) {
+    const int k = layout.shards == 1 ? 0 : uwb::dds::shard_of(dep.tag_ids[t], uwb::dds::all_shards(layout.shards));
+    for (auto& p : r.processes)
+      if (p.name == localizer_name(k, layout.shards)) p.fixes += per_tag[t].in_window;
+  }
 
   if (!o.plot_dir.empty()) {
     fs::create_directories(o.plot_dir);
@@ -308,6 +325,9 @@ int main(int argc, char** argv) {
   cli.add_option("--devices-per-bridge", o.devices_per_bridge, "tag devices per uwb_bridge process")
       ->capture_default_str()
       ->check(CLI::Range(1, 100000));
+  cli.add_option("--shards", o.layout.shards, "uwb_localizer processes sharing the tags (localizer.shards)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 64));
   cli.add_option("--startup-timeout-s", o.startup_timeout_s, "how long every tag may take to deliver a fix")
       ->capture_default_str();
   cli.add_option("--domain", o.layout.domain_id, "DDS domain id")->capture_default_str()->check(CLI::Range(0, 232));

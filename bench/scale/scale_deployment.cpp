@@ -47,7 +47,7 @@ ScaleDeployment make_scale_deployment(const ScaleLayout& l) {
                      kAnchorHeight, p.x(), p.y(), p.z());
   }
   y << "calibrator: {dimensions: 2, period_s: 0}\n";
-  y << "localizer: {dimensions: 2, tag_height: " << kTagHeight << "}\n";
+  y << "localizer: {dimensions: 2, tag_height: " << kTagHeight << ", shards: " << l.shards << "}\n";
   y << "devices:\n";
   for (int i = 0; i < l.tags; ++i) {
     const auto id = static_cast<uint16_t>(kFirstTag + i);

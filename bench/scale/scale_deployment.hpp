@@ -19,6 +19,7 @@ struct ScaleLayout {
   int max_anchors = 4;       // PANS ranges with its nearest 4 anchors
   uint64_t seed = 11;
   int domain_id = 97;
+  int shards = 1;            // localizer.shards: uwb_localizer processes sharing the tags
   std::string port_dir;      // device port links are <port_dir>/tagNNNN
 };
 

@@ -59,6 +59,7 @@ void write_json(const ScaleResult& r, const std::string& file) {
                  {"pans_max_anchors", r.max_anchors}, {"reader_depth", r.reader_depth}};
   j["machine"] = {{"cores", r.cores}, {"load_average_start", r.load_average_start},
                   {"load_average_end", r.load_average_end}};
+  j["shards"] = r.shards;
   j["startup_s"] = r.startup_s;
   j["tags_up"] = r.tags_up;
   j["fixes_due"] = r.fixes_due;
@@ -74,6 +75,7 @@ void write_json(const ScaleResult& r, const std::string& file) {
     procs.push_back({{"name", p.name},
                      {"cpu_percent", p.cpu_percent},
                      {"cpu_s", p.cpu_s},
+                     {"fixes", p.fixes},
                      {"rss_start_mib", p.rss_start_mib},
                      {"rss_end_mib", p.rss_end_mib},
                      {"rss_max_mib", p.rss_max_mib},
@@ -90,7 +92,9 @@ void write_markdown(const ScaleResult& r, const std::string& file) {
   f << "Real processes over loopback DDS: `uwb_sim` emulates the tags (Decawave PANS, shell `lec` stream; each "
        "tag ranges to its nearest "
     << r.max_anchors << " anchors), " << r.bridges << " `uwb_bridge` processes of up to " << r.devices_per_bridge
-    << " devices each, one `uwb_localizer`; the benchmark publishes the anchor map and subscribes to "
+    << " devices each, "
+    << (r.shards == 1 ? std::string("one `uwb_localizer`") : fmt::format("{} `uwb_localizer` shards", r.shards))
+    << "; the benchmark publishes the anchor map and subscribes to "
        "`/uwb/tags` (reliable, keep last "
     << r.reader_depth
     << ": the contract profile's 100 samples last 10 ms at 10 000 fixes/s). CPU and resident memory are read "
@@ -112,8 +116,9 @@ void write_markdown(const ScaleResult& r, const std::string& file) {
   f << fmt::format("| latency bridge read -> fix received, p50 / p99 / max | {:.2f} / {:.2f} / {:.1f} ms |\n",
                    r.latency.p50_ms, r.latency.p99_ms, r.latency.max_ms);
   for (const ProcessSummary& p : r.processes)
-    if (p.name == "uwb_localizer" && r.fixes_delivered > 0)
-      f << fmt::format("| **uwb_localizer CPU per fix delivered** | **{:.1f} µs** |\n", 1e6 * p.cpu_s / r.fixes_delivered);
+    if (p.fixes > 0)
+      f << fmt::format("| **{} CPU per fix delivered** | **{:.1f} µs** ({} fixes) |\n", p.name, 1e6 * p.cpu_s / p.fixes,
+                       p.fixes);
   f << "\n";
   f << "| process | CPU % of one core | RSS start MiB | RSS end MiB | RSS max MiB | RSS slope MiB/min |\n"
        "|---|---:|---:|---:|---:|---:|\n";

@@ -13,6 +13,7 @@ namespace uwb::bench {
 
 struct ProcessSummary {
   std::string name;
+  uint64_t fixes = 0;      // a localizer's: the fixes of its tags delivered in the window
   double cpu_percent = 0;  // of one core, over the window
   double cpu_s = 0;        // over the window
   double rss_start_mib = 0, rss_end_mib = 0, rss_max_mib = 0;
@@ -22,7 +23,7 @@ struct ProcessSummary {
 struct ScaleResult {
   std::string command;
   std::string started_utc;
-  int anchors = 0, tags = 0, bridges = 0, devices_per_bridge = 0, max_anchors = 0, reader_depth = 0;
+  int anchors = 0, tags = 0, bridges = 0, devices_per_bridge = 0, max_anchors = 0, reader_depth = 0, shards = 1;
   double rate_hz = 0, duration_s = 0;
   double startup_s = 0;          // launch -> every tag had a fix (the window starts there)
   std::size_t tags_up = 0;       // tags with a fix when the window started
