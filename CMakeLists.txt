@@ -25,6 +25,14 @@ set(CMAKE_C_FLAGS_RELWITHASSERTS "-O2 -g1" CACHE STRING "" FORCE)
 set(CMAKE_EXE_LINKER_FLAGS_RELWITHASSERTS "" CACHE STRING "" FORCE)
 set(CMAKE_SHARED_LINKER_FLAGS_RELWITHASSERTS "" CACHE STRING "" FORCE)
 
+# Unity builds: the sources of a target compiled a few at a time in one translation unit, so the
+# heavy headers (Fast DDS, Eigen, Ceres, GoogleTest) are parsed once per batch instead of once per
+# file. A file that cannot share a unit (static helpers of the same name) sets
+# SKIP_UNITY_BUILD_INCLUSION. -DUWB_UNITY_BUILD=OFF for one unit per file (e.g. to check includes).
+option(UWB_UNITY_BUILD "Compile each target's sources in batches (unity build)" ON)
+set(CMAKE_UNITY_BUILD ${UWB_UNITY_BUILD})
+set(CMAKE_UNITY_BUILD_BATCH_SIZE 8)
+
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)

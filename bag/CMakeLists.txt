@@ -22,3 +22,6 @@ target_include_directories(uwb_bag
 target_link_libraries(uwb_bag PUBLIC yaml-cpp PRIVATE SQLite::SQLite3)
 target_compile_features(uwb_bag PUBLIC cxx_std_17)
 uwb_warnings(uwb_bag)
+# Not in a unity batch: both define the same file-local helpers, and the reader's Impl holds a
+# file-local type (GCC's -Wsubobject-linkage counts an included .cpp as a header).
+set_source_files_properties(src/bag_reader.cpp src/bag_writer.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

@@ -39,3 +39,5 @@ if(UWB_WITH_DDS AND TARGET uwb_ctl AND TARGET uwb_launch AND TARGET uwb_sim AND 
   gtest_discover_tests(test_bag_record_play DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration TIMEOUT 180)
   add_dependencies(test_bag_record_play uwb_ctl uwb_launch uwb_sim uwb_bridge uwb_calibrator uwb_localizer)
 endif()
+# Not in a unity batch: its file-local kTiers is bag_metadata_test.cpp's too.
+set_source_files_properties(tiers_bag_test.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

@@ -35,3 +35,5 @@ if(TARGET uwb_bridge_config)
   uwb_bridge_test(bridge_config_tests SOURCES from_deployment_test.cpp)
   target_link_libraries(bridge_config_tests PRIVATE uwb_bridge_config)
 endif()
+# Not in a unity batch: each has its own file-local config() for its session type.
+set_source_files_properties(pans_shell_session_test.cpp pans_tlv_session_test.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

@@ -20,3 +20,5 @@ add_executable(calibrator_node_tests coordinator_test.cpp origin_device_watch_te
 target_link_libraries(calibrator_node_tests PRIVATE uwb_calibrator_node GTest::gtest_main)
 uwb_warnings(calibrator_node_tests)
 gtest_discover_tests(calibrator_node_tests DISCOVERY_TIMEOUT 60)
+# Not in a unity batch: file-local helpers named like the other files' (t0).
+set_source_files_properties(origin_device_watch_test.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

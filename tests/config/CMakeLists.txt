@@ -16,3 +16,5 @@ if(_uwb_all_readers)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/unknown_key_exits_2.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
   set_tests_properties(config_unknown_key_exits_2 PROPERTIES LABELS config TIMEOUT 120)
 endif()
+# Not in a unity batch: file-local helpers named like deployment_test.cpp's.
+set_source_files_properties(unknown_keys_test.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

@@ -34,5 +34,8 @@ if(TARGET uwb_bridge AND TARGET uwb_calibrator AND TARGET uwb_localizer AND TARG
   # It found that a participant restarted after kill -9 often never heard from its peers over
   # Fast DDS 2.9's shared memory; our default participant profile is UDPv4 only since.
   add_test(NAME FaultsKill.EveryParticipantTenTimes COMMAND test_faults_kill)
-  set_tests_properties(FaultsKill.EveryParticipantTenTimes PROPERTIES LABELS "integration;faults;slow" TIMEOUT 300)
+  # COST: the longest test starts first, so that it is not the last one running (no cost data on a
+  # fresh clone; ctest runs 4 at once, make test).
+  set_tests_properties(FaultsKill.EveryParticipantTenTimes PROPERTIES LABELS "integration;faults;slow" TIMEOUT 300
+                       COST 1000)
 endif()

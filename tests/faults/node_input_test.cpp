@@ -216,10 +216,10 @@ msg::AnchorMap anchor_map(uint32_t calibration_id) {
 
 struct TagUpdate {
   msg::RangeArray ra;
-  // Good ranges to anchors `ids` (1-based), then `extra` as given.
+  // Good ranges to anchors `ids` (1-based; noise of SD `sigma`), then `extra` as given.
   TagUpdate(uint16_t tag, const std::vector<int>& ids, std::mt19937_64& rng,
-            std::optional<builtin_interfaces::msg::Time> at = std::nullopt) {
-    std::normal_distribution<double> noise(0.0, kTagSigma);
+            std::optional<builtin_interfaces::msg::Time> at = std::nullopt, double sigma = kTagSigma) {
+    std::normal_distribution<double> noise(0.0, sigma);
     ra.header(uwb::dds::make_header(kNet));
     if (at) ra.header().stamp(*at);
     ra.round(0);
@@ -260,10 +260,13 @@ TEST(LocalizerBadInput, BadRangesStaleUpdatesAndBadMapsAreDroppedAndCounted) {
   uwb::test::Process loc("uwb_localizer", {"--config", cfg}, dir.file("loc.log"), env(domain));
   ASSERT_TRUE(eventually([&] { return ranges.matched_readers() > 0 && fix_reader.matched_writers() > 0; }, 15s))
       << loc.output();
-  std::mt19937_64 rng(171);
+  // The warm-up's ranges are exact and draw from a generator of their own: how many of them are
+  // fixed depends on timing, and the localizer learns the anchors' offsets from every fix, so
+  // noisy ones would move the checked fixes below by a different amount every run.
+  std::mt19937_64 warm_up_rng(170), rng(171);
   ASSERT_TRUE(eventually(
       [&] {
-        ranges.publish(TagUpdate(0x0100, {1, 2, 3, 4, 5}, rng).ra);
+        ranges.publish(TagUpdate(0x0100, {1, 2, 3, 4, 5}, warm_up_rng, std::nullopt, 0.0).ra);
         std::this_thread::sleep_for(50ms);
         return !fixes_of(0x0100).empty();
       },

@@ -1,9 +1,15 @@
 # Integration tests: real processes of build/bin over loopback DDS, one domain id per test.
+# uwb_integration_test(name [COST n] sources...): COST makes ctest start a long test early (it has
+# no cost data on a fresh clone), so that it does not run alone at the end.
 function(uwb_integration_test name)
-  add_executable(${name} ${ARGN})
+  cmake_parse_arguments(ARG "" "COST" "" ${ARGN})
+  if(NOT ARG_COST)
+    set(ARG_COST 0)
+  endif()
+  add_executable(${name} ${ARG_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE uwb_dds uwb_test_support GTest::gtest_main)
   uwb_warnings(${name})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration TIMEOUT 120)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration TIMEOUT 120 COST ${ARG_COST})
 endfunction()
 
 if(TARGET uwb_localizer)
@@ -30,7 +36,8 @@ if(TARGET uwb_calibrator AND TARGET uwb_localizer)
 endif()
 
 if(TARGET uwb_bridge AND TARGET uwb_sim)
-  uwb_integration_test(test_bridge_e2e bridge_e2e_test.cpp)
+  # Its unplug-replug test takes ~40 s: started early.
+  uwb_integration_test(test_bridge_e2e COST 100 bridge_e2e_test.cpp)
   add_dependencies(test_bridge_e2e uwb_bridge uwb_sim)
 endif()
 

@@ -117,3 +117,5 @@ if(TARGET uwb_calibrator AND TARGET uwb_localizer AND TARGET uwb_bridge AND TARG
   add_dependencies(uwb_ros2_diagnostics_test uwb_calibrator uwb_localizer uwb_bridge uwb_sim)
   gtest_discover_tests(uwb_ros2_diagnostics_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS interop TIMEOUT 60)
 endif()
+# Not in a unity batch: file-local helpers named like the other Cyclone files' (cyclone_error).
+set_source_files_properties(ros2_cyclone_node.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

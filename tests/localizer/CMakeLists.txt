@@ -31,3 +31,5 @@ add_executable(localizer_node_tests localizer_health_test.cpp shard_view_test.cp
 target_link_libraries(localizer_node_tests PRIVATE uwb_localizer_node GTest::gtest_main)
 uwb_warnings(localizer_node_tests)
 gtest_discover_tests(localizer_node_tests DISCOVERY_TIMEOUT 60)
+# Not in a unity batch: file-local helpers and test-suite generators named like the other files'.
+set_source_files_properties(anchor_offset_learner_test.cpp outliers_test.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

@@ -54,3 +54,5 @@ if(TARGET uwb_real_data AND TARGET uwb_calibrator_node AND TARGET uwb_localizer_
     gtest_discover_tests(test_real_tiers_tags_dds DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration TIMEOUT 120)
   endif()
 endif()
+# Not in a unity batch: each file has its own kDomain.
+set_source_files_properties(lias_taped_dds_test.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
