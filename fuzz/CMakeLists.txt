@@ -47,6 +47,8 @@ uwb_fuzzer(sessions)
 if(TARGET uwb_bag)
   find_package(SQLite3 REQUIRED)
   add_library(uwb_bag_fuzz_objects STATIC ${UWB_BAG_SOURCES})
+  # One unit per file, as bag/ builds them (their file-local helpers clash in a unity batch).
+  set_target_properties(uwb_bag_fuzz_objects PROPERTIES UNITY_BUILD OFF)
   target_include_directories(uwb_bag_fuzz_objects PUBLIC ${UWB_BAG_INCLUDE_DIR})
   target_link_libraries(uwb_bag_fuzz_objects PUBLIC yaml-cpp SQLite::SQLite3)
   target_compile_options(uwb_bag_fuzz_objects PUBLIC -fsanitize=fuzzer-no-link ${UWB_FUZZ_SANITIZERS})
