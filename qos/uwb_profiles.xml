@@ -546,7 +546,7 @@
       </qos>
     </data_reader>
     <!-- /uwb/localizer/shards (diagnostic_msgs/msg/DiagnosticStatus, beside the contract): each
-         localizer shard says ten times a second that it is there; one not heard from for 0.5 s is
+         localizer shard says every 30 ms that it is there; one not heard from for 0.15 s is
          gone, and the others take its tags (uwb/dds/presence.hpp says why not DDS liveliness).
          Transient local, keep last 1: a shard that starts hears the others' last word at once. -->
     <data_writer profile_name="localizer_shards_writer">

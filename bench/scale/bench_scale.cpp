@@ -3,11 +3,13 @@
 // resident memory of every process sampled from /proc once a second.
 //
 //   bench_scale [--anchors 64] [--tags 1000] [--rate-hz 10] [--duration-s 60] [--devices-per-bridge 50] [--shards 1]
+//               [--kill-shard K --kill-at-s 20 --restart-at-s 40] [--devices-netns NS] [--shard-netns NS,NS,...]
 //               [--json FILE] [--markdown FILE] [--plot-dir DIR] [--plot-name NAME] [--link-base DIR]
 //
 // Exit 0 when the run was measured (the goal is reported, not enforced: the machine may be shared),
 // 1 when the pipeline could not be set up, 2 on bad options.
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <csignal>
@@ -25,6 +27,7 @@
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <diagnostic_msgs/msg/DiagnosticStatusPubSubTypes.h>
 #include <uwb_msgs/msg/AnchorMapPubSubTypes.h>
 
 #include "domains.hpp"
@@ -35,6 +38,7 @@
 #include "scale_deployment.hpp"
 #include "scale_report.hpp"
 #include "uwb/dds/convert.hpp"
+#include "uwb/dds/reader.hpp"
 #include "uwb/dds/stamp.hpp"
 #include "uwb/dds/tag_shards.hpp"
 #include "uwb/dds/writer.hpp"
@@ -71,7 +75,24 @@ struct Options {
   std::string log_level = "warn";
   int reader_depth = 20000;
   std::string qos_profiles;
+  // Takeover: kill -9 of shard `kill_shard` at `kill_at_s` into the window, started again at
+  // `restart_at_s`; each opens a takeover window of `takeover_s`.
+  int kill_shard = -1;
+  double kill_at_s = 20, restart_at_s = 40, takeover_s = 1.0;
+  // Several hosts: uwb_sim and the bridges run in network namespace `devices_netns`, shard K in
+  // shard_netns[K] (`ip netns exec`); empty: here.
+  std::string devices_netns;
+  std::vector<std::string> shard_netns;
 };
+
+// `program args` as it runs in network namespace `ns` (nothing when `ns` is empty).
+std::pair<std::string, std::vector<std::string>> in_netns(const std::string& ns, const std::string& program,
+                                                          std::vector<std::string> args) {
+  if (ns.empty()) return {program, std::move(args)};
+  std::vector<std::string> wrapped{"netns", "exec", ns, uwb::test::bin_dir() + "/" + program};
+  wrapped.insert(wrapped.end(), args.begin(), args.end());
+  return {"/usr/sbin/ip", wrapped};
+}
 
 bool all_exist(const std::vector<std::string>& paths) {
   return std::all_of(paths.begin(), paths.end(), [](const std::string& p) { return fs::exists(p); });
@@ -135,13 +156,26 @@ int run(const Options& o, const std::string& command) {
   r.max_anchors = layout.max_anchors;
   r.reader_depth = o.reader_depth;
   r.shards = layout.shards;
+  r.kill_shard = o.kill_shard;
+  r.netns = !o.devices_netns.empty() || !o.shard_netns.empty();
   r.cores = static_cast<int>(std::thread::hardware_concurrency());
   r.load_average_start = load_average();
 
   const auto launch = std::chrono::steady_clock::now();
   Pipeline pipe;
-  pipe.sim = std::make_unique<uwb::test::Process>("uwb_sim", std::vector<std::string>{"--config", cfg, "--log-level", o.log_level},
-                                                  dir.file("sim.log"), env);
+  auto spawn = [&](const std::string& ns, const std::string& program, std::vector<std::string> args,
+                   const std::string& log) {
+    auto [exe, argv] = in_netns(ns, program, std::move(args));
+    return std::make_unique<uwb::test::Process>(exe, argv, dir.file(log), env);
+  };
+  int shard_starts = 0;
+  auto start_shard = [&](int k) {
+    std::vector<std::string> args{"--config", cfg, "--log-level", o.log_level};
+    if (layout.shards > 1) args.insert(args.end(), {"--shard", std::to_string(k)});
+    const std::string ns = o.shard_netns.empty() ? "" : o.shard_netns[static_cast<std::size_t>(k) % o.shard_netns.size()];
+    return spawn(ns, "uwb_localizer", args, fmt::format("localizer{}_{}.log", k, ++shard_starts));
+  };
+  pipe.sim = spawn(o.devices_netns, "uwb_sim", {"--config", cfg, "--log-level", o.log_level}, "sim.log");
   if (!uwb::test::eventually([&] { return all_exist(dep.tag_ports) || !pipe.sim->running(); }, 60s) ||
       !pipe.sim->running()) {
     std::fprintf(stderr, "bench_scale: uwb_sim did not create the %d ports:\n%s\n", layout.tags,
@@ -156,16 +190,10 @@ int run(const Options& o, const std::string& command) {
       args.push_back("--device");
       args.push_back(dep.tag_ports[i]);
     }
-    pipe.bridges.push_back(std::make_unique<uwb::test::Process>(
-        "uwb_bridge", args, dir.file(fmt::format("bridge{}.log", pipe.bridges.size() + 1)), env));
+    pipe.bridges.push_back(spawn(o.devices_netns, "uwb_bridge", args, fmt::format("bridge{}.log", pipe.bridges.size() + 1)));
   }
   r.bridges = static_cast<int>(pipe.bridges.size());
-  for (int k = 0; k < layout.shards; ++k) {
-    std::vector<std::string> args{"--config", cfg, "--log-level", o.log_level};
-    if (layout.shards > 1) args.insert(args.end(), {"--shard", std::to_string(k)});
-    pipe.localizers.push_back(
-        std::make_unique<uwb::test::Process>("uwb_localizer", args, dir.file(fmt::format("localizer{}.log", k)), env));
-  }
+  for (int k = 0; k < layout.shards; ++k) pipe.localizers.push_back(start_shard(k));
 
   std::vector<uwb::bench::ProcSampler::Watched> watched{{"uwb_sim", pipe.sim->pid()}};
   for (std::size_t i = 0; i < pipe.bridges.size(); ++i)
@@ -185,6 +213,24 @@ int run(const Options& o, const std::string& command) {
     tally.add(f.tag(), uwb::dds::to_seconds(f.header().stamp()), unix_now());
   });
   maps.publish(anchor_map(dep));  // transient local: the localizer gets it whenever it matches
+  // A restarted shard takes its tags back when it says it is there (it has the map): the second
+  // takeover window opens then, not when its process was started (discovery takes ~1 s across
+  // hosts, and until then the others serve its tags as before).
+  std::atomic<bool> awaiting_return{false};
+  std::atomic<double> returned_at{0.0};
+  uwb::dds::Reader<diagnostic_msgs::msg::DiagnosticStatusPubSubType> shard_presence(
+      participant, uwb::dds::kLocalizerShards, [&](const diagnostic_msgs::msg::DiagnosticStatus& st) {
+        if (!awaiting_return.load()) return;
+        for (const auto& kv : st.values())
+          if (kv.key() == "shard" && kv.value() == std::to_string(o.kill_shard) && awaiting_return.exchange(false)) {
+            // It says so before its first fix; updates stamped up to the pipeline's latency before
+            // were still in flight: the window opens kInFlight before the word arrived.
+            constexpr double kInFlight = 0.1;
+            const double now = unix_now();
+            tally.add_takeover_window(now - kInFlight, now - kInFlight + o.takeover_s);
+            returned_at = now;
+          }
+      });
 
   // Up: every tag has delivered a fix (all bridges have opened, entered the shell, started lec).
   std::fprintf(stderr, "bench_scale: %d anchors, %d tags at %g Hz, %d bridges; waiting for every tag's first fix\n",
@@ -220,10 +266,31 @@ int run(const Options& o, const std::string& command) {
   const auto window_end = std::chrono::steady_clock::now() +
                           std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(o.duration_s));
   last_report = std::chrono::steady_clock::now();
+  uwb::test::Process* killed = nullptr;  // the shard killed on purpose, until it is started again
+  bool restarted = false;
   while (std::chrono::steady_clock::now() < window_end) {
     const auto left = window_end - std::chrono::steady_clock::now();
-    std::this_thread::sleep_for(std::min<std::chrono::steady_clock::duration>(200ms, left));
-    for (auto* p : pipe.all()) crashed = crashed || !p->running();
+    std::this_thread::sleep_for(std::min<std::chrono::steady_clock::duration>(50ms, left));
+    if (o.kill_shard >= 0) {
+      auto& shard = pipe.localizers[static_cast<std::size_t>(o.kill_shard)];
+      const double now = unix_now();
+      if (killed == nullptr && !restarted && now - begin_unix >= o.kill_at_s) {
+        tally.add_takeover_window(now, now + o.takeover_s);
+        shard->signal(SIGKILL);
+        shard->wait(5000ms);
+        killed = shard.get();
+        r.killed_at_s = now - begin_unix;
+        std::fprintf(stderr, "bench_scale: shard %d killed (-9) at %.2f s\n", o.kill_shard, r.killed_at_s);
+      } else if (killed != nullptr && now - begin_unix >= o.restart_at_s) {
+        awaiting_return = true;
+        shard = start_shard(o.kill_shard);
+        killed = nullptr;
+        restarted = true;
+        r.restarted_at_s = now - begin_unix;
+        std::fprintf(stderr, "bench_scale: shard %d started again at %.2f s\n", o.kill_shard, r.restarted_at_s);
+      }
+    }
+    for (auto* p : pipe.all()) crashed = crashed || (p != killed && !p->running());
     if (std::chrono::steady_clock::now() - last_report > 30s) {
       last_report = std::chrono::steady_clock::now();
       const double elapsed = unix_now() - begin_unix;
@@ -233,6 +300,7 @@ int run(const Options& o, const std::string& command) {
                    static_cast<unsigned long long>(in), static_cast<double>(in) / (elapsed * layout.rate_hz * layout.tags));
     }
   }
+  if (returned_at.load() > 0) r.returned_at_s = returned_at.load() - begin_unix;
   const double end_axis = sampler.now_s();
   std::this_thread::sleep_for(2s);  // fixes stamped in the window still in flight
   sampler.stop();
@@ -246,6 +314,9 @@ int run(const Options& o, const std::string& command) {
   for (const auto& t : per_tag) {
     r.fixes_delivered += t.in_window;
     r.fixes_missing_gaps += t.missing;
+    r.fixes_missing_in_takeover += t.missing_in_takeover;
+    r.fixes_repeated += t.repeated;
+    r.fixes_repeated_in_takeover += t.repeated_in_takeover;
     r.per_tag_min = std::min(r.per_tag_min, t.in_window);
     if (t.in_window + 1 < r.per_tag_due) ++r.tags_short;
   }
@@ -258,8 +329,8 @@ int run(const Options& o, const std::string& command) {
     names.push_back(watched[i].name);
     r.processes.push_back(uwb::bench::summarize(watched[i].name, samples, i, begin_axis, end_axis));
   }
-  // Each localizer's fixes: those of the tags its shard serves (all shards stay up in the window).
-  for (std::size_t t = 0; t < per_tag.size(); ++t) {
+  // Each localizer's fixes: those of the tags its shard serves (when all shards stay up).
+  for (std::size_t t = 0; o.kill_shard < 0 && t < per_tag.size(); ++t) {
     const int k = layout.shards == 1 ? 0 : uwb::dds::shard_of(dep.tag_ids[t], uwb::dds::all_shards(layout.shards));
     for (auto& p : r.processes)
       if (p.name == localizer_name(k, layout.shards)) p.fixes += per_tag[t].in_window;
@@ -288,6 +359,9 @@ int run(const Options& o, const std::string& command) {
               static_cast<unsigned long long>(r.fixes_due), static_cast<unsigned long long>(r.fixes_delivered),
               r.delivered_ratio, static_cast<unsigned long long>(r.per_tag_min),
               static_cast<unsigned long long>(r.per_tag_due), static_cast<unsigned long long>(r.fixes_missing_gaps));
+  std::printf("fixed twice: %llu; in the takeover windows: missing %llu, fixed twice %llu\n",
+              static_cast<unsigned long long>(r.fixes_repeated), static_cast<unsigned long long>(r.fixes_missing_in_takeover),
+              static_cast<unsigned long long>(r.fixes_repeated_in_takeover));
   std::printf("latency bridge read -> fix here: p50 %.2f ms, p99 %.2f ms, max %.1f ms\n", r.latency.p50_ms,
               r.latency.p99_ms, r.latency.max_ms);
   std::printf("%-26s %8s %10s %10s %10s %12s\n", "process", "CPU %", "RSS0 MiB", "RSS1 MiB", "max MiB", "MiB/min");
@@ -328,6 +402,15 @@ int main(int argc, char** argv) {
   cli.add_option("--shards", o.layout.shards, "uwb_localizer processes sharing the tags (localizer.shards)")
       ->capture_default_str()
       ->check(CLI::Range(1, 64));
+  cli.add_option("--kill-shard", o.kill_shard, "kill -9 this shard during the window (-1: none)")
+      ->capture_default_str()
+      ->check(CLI::Range(-1, 63));
+  cli.add_option("--kill-at-s", o.kill_at_s, "when, into the window")->capture_default_str();
+  cli.add_option("--restart-at-s", o.restart_at_s, "when the killed shard starts again")->capture_default_str();
+  cli.add_option("--takeover-s", o.takeover_s, "how long after a kill or restart fixes may be missing or twice")
+      ->capture_default_str();
+  cli.add_option("--devices-netns", o.devices_netns, "network namespace of uwb_sim and the bridges (ip netns exec)");
+  cli.add_option("--shard-netns", o.shard_netns, "network namespace of each shard, in shard order")->delimiter(',');
   cli.add_option("--startup-timeout-s", o.startup_timeout_s, "how long every tag may take to deliver a fix")
       ->capture_default_str();
   cli.add_option("--domain", o.layout.domain_id, "DDS domain id")->capture_default_str()->check(CLI::Range(0, 232));
@@ -349,6 +432,14 @@ int main(int argc, char** argv) {
   CLI11_PARSE(cli, argc, argv);
   std::string command = "bench_scale";
   for (int i = 1; i < argc; ++i) command += std::string(" ") + argv[i];
+  if (o.kill_shard >= o.layout.shards) {
+    std::fprintf(stderr, "bench_scale: --kill-shard %d: there are %d shards\n", o.kill_shard, o.layout.shards);
+    return 2;
+  }
+  if (o.kill_shard >= 0 && !(o.kill_at_s > 0 && o.restart_at_s > o.kill_at_s && o.restart_at_s < o.duration_s)) {
+    std::fprintf(stderr, "bench_scale: expected 0 < --kill-at-s < --restart-at-s < --duration-s\n");
+    return 2;
+  }
   try {
     return run(o, command);
   } catch (const std::invalid_argument& e) {

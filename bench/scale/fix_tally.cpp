@@ -16,6 +16,16 @@ void FixTally::set_window(double begin_s, double end_s) {
   end_s_ = end_s;
 }
 
+void FixTally::add_takeover_window(double begin_s, double end_s) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  takeovers_.emplace_back(begin_s, end_s);
+}
+
+bool FixTally::in_takeover(double from_s, double to_s) const {
+  return std::any_of(takeovers_.begin(), takeovers_.end(),
+                     [&](const auto& w) { return from_s < w.second && to_s >= w.first; });
+}
+
 void FixTally::add(uint16_t tag, double stamp_s, double received_s) {
   std::lock_guard<std::mutex> lock(mutex_);
   ++total_;
@@ -32,8 +42,15 @@ void FixTally::add(uint16_t tag, double stamp_s, double received_s) {
     // A gap longer than 1.5 periods inside the window: the updates between are missing.
     const double from = std::max(t.last_stamp_s, begin_s_);
     const double gap = stamp_s - from;
-    if (t.last_stamp_s > 0 && gap > 1.5 * period_s_)
-      t.missing += static_cast<uint64_t>(std::llround(gap / period_s_)) - 1;
+    if (t.last_stamp_s > 0 && gap > 1.5 * period_s_) {
+      const auto n = static_cast<uint64_t>(std::llround(gap / period_s_)) - 1;
+      t.missing += n;
+      if (in_takeover(from, stamp_s)) t.missing_in_takeover += n;
+    }
+    if (t.last_stamp_s > 0 && stamp_s <= t.last_stamp_s) {
+      if (in_takeover(stamp_s, stamp_s)) ++t.repeated_in_takeover;
+      else ++t.repeated;
+    }
     const double ms = std::max(0.0, (received_s - stamp_s) * 1e3);
     latency_bins_[std::min(kBins - 1, static_cast<std::size_t>(ms / kBinMs))]++;
     ++latency_n_;

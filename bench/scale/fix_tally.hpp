@@ -6,6 +6,7 @@
 #include <array>
 #include <cstdint>
 #include <mutex>
+#include <utility>
 #include <unordered_map>
 #include <vector>
 
@@ -15,6 +16,10 @@ struct TagTally {
   uint64_t seen = 0;          // every fix, in or out of the window
   uint64_t in_window = 0;
   uint64_t missing = 0;       // inferred from stamp spacing inside the window (> 1.5 periods)
+  // Of those: in a gap that touches a takeover window (add_takeover_window), and the fixes that
+  // repeat an update already fixed (a stamp not after the tag's last), outside and inside them.
+  uint64_t missing_in_takeover = 0;
+  uint64_t repeated = 0, repeated_in_takeover = 0;
   double last_stamp_s = 0;
 };
 
@@ -29,6 +34,9 @@ class FixTally {
 
   // Sets the window [begin, end) in Unix seconds; fixes counted so far are not in it.
   void set_window(double begin_s, double end_s);
+  // [begin, end) in Unix seconds: a localizer shard killed or restarted, when a tag may be fixed
+  // twice or not at all (counted apart: *_in_takeover).
+  void add_takeover_window(double begin_s, double end_s);
   // One fix of `tag` stamped `stamp_s`, received at `received_s` (both Unix seconds).
   void add(uint16_t tag, double stamp_s, double received_s);
 
@@ -43,7 +51,9 @@ class FixTally {
   static constexpr std::size_t kBins = 200000;  // 10 s; later ones land in the last bin
   mutable std::mutex mutex_;
   double period_s_;
+  bool in_takeover(double from_s, double to_s) const;  // [from, to] touches a takeover window
   double begin_s_ = 1e300, end_s_ = 1e300;
+  std::vector<std::pair<double, double>> takeovers_;
   std::unordered_map<uint16_t, std::size_t> index_;
   std::vector<TagTally> tally_;
   std::vector<uint32_t> latency_bins_;

@@ -66,6 +66,12 @@ void write_json(const ScaleResult& r, const std::string& file) {
   j["fixes_delivered"] = r.fixes_delivered;
   j["delivered_ratio"] = r.delivered_ratio;
   j["fixes_missing_from_gaps"] = r.fixes_missing_gaps;
+  j["fixes_repeated"] = r.fixes_repeated;
+  if (r.kill_shard >= 0)
+    j["takeover"] = {{"shard", r.kill_shard}, {"killed_at_s", r.killed_at_s}, {"restarted_at_s", r.restarted_at_s},
+                     {"returned_at_s", r.returned_at_s},
+                     {"missing_in_windows", r.fixes_missing_in_takeover},
+                     {"repeated_in_windows", r.fixes_repeated_in_takeover}};
   j["per_tag"] = {{"due", r.per_tag_due}, {"min", r.per_tag_min}, {"min_ratio", r.per_tag_min_ratio},
                   {"tags_short", r.tags_short}};
   j["latency_ms"] = {{"n", r.latency.n}, {"p50", r.latency.p50_ms}, {"p99", r.latency.p99_ms},
@@ -85,11 +91,21 @@ void write_json(const ScaleResult& r, const std::string& file) {
   open_out(file) << j.dump(2) << "\n";
 }
 
+static double shards_cpu_s(const ScaleResult& r) {
+  double s = 0;
+  for (const ProcessSummary& p : r.processes)
+    if (p.name.rfind("uwb_localizer", 0) == 0) s += p.cpu_s;
+  return s;
+}
+
 void write_markdown(const ScaleResult& r, const std::string& file) {
   std::ofstream f = open_out(file);
   f << fmt::format("## Scale: {} anchors, {} tags at {:g} Hz for {:g} s\n\n", r.anchors, r.tags, r.rate_hz,
                    r.duration_s);
-  f << "Real processes over loopback DDS: `uwb_sim` emulates the tags (Decawave PANS, shell `lec` stream; each "
+  f << (r.netns ? "Real processes on several emulated hosts (network namespaces; `uwb_sim` and the bridges on one, "
+                  "each shard on its own, the benchmark on another): `uwb_sim`"
+                : "Real processes over loopback DDS: `uwb_sim`")
+    << " emulates the tags (Decawave PANS, shell `lec` stream; each "
        "tag ranges to its nearest "
     << r.max_anchors << " anchors), " << r.bridges << " `uwb_bridge` processes of up to " << r.devices_per_bridge
     << " devices each, "
@@ -113,8 +129,19 @@ void write_markdown(const ScaleResult& r, const std::string& file) {
                    r.per_tag_min_ratio);
   f << fmt::format("| tags short of due (by more than 1) | {} |\n", r.tags_short);
   f << fmt::format("| fixes missing from stamp gaps (> 1.5 periods) | {} |\n", r.fixes_missing_gaps);
+  f << fmt::format("| updates fixed twice | {} |\n", r.fixes_repeated);
+  if (r.kill_shard >= 0)
+    f << fmt::format("| shard {} killed (-9) at {:.2f} s, started again at {:.2f} s, back (its first word on "
+                     "/uwb/localizer/shards) at {:.2f} s: in the takeover windows after the kill and after it was "
+                     "back, missing / fixed twice | {} / {} |\n",
+                     r.kill_shard, r.killed_at_s, r.restarted_at_s, r.returned_at_s, r.fixes_missing_in_takeover,
+                     r.fixes_repeated_in_takeover);
   f << fmt::format("| latency bridge read -> fix received, p50 / p99 / max | {:.2f} / {:.2f} / {:.1f} ms |\n",
                    r.latency.p50_ms, r.latency.p99_ms, r.latency.max_ms);
+  if (r.kill_shard >= 0)
+    f << fmt::format("| all shards' CPU per fix delivered (shard {}'s first process until the kill; the restarted one "
+                     "is not sampled) | {:.1f} µs |\n",
+                     r.kill_shard, 1e6 * shards_cpu_s(r) / static_cast<double>(r.fixes_delivered));
   for (const ProcessSummary& p : r.processes)
     if (p.fixes > 0)
       f << fmt::format("| **{} CPU per fix delivered** | **{:.1f} µs** ({} fixes) |\n", p.name, 1e6 * p.cpu_s / p.fixes,

@@ -28,6 +28,12 @@ struct ScaleResult {
   double startup_s = 0;          // launch -> every tag had a fix (the window starts there)
   std::size_t tags_up = 0;       // tags with a fix when the window started
   uint64_t fixes_due = 0, fixes_delivered = 0, fixes_missing_gaps = 0;
+  // Takeover (--kill-shard): fixes of an update already fixed, and what the takeover windows hold.
+  uint64_t fixes_repeated = 0, fixes_missing_in_takeover = 0, fixes_repeated_in_takeover = 0;
+  int kill_shard = -1;
+  bool netns = false;  // the processes ran in network namespaces (hosts), not all on loopback
+  double killed_at_s = 0, restarted_at_s = 0;  // into the window
+  double returned_at_s = 0;  // the restarted shard's first word on /uwb/localizer/shards (0: none)
   double delivered_ratio = 0;
   double per_tag_min_ratio = 0;
   uint64_t per_tag_min = 0, per_tag_due = 0;

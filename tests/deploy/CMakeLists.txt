@@ -20,6 +20,11 @@ uwb_deploy_test(Deploy.SeveralHostsDiscoveryServer several_hosts_test.sh discove
 uwb_deploy_test(Deploy.ShmTrapSharedMemoryProfileDetected shm_trap_test.sh shared_memory 182)
 uwb_deploy_test(Deploy.ShmTrapUdpOnlyWorks shm_trap_test.sh udp_only 183)
 uwb_deploy_test(Deploy.ShmTrapDefaultProfileWorks shm_trap_test.sh default 184)
+# Localizer shards on three hosts, one killed and started again (issue #27; 188: the short run,
+# 189: the issue's 600 tags for 60 s, run by hand).
+if(UWB_BUILD_BENCH)  # bench_scale (bench/scale) runs it; bench/ is added after tests/
+  uwb_deploy_test(Deploy.ShardsOnThreeHostsTakeOver shard_hosts_test.sh 188)
+endif()
 
 # The trap detector itself, in one process (fast; not netns).
 add_executable(test_shared_memory_check shared_memory_check_test.cpp)

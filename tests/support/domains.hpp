@@ -40,6 +40,7 @@ inline constexpr int kDeployShmTrapSharedMemory = 182;
 inline constexpr int kDeployShmTrapUdpOnly = 183;
 inline constexpr int kDeployShmTrapDefault = 184;
 inline constexpr int kDeployShmCheck = 185;  // 185-187: tests/deploy/shared_memory_check_test.cpp
+inline constexpr int kDeployShardsOnHosts = 188;  // tests/deploy/shard_hosts_test.sh (189: its long run)
 // tests/faults (170-179): bad input over DDS, kill -9 under the supervisor.
 inline constexpr int kFaultsCalibratorInput = 170;
 inline constexpr int kFaultsLocalizerInput = 171;

@@ -20,9 +20,12 @@ namespace uwb::localizer_node {
 
 class ShardServing {
  public:
-  static constexpr std::chrono::milliseconds kTick{50};
-  static constexpr std::chrono::milliseconds kAnnouncePeriod{100};
-  static constexpr std::chrono::milliseconds kLease{500};
+  // Every update of a gone shard's tags until the others notice is lost: with a third of 600 tags
+  // at 10 Hz that is 2000 updates a second, so noticing within ~0.17 s keeps a kill to < 0.1 % of
+  // a minute's updates. Five announcements fit in a lease: a busy shard is not taken for gone.
+  static constexpr std::chrono::milliseconds kTick{10};
+  static constexpr std::chrono::milliseconds kAnnouncePeriod{30};
+  static constexpr std::chrono::milliseconds kLease{150};
 
   using OnChange = std::function<void(dds::ShardMask alive)>;
   // `on_change` is called once from the constructor with the first view, then on the thread.
@@ -33,9 +36,11 @@ class ShardServing {
   ShardServing& operator=(const ShardServing&) = delete;
 
   dds::ShardMask alive() const { return alive_.load(); }
-  // The shard can fix its tags (it has a map): from now on it says so, and the others leave its
-  // tags to it.
-  void ready() { ready_ = true; }
+  // The shard can fix its tags (it has a map): it says so at once (before its first fix), then
+  // every kAnnouncePeriod, and the others leave its tags to it.
+  void ready() {
+    if (!ready_.exchange(true)) presence_.announce();
+  }
 
  private:
   void run();
