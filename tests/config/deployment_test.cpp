@@ -319,3 +319,16 @@ TEST(Deployment, TfSection) {
 }
 
 }  // namespace
+
+// Every deployment file the repository ships loads: checking every key refuses none of them.
+// (deploy/security.yaml also needs the keys scripts/make_security.sh writes: only its keys count.)
+TEST(DeploymentFiles, TheRepositorysOwnFilesLoad) {
+  for (const char* file : {"deploy/demo.yaml", "deploy/compose.deployment.yaml"})
+    EXPECT_NO_THROW(uwb::config::load_deployment(std::filesystem::path(UWB_SOURCE_DIR) / file)) << file;
+  try {
+    uwb::config::load_deployment(std::filesystem::path(UWB_SOURCE_DIR) / "deploy/security.yaml");
+  } catch (const uwb::config::ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()).find("unknown key"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("security.keys: no such folder"), std::string::npos) << e.what();
+  }
+}

@@ -50,6 +50,9 @@ TEST(DeploymentFileMistakes, EveryExecutableExitsTwoWithOneLineNamingTheKey) {
       {"duplicate id", "anchors:\n  - id: 1\n  - id: 2\n  - id: 1\n", "", "anchors[2].id: duplicate anchor id 1"},
       {"tag height", kAnchors, "localizer: {tag_height: high}\n", "localizer.tag_height"},
       {"unknown protocol", kAnchors, "devices:\n  - {port: /dev/x, protocol: pozyx, id: 1}\n", "devices[0].protocol"},
+      // A misspelled key (issue #26), and one of the localizer's keys out of range.
+      {"misspelled key", kAnchors, "calibrator: {perod_s: 10}\n", "calibrator.perod_s: unknown key (did you mean period_s?)"},
+      {"shards", kAnchors, "localizer: {shards: 0}\n", "localizer.shards"},
   };
   int runs = 0;
   for (size_t m = 0; m < mistakes.size(); ++m) {
@@ -70,7 +73,7 @@ TEST(DeploymentFileMistakes, EveryExecutableExitsTwoWithOneLineNamingTheKey) {
       EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 1) << program << ", " << mistakes[m].name << ": " << out;
     }
   }
-  EXPECT_EQ(runs, 25);
+  EXPECT_EQ(runs, 35);
 
   // No such file, and a bad ROS_DOMAIN_ID: one line too.
   for (const char* program : kPrograms) {

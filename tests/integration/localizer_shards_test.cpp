@@ -248,3 +248,15 @@ TEST(LocalizerShards, AKilledShardsTagsAreTakenWithinASecondAndHandedBack) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(LocalizerShards, AShardOutsideTheDeploymentExitsTwoWithOneLine) {
+  uwb::test::TempDir dir("localizer_shards_cli");
+  const std::string cfg = dir.write("deploy.yaml", deployment(uwb::test::domain::kLocalizerShards));
+  const auto [status, out] = uwb::test::run("uwb_localizer", {"--config", cfg, "--shard", "3"});
+  EXPECT_EQ(status, 2) << out;
+  EXPECT_EQ(out, "uwb_localizer: --shard 3: localizer.shards is 3, so the shard must be in 0..2\n");
+}
+
+}  // namespace
