@@ -33,7 +33,7 @@ void ShardServing::run() {
     }
     view_.set_others_alive(presence_.others_alive(now));
     const dds::ShardMask alive = view_.alive(now);
-    if (alive == alive_.load()) continue;
+    if (alive == alive_) continue;
     alive_ = alive;
     lock.unlock();
     on_change_(alive);

@@ -35,7 +35,6 @@ class ShardServing {
   ShardServing(const ShardServing&) = delete;
   ShardServing& operator=(const ShardServing&) = delete;
 
-  dds::ShardMask alive() const { return alive_.load(); }
   // The shard can fix its tags (it has a map): it says so at once (before its first fix), then
   // every kAnnouncePeriod, and the others leave its tags to it.
   void ready() {
@@ -48,7 +47,7 @@ class ShardServing {
   ShardView view_;
   OnChange on_change_;
   dds::Presence presence_;
-  std::atomic<dds::ShardMask> alive_{0};
+  dds::ShardMask alive_ = 0;  // the last view handed to on_change_ (the constructor, then the thread)
   std::atomic<bool> ready_{false};
   std::mutex mutex_;
   std::condition_variable wake_;

@@ -19,10 +19,6 @@ class ShardView {
 
   void set_others_alive(dds::ShardMask others) { others_ = others; }
   dds::ShardMask alive(Clock::time_point now) const;
-  // When the grace ends (alive() may change then without a presence event).
-  Clock::time_point grace_end() const { return grace_end_; }
-  int shard() const { return shard_; }
-  int shards() const { return shards_; }
 
  private:
   int shard_;
