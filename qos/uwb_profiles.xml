@@ -142,6 +142,18 @@
         </durability>
       </qos>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+      <!-- NACK suppression 5 ms (Fast DDS: 0), on the high-rate writers. Fast DDS 2.9 re-arms each
+           reliable reader's suppression timer with every sample sent; at 0 it has fired before the
+           next one, so every sample woke the writer's event thread and contended for the writer's
+           lock: a third of uwb_localizer's CPU at 10 000 fixes a second (docs/performance.md).
+           Armed for 5 ms, it wakes at most 200 times a second per reader; a NACK for a sample sent
+           within it waits for the next heartbeat's answer, a few milliseconds. -->
+      <times>
+        <nackSupressionDuration>
+          <sec>0</sec>
+          <nanosec>5000000</nanosec>
+        </nackSupressionDuration>
+      </times>
     </data_writer>
     <!-- /uwb/ranges: volatile, keep last 100 -->
     <data_reader profile_name="ranges_reader">
@@ -361,6 +373,12 @@
       <!-- Not preallocated: fastddsgen bounds TFMessage at 100 transforms of 255-character frame
            names, and 100 such samples would take 6 MB for messages of a few hundred bytes. -->
       <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
+      <times>  <!-- NACK suppression 5 ms: see ranges_writer -->
+        <nackSupressionDuration>
+          <sec>0</sec>
+          <nanosec>5000000</nanosec>
+        </nackSupressionDuration>
+      </times>
     </data_writer>
     <!-- /tf: volatile, keep last 100 -->
     <data_reader profile_name="tf_reader">
@@ -457,6 +475,12 @@
         </durability>
       </qos>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+      <times>  <!-- NACK suppression 5 ms: see ranges_writer -->
+        <nackSupressionDuration>
+          <sec>0</sec>
+          <nanosec>5000000</nanosec>
+        </nackSupressionDuration>
+      </times>
     </data_writer>
     <!-- /uwb/tags: volatile, keep last 100 -->
     <data_reader profile_name="tags_reader">
@@ -492,6 +516,12 @@
         </durability>
       </qos>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+      <times>  <!-- NACK suppression 5 ms: see ranges_writer -->
+        <nackSupressionDuration>
+          <sec>0</sec>
+          <nanosec>5000000</nanosec>
+        </nackSupressionDuration>
+      </times>
     </data_writer>
     <!-- /uwb/tags/tag_<hex4>/pose: volatile, keep last 10 -->
     <data_reader profile_name="tag_pose_reader">

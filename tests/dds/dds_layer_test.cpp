@@ -15,6 +15,7 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <geometry_msgs/msg/PoseWithCovarianceStampedPubSubTypes.h>
 #include <uwb_msgs/msg/AnchorMapPubSubTypes.h>
 #include <uwb_msgs/msg/CalibrationCommandPubSubTypes.h>
 #include <uwb_msgs/msg/CalibrationStatusPubSubTypes.h>
@@ -27,6 +28,7 @@
 #include "process.hpp"
 #include "uwb/dds/diagnostics.hpp"
 #include "uwb/dds/reader.hpp"
+#include "uwb/dds/topics.hpp"
 #include "uwb/dds/writer.hpp"
 
 namespace {
@@ -159,6 +161,35 @@ TEST(DdsLayer, TransientLocalWritersHeartbeatFastForLateJoiners) {
   const auto hb = w.raw()->get_qos().reliable_writer_qos().times.heartbeatPeriod;
   EXPECT_EQ(hb.seconds, 0);
   EXPECT_NEAR(hb.nanosec, 200000000u, 1000u);
+}
+
+// Fast DDS 2.9's reliable writer re-arms each matched reader's NACK suppression timer with every
+// sample; at its default 0 the timer has fired by the next sample, so every sample woke the writer's
+// event thread (issue #27: a third of the localizer's CPU at 10 000 fixes/s). The high-rate
+// writers keep it armed for a few milliseconds instead; the others keep Fast DDS's default.
+constexpr uint32_t kHighRateNackSuppressionNs = 5000000;  // qos/uwb_profiles.xml
+
+template <typename T>
+eprosima::fastrtps::Duration_t nack_suppression(uwb::dds::Participant& p, const uwb::dds::TopicSpec& spec) {
+  uwb::dds::Writer<T> w(p, spec);
+  return w.raw()->get_qos().reliable_writer_qos().times.nackSupressionDuration;
+}
+
+TEST(DdsLayer, HighRateWritersSuppressNacksForAFewMilliseconds) {
+  uwb::dds::Participant p(options());
+  for (const auto& d : {nack_suppression<msg::RangeArrayPubSubType>(p, uwb::dds::kRanges),
+                        nack_suppression<msg::TagFixPubSubType>(p, uwb::dds::kTags),
+                        nack_suppression<tf2_msgs::msg::TFMessagePubSubType>(p, uwb::dds::kTf)}) {
+    EXPECT_EQ(d.seconds, 0);
+    EXPECT_NEAR(d.nanosec, kHighRateNackSuppressionNs, 1000u);
+  }
+  uwb::dds::Writer<geometry_msgs::msg::PoseWithCovarianceStampedPubSubType> pose(
+      p, uwb::dds::tag_pose_topic(0x1234), uwb::dds::kTagPoseProfile);
+  EXPECT_NEAR(pose.raw()->get_qos().reliable_writer_qos().times.nackSupressionDuration.nanosec,
+              kHighRateNackSuppressionNs, 1000u);
+  const eprosima::fastrtps::Duration_t low_rate = nack_suppression<msg::AnchorMapPubSubType>(p, uwb::dds::kAnchors);
+  EXPECT_EQ(low_rate.seconds, 0);
+  EXPECT_EQ(low_rate.nanosec, 0u);
 }
 
 // The transports of a participant of `profile` ("" = none named): "UDPv4", "UDPv4 127.0.0.1"
