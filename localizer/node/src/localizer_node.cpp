@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <map>
 #include <optional>
 #include <set>
 #include <stdexcept>
@@ -335,16 +336,18 @@ LocalizerNode::RangeCounts LocalizerNode::collect_ranges(const std::vector<const
                                                          std::vector<localization::AnchorRange>& input) const {
   RangeCounts counts;
   input.clear();
-  std::set<uint16_t> seen;
+  std::vector<uint16_t> seen;  // a handful of anchors: a search beats a tree's allocations
+  seen.reserve(ranges.size());
   for (const msg::Range* range : ranges) {
     if (!localization::usable_distance(range->distance(), solver_.options())) {
       ++counts.invalid;
       continue;
     }
-    if (!seen.insert(range->responder()).second) {
+    if (std::find(seen.begin(), seen.end(), range->responder()) != seen.end()) {
       ++counts.duplicate;
       continue;
     }
+    seen.push_back(range->responder());
     const auto it = map.anchors.find(range->responder());
     if (it == map.anchors.end()) {
       ++counts.unknown;
@@ -358,22 +361,32 @@ LocalizerNode::RangeCounts LocalizerNode::collect_ranges(const std::vector<const
   return counts;
 }
 
+namespace {
+
+bool same_ranges(const std::vector<std::pair<uint16_t, float>>& last, const std::vector<const msg::Range*>& ranges) {
+  if (last.size() != ranges.size()) return false;
+  for (std::size_t i = 0; i < ranges.size(); ++i)
+    if (last[i].first != ranges[i]->responder() || last[i].second != ranges[i]->distance()) return false;
+  return true;
+}
+
+}  // namespace
+
 // Out of order or repeated: an update before the tag's last one, or the same update again. Two
 // different updates may share a stamp (a bridge stamps the lines of one read() alike). A last
 // stamp far ahead of the clock means the clock was set back: start over. mutex_ held.
 bool LocalizerNode::take_stamp(uint16_t tag, double stamp_s, const std::vector<const msg::Range*>& ranges) {
   if (!(stamp_s > 0.0)) return true;
-  std::vector<std::pair<uint16_t, float>> signature;
-  for (const msg::Range* range : ranges) signature.emplace_back(range->responder(), range->distance());
   LastUpdate& last = last_update_[tag];
   const bool older = stamp_s < last.stamp_s;
-  const bool repeated = stamp_s == last.stamp_s && signature == last.ranges;
+  const bool repeated = stamp_s == last.stamp_s && same_ranges(last.ranges, ranges);
   if ((older || repeated) && !dds::clock_set_back(last.stamp_s, dds::wall_now_s())) {
     ++stats_.stale_updates;
     return false;
   }
   last.stamp_s = stamp_s;
-  last.ranges = std::move(signature);
+  last.ranges.clear();  // keeps its capacity: no allocation per update
+  for (const msg::Range* range : ranges) last.ranges.emplace_back(range->responder(), range->distance());
   return true;
 }
 

@@ -13,7 +13,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
-#include <map>
+#include <unordered_map>
 #include <memory>
 #include <mutex>
 #include <utility>
@@ -112,7 +112,7 @@ class LocalizerNode {
   static constexpr double kOffsetLogPeriodS = 30.0;  // log each tag's offset estimate this often
   std::mutex offset_mutex_;  // guards offsets_, anchor_offsets_ and the log stamps
   localization::TagOffsetTracker offsets_;           // per tag: the metres its ranges read long
-  std::map<uint16_t, double> offset_logged_s_;       // stamp of each tag's last offset log line
+  std::unordered_map<uint16_t, double> offset_logged_s_;  // stamp of each tag's last offset log line
   // Per anchor: what its ranges read long beyond the map's offset, learnt from the fixes.
   const bool learn_anchor_offsets_;
   localization::AnchorOffsetLearner anchor_offsets_;
@@ -127,7 +127,7 @@ class LocalizerNode {
     double stamp_s = 0.0;                               // stamp of the last update taken
     std::vector<std::pair<uint16_t, float>> ranges;     // its (anchor, distance) pairs
   };
-  std::map<uint16_t, LastUpdate> last_update_;  // per tag
+  std::unordered_map<uint16_t, LastUpdate> last_update_;  // per tag
 
   dds::Writer<uwb_msgs::msg::TagFixPubSubType> fix_writer_;
   TagPoseWriters pose_writers_;

@@ -10,10 +10,10 @@
 
 #include <condition_variable>
 #include <cstdint>
-#include <map>
 #include <memory>
 #include <mutex>
 #include <set>
+#include <unordered_map>
 #include <thread>
 
 #include <geometry_msgs/msg/PoseWithCovarianceStampedPubSubTypes.h>
@@ -42,7 +42,7 @@ class TagPoseWriters {
   dds::Participant& participant_;
   std::mutex mutex_;  // guards writers_ (entries are never removed: their pointers stay valid), wanted_
   std::condition_variable wake_;
-  std::map<uint16_t, std::unique_ptr<PoseWriter>> writers_;
+  std::unordered_map<uint16_t, std::unique_ptr<PoseWriter>> writers_;
   std::set<uint16_t> wanted_;  // tags whose writer is not made yet
   bool stopping_ = false;
   std::thread thread_;  // last: starts when the rest exists
