@@ -256,9 +256,10 @@ and the lever rows above (`make bench`).
   echo against the raw echo measures what the layer adds (both two hops); the pipeline against the raw
   round trip adds the localizer's own work (the fix, three writes).
 - **The localizer's CPU** at 1000 tags x 10 Hz (the scale section): most of it is Fast DDS's
-  reliable write of each TagFix (`DataWriterImpl::write` → `sendto`, and a wake-up of the writer's
-  event thread per sample: about 55 % of the process in a `perf record --call-graph dwarf` of the scale
-  run), then the receive path; the solve and the anchor offset learner about 16 %. Volatile writers
+  reliable write of each TagFix (`DataWriterImpl::write` → `setsockopt` + `sendto`, about 40 % of
+  the process in a `perf record --call-graph dwarf` of the scale run), then the receive path; the
+  solve and the anchor offset learner about 15 %. A wake-up of the writer's event thread per sample
+  took as much again until the high-rate writers suppressed NACKs for 5 ms (Findings). Volatile writers
   with no matched reader (each tag's pose topic, /tf) write nothing (`Writer::publish_if_read`).
   Asynchronous TagFix writes (a flow controller thread) were measured: 32 % instead of 35 % of a core,
   but 3.5 % of the fixes lost.
