@@ -13,8 +13,8 @@
 #include <memory>
 #include <mutex>
 #include <set>
-#include <unordered_map>
 #include <thread>
+#include <unordered_map>
 
 #include <geometry_msgs/msg/PoseWithCovarianceStampedPubSubTypes.h>
 
