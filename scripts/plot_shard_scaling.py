@@ -13,13 +13,14 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 src, md, png = sys.argv[1:4]
-runs = []
+
+
 def order(path):
     parts = os.path.basename(path)[1:-5].split("_")  # s<shards>[_<run>].json
     return (int(parts[1]) if len(parts) > 1 else 1, int(parts[0]))
 
 
-rounds = []
+runs, rounds = [], []
 for f in sorted(glob.glob(os.path.join(src, "s*.json")), key=order):
     j = json.load(open(f))
     shards = [p for p in j["processes"] if p["name"].startswith("uwb_localizer")]

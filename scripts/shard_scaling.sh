@@ -4,7 +4,7 @@
 # against the shard count: docs/performance/shards.md and docs/performance/shards_cpu.png.
 #   bash scripts/shard_scaling.sh [BUILD_BIN_DIR]   (default build/bin; SHARD_BENCH_S=60, SHARD_BENCH_REPEAT=1)
 # One run of each varies a lot on a shared 2-core machine (one localizer: 16.5-33 µs per fix over
-# runs): SHARD_BENCH_REPEAT=3 runs the three configurations in turn three times, and the table
+# runs before the NACK suppression of docs/performance.md, 17-23 µs after): SHARD_BENCH_REPEAT=3 runs the three configurations in turn three times, and the table
 # gives each run.
 set -euo pipefail
 cd "$(dirname "$0")/.."
