@@ -14,6 +14,7 @@ add_library(uwb_calibration STATIC
   src/map_belief.cpp
   src/map_frame.cpp
   src/map_refiner.cpp
+  src/map_trial.cpp
   src/map_summary.cpp
   src/mds_configuration.cpp
   src/measurements.cpp

@@ -3,6 +3,8 @@
 #include "map_adjustment.hpp"
 #include "map_belief.hpp"
 
+#include "uwb/calibration/map_trial.hpp"
+
 #include "uwb/localization/localizer.hpp"
 
 #include <Eigen/Cholesky>
@@ -35,16 +37,6 @@ const char* validate_refiner_options(const RefinerOptions& o) noexcept {
 
 namespace {
 
-localization::Options fix_options(const RefinerOptions& o) {
-  localization::Options l;
-  l.dimensions = o.tag_dimensions;
-  l.tag_height = o.tag_height_m;
-  l.height_prior_sigma_m = o.tag_dimensions == 3 ? o.tag_height_sigma_m : 0.0;
-  l.systematic_sigma_m = o.systematic_sigma_m;
-  l.default_range_stddev_m = o.default_stddev_m;
-  return l;
-}
-
 constexpr double kTagOffsetPriorSigmaM = 1.0;  // a tag's own offset: found from its ranges
 
 }  // namespace
@@ -59,7 +51,7 @@ struct MapRefiner::Impl {
   std::map<std::uint16_t, double> tag_offset;             // per tag: its offset at its last fix
   const char* invalid = nullptr;                          // validate_refiner_options(options)
 
-  explicit Impl(const RefinerOptions& o) : options(o), localizer(fix_options(o)), invalid(validate_refiner_options(o)) {}
+  explicit Impl(const RefinerOptions& o) : options(o), localizer(tag_fix_options(o)), invalid(validate_refiner_options(o)) {}
 
   double range_sigma(double stddev) const {
     const double s = stddev > 0.0 ? stddev : options.default_stddev_m;

@@ -1,6 +1,7 @@
 #include "uwb/localization/anchor_offset_learner.hpp"
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 
@@ -95,10 +96,62 @@ bool AnchorOffsetLearner::set_map(const std::vector<MapAnchor>& anchors) {
            map_[it->second].range_offset_variance_m2 == anchors[k].range_offset_variance_m2;
   }
   if (same) return false;
+  if (rebase(anchors)) return false;
   const bool had_learnt = fixes_learnt_ > 0;
   map_ = anchors;
   reset();
   return had_learnt;
+}
+
+// The same anchors with other offsets (a refined map): what the fixes said is about the ranges'
+// whole offsets o_i + delta_i, so it holds for the new map's o'_i too once re-expressed, delta' =
+// delta + o_i - o'_i. In information form a segment's (Lambda, eta) over delta becomes (Lambda,
+// eta - Lambda (o' - o)). The old map's prior N(0, V) on delta is taken out of the closed state and
+// the new map's N(0, V') put in: the new map's estimate is the prior the fixes now correct.
+bool AnchorOffsetLearner::rebase(const std::vector<MapAnchor>& anchors) {
+  if (anchors.size() != map_.size() || fixes_learnt_ == 0) return false;
+  const int n = static_cast<int>(map_.size());
+  Eigen::VectorXd shift(n), old_prior(n), new_prior(n);
+  for (const MapAnchor& a : anchors) {
+    const auto it = slot_.find(a.id);
+    if (it == slot_.end()) return false;
+    const MapAnchor& before = map_[static_cast<std::size_t>(it->second)];
+    shift[it->second] = a.range_offset_m - before.range_offset_m;
+    old_prior[it->second] = prior_information(before);
+    new_prior[it->second] = prior_information(a);
+  }
+  // The closed state less the old prior is what the closed segments said. The random walk has
+  // loosened the state since the prior went in, which can leave directions with less than the
+  // prior: those carry no data (eigenvalues clamped at 0).
+  Eigen::MatrixXd data = closed_information_;
+  data.diagonal() -= old_prior;
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(0.5 * (data + data.transpose()));
+  if (eig.info() != Eigen::Success) return false;
+  const Eigen::VectorXd kept = eig.eigenvalues().cwiseMax(0.0);
+  data = eig.eigenvectors() * kept.asDiagonal() * eig.eigenvectors().transpose();
+  closed_vector_ -= data * shift;  // the prior's mean is 0: eta is the data's alone
+  closed_information_ = data;
+  closed_information_.diagonal() += new_prior;
+  open_information_.setZero();
+  open_vector_.setZero();
+  for (auto& [tag, segment] : open_) {
+    for (std::size_t a = 0; a < segment.slots.size(); ++a)
+      for (std::size_t b = 0; b < segment.slots.size(); ++b)
+        segment.vector[static_cast<Eigen::Index>(a)] -=
+            segment.information(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b)) * shift[segment.slots[b]];
+    add_scaled(segment, +1.0, open_information_, open_vector_);
+  }
+  std::vector<MapAnchor> ordered(map_.size());
+  for (const MapAnchor& a : anchors) ordered[static_cast<std::size_t>(slot_.at(a.id))] = a;
+  map_ = std::move(ordered);
+  dirty_ = true;
+  refreshed_ = false;  // the estimate held was about the old offsets: solve again at the next apply()
+  return true;
+}
+
+double AnchorOffsetLearner::prior_information(const MapAnchor& a) const {
+  const double v = a.range_offset_variance_m2;
+  return 1.0 / (v > 0.0 ? v : options_.prior_sigma_m * options_.prior_sigma_m);
 }
 
 void AnchorOffsetLearner::reset() {
@@ -110,11 +163,7 @@ void AnchorOffsetLearner::reset() {
   // else the spread of device offsets about their common value.
   closed_information_ = Eigen::MatrixXd::Zero(n, n);
   closed_vector_ = Eigen::VectorXd::Zero(n);
-  const double prior = options_.prior_sigma_m * options_.prior_sigma_m;
-  for (int k = 0; k < n; ++k) {
-    const double v = map_[k].range_offset_variance_m2;
-    closed_information_(k, k) = 1.0 / (v > 0.0 ? v : prior);
-  }
+  for (int k = 0; k < n; ++k) closed_information_(k, k) = prior_information(map_[static_cast<std::size_t>(k)]);
   closed_stamp_set_ = false;
   open_.clear();
   open_information_ = Eigen::MatrixXd::Zero(n, n);

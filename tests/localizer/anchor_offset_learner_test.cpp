@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <random>
 #include <string>
 
 #include "scenarios.hpp"
@@ -69,14 +70,58 @@ TEST(AnchorOffsetLearner, NothingAppliedBeforeLearningAndResetOnANewMap) {
   // A fix without redundancy (3 ranges in 2-D: fewer than dimensions + 2) is not learnt from.
   std::vector<AnchorRange> three(ranges.begin(), ranges.begin() + 3);
   EXPECT_FALSE(learner.learn(7, 2.0, three, localizer.solve(three, kPrior), options));
-  // Same map again: kept; the map's offsets estimated anew: reset.
+  // Same map again: kept; the map's offsets estimated anew: carried over (nothing dropped); a
+  // map of other anchors: dropped.
   EXPECT_FALSE(learner.set_map(map_of(ranges)));
   EXPECT_TRUE(learner.estimate(100, 1.0).has_value());
   auto calibrated = map_of(ranges);
   calibrated[0].range_offset_m = 0.1;
   calibrated[0].range_offset_variance_m2 = 0.0004;
-  EXPECT_TRUE(learner.set_map(calibrated));
+  EXPECT_FALSE(learner.set_map(calibrated));
+  EXPECT_TRUE(learner.estimate(100, 1.0).has_value());
+  auto others = calibrated;
+  others.pop_back();
+  EXPECT_TRUE(learner.set_map(others));
   EXPECT_FALSE(learner.estimate(100, 1.0).has_value());
+}
+
+// A new map with the same anchors and other offsets: what the fixes said is about each range's
+// whole offset (map + learnt), so the whole offset the learner applies stays where the fixes put
+// it when the new map's estimate is weak; with a strong one it moves to the new map's.
+TEST(AnchorOffsetLearner, ANewMapsOffsetsReExpressWhatWasLearnt) {
+  const auto anchors = test::anchor_layout(8, 2);
+  const Options options = model_options(2);
+  const Localizer localizer(options);
+  AnchorOffsetLearner learner;
+  const auto probe = test::exact_ranges(anchors, Eigen::Vector3d(3.0, 4.0, 1.0), kStated);
+  learner.set_map(map_of(probe));
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> place(1.0, 7.0);
+  for (int k = 0; k < 400; ++k) {
+    auto ranges = test::exact_ranges(anchors, Eigen::Vector3d(place(rng), place(rng), 1.0), kStated);
+    ranges[0].distance_m += 0.08;  // anchor 100 reads 8 cm long
+    const Fix fix = localizer.solve(ranges, OffsetPrior{0.0, kFreeOffset});
+    ASSERT_TRUE(fix.ok);
+    learner.learn(1, 0.1 * k, ranges, fix, options);
+  }
+  const auto whole = [&](const std::vector<AnchorOffsetLearner::MapAnchor>& map) {
+    auto applied = probe;
+    for (std::size_t i = 0; i < applied.size(); ++i) applied[i].range_offset_m = map[i].range_offset_m;
+    learner.apply(applied, 40.0);
+    return applied[0].range_offset_m - applied[1].range_offset_m;
+  };
+  const double before = whole(map_of(probe));
+  EXPECT_NEAR(before, 0.08, 0.02);
+  auto weak = map_of(probe);
+  weak[0].range_offset_m = 0.03;
+  weak[0].range_offset_variance_m2 = 1.0;
+  EXPECT_FALSE(learner.set_map(weak));
+  EXPECT_NEAR(whole(weak), before, 0.005);
+  auto strong = weak;  // every anchor's offset known (the data see only their differences)
+  strong[0].range_offset_m = 0.05;
+  for (auto& a : strong) a.range_offset_variance_m2 = 1e-8;
+  EXPECT_FALSE(learner.set_map(strong));
+  EXPECT_NEAR(whole(strong), 0.05, 0.005);
 }
 
 struct Walker {

@@ -56,3 +56,9 @@ if(TARGET uwb_real_data AND TARGET uwb_calibrator_node AND TARGET uwb_localizer_
 endif()
 # Not in a unity batch: each file has its own kDomain.
 set_source_files_properties(lias_taped_dds_test.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+
+# The taped-map matrix (seeds x dimensions, refinement on and off), a study tool: see its header.
+add_executable(lias_taped_matrix lias_taped_matrix.cpp)
+target_compile_definitions(lias_taped_matrix PRIVATE UWB_REAL_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data/real")
+target_link_libraries(lias_taped_matrix PRIVATE uwb_real_localizer_data)
+uwb_warnings(lias_taped_matrix)

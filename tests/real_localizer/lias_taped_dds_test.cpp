@@ -12,6 +12,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <map>
 #include <mutex>
 #include <thread>
@@ -36,7 +37,17 @@ using namespace std::chrono_literals;
 namespace msg = uwb_msgs::msg;
 
 constexpr int kDomain = uwb::test::domain::kTapedMapRealRun;
-constexpr double kSpeedUp = 10.0;
+
+// The run's parameters; UWB_TAPED_SEED, UWB_TAPED_SPEEDUP, UWB_TAPED_DIMS and UWB_TAPED_REFINE_S
+// override them (to run the matrix by hand: the same test at other seeds, paces and dimensions).
+double setting(const char* name, double fallback) {
+  const char* v = std::getenv(name);
+  return v && *v ? std::atof(v) : fallback;
+}
+const unsigned kSeed = static_cast<unsigned>(setting("UWB_TAPED_SEED", 1));
+const double kSpeedUp = setting("UWB_TAPED_SPEEDUP", 10.0);
+const int kDims = static_cast<int>(setting("UWB_TAPED_DIMS", 3));
+const double kRefineS = setting("UWB_TAPED_REFINE_S", 5.0);
 
 std::string deployment(const std::vector<calibration::AnchorEstimate>& taped) {
   std::string d = "domain_id: " + std::to_string(kDomain) + "\nnetwork: lias\nanchors:\n";
@@ -46,7 +57,11 @@ std::string deployment(const std::vector<calibration::AnchorEstimate>& taped) {
                   a.position.x(), a.position.y(), a.position.z());
     d += line;
   }
-  return d + "calibrator: {period_s: 0, refine_period_s: 5}\nlocalizer: {dimensions: 3, tag_height: 0.971}\n";
+  std::snprintf(line, sizeof line,
+                "calibrator: {period_s: 0, dimensions: 2, refine_period_s: %g}\nlocalizer: {dimensions: %d, "
+                "tag_height: 0.971}\n",
+                kRefineS, kDims);
+  return d + line;
 }
 
 struct Collected {
@@ -112,7 +127,7 @@ Scored score(const real_data::Run& run, Collected& got, const test::Rigid2d& int
 TEST(LiasTapedOverDds, TheCalibratorRefinesATapedMapFromTheTagsAndTheLocalizerUsesIt) {
   const real_data::Run run = load_run(std::string(UWB_REAL_DATA_DIR) + "/lias_dynamic_fast");
   test::TempDir dir("lias_taped_dds");
-  const auto taped = taped_map(run, 0.2, 0.3, 1);
+  const auto taped = taped_map(run, 0.2, 0.3, kSeed);
   const std::string cfg = dir.write("deploy.yaml", deployment(taped));
   dds::ParticipantOptions po;
   po.domain_id = kDomain;
@@ -155,7 +170,8 @@ TEST(LiasTapedOverDds, TheCalibratorRefinesATapedMapFromTheTagsAndTheLocalizerUs
   EXPECT_EQ(localizer.stop(), 0);
   double mocap = 0.0;
   const Scored s = score(run, got, survey_frame(run, taped), mocap);
-  std::printf("[lias taped dds] %d of %zu updates fixed; survey frame: horizontal mean %.4f m, last third %.4f m, "
+  std::printf("[lias taped dds] seed %u, %gx, %d-D, refine %g s: ", kSeed, kSpeedUp, kDims, kRefineS);
+  std::printf("%d of %zu updates fixed; survey frame: horizontal mean %.4f m, last third %.4f m, "
               "3-sigma coverage x %.1f %% y %.1f %%; mocap frame: mean %.4f m (the survey's frame error %.3f m); "
               "%d maps\n",
               s.matched, run.updates.size(), s.mean, s.late, 100.0 * s.covered[0], 100.0 * s.covered[1], mocap,

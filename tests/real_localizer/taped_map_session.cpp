@@ -29,8 +29,11 @@ calibration::RefinerOptions lias_refiner_options() {
 }
 
 TapedMapSession::TapedMapSession(std::vector<calibration::AnchorEstimate> map,
-                                 const calibration::RefinerOptions& options, double refine_period_s)
-    : refiner_(options), map_(std::move(map)), period_s_(refine_period_s) {}
+                                 const calibration::RefinerOptions& options, double refine_period_s,
+                                 bool trial)
+    : refiner_(options), map_(std::move(map)), period_s_(refine_period_s) {
+  if (trial) trial_.emplace(calibration::tag_fix_options(options));
+}
 
 ReplayConfig::MapHook TapedMapSession::hook() {
   return [this](std::size_t, const TagUpdate& u, std::vector<localization::AnchorRange>& ranges) {
@@ -47,16 +50,22 @@ std::optional<std::vector<localization::AnchorOffsetLearner::MapAnchor>> TapedMa
   calibration::TagUpdate in{u.tag, u.stamp_s, {}};
   for (const auto& r : u.ranges) in.ranges.push_back({r.anchor_id, r.distance_m, r.stddev_m});
   refiner_.add(in);
-  std::optional<std::vector<localization::AnchorOffsetLearner::MapAnchor>> changed;
+  std::optional<std::vector<calibration::AnchorEstimate>> accepted;
+  if (trial_ && trial_->add(in) == calibration::MapTrial::Verdict::kPassed) accepted = trial_->candidate();
   if (u.stamp_s - last_refine_s_ >= period_s_) {
     last_refine_s_ = u.stamp_s;
     const calibration::Refinement r = refiner_.refine(u.stamp_s);
     if (r.ok && refiner_.moved_beyond_sigma(map_)) {
-      map_ = r.anchors;
-      ++published_;
-      changed.emplace();
-      for (const auto& a : map_) changed->push_back({a.id, a.range_offset, a.range_offset_variance});
+      if (trial_) trial_->propose(r.anchors, map_);
+      else accepted = r.anchors;
     }
+  }
+  std::optional<std::vector<localization::AnchorOffsetLearner::MapAnchor>> changed;
+  if (accepted) {
+    map_ = *accepted;
+    ++published_;
+    changed.emplace();
+    for (const auto& a : map_) changed->push_back({a.id, a.range_offset, a.range_offset_variance});
   }
   for (auto& r : ranges)
     for (const auto& a : map_)

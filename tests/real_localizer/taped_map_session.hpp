@@ -1,6 +1,7 @@
 // The calibrator's refinement of a taped map, in process, as the calibrator node runs it: every
 // tag update goes to a MapRefiner, every refine_period_s of stamps it refines, and a refined map
-// that moved something beyond its sigma becomes the map the localizer uses (ReplayConfig::map_for).
+// that moved something beyond its sigma (and, with `trial`, passed its MapTrial on the updates
+// after it) becomes the map the localizer uses (ReplayConfig::map_for).
 #pragma once
 
 #include <cstdint>
@@ -11,6 +12,7 @@
 #include "rigid_alignment.hpp"
 #include "replay.hpp"
 #include "uwb/calibration/map_refiner.hpp"
+#include "uwb/calibration/map_trial.hpp"
 
 namespace uwb::real_data {
 
@@ -24,7 +26,7 @@ calibration::RefinerOptions lias_refiner_options();
 class TapedMapSession {
  public:
   TapedMapSession(std::vector<calibration::AnchorEstimate> map, const calibration::RefinerOptions& options,
-                  double refine_period_s);
+                  double refine_period_s, bool trial = true);
 
   // The hook for ReplayConfig::map_for.
   ReplayConfig::MapHook hook();
@@ -37,6 +39,7 @@ class TapedMapSession {
       const TagUpdate& u, std::vector<localization::AnchorRange>& ranges);
 
   calibration::MapRefiner refiner_;
+  std::optional<calibration::MapTrial> trial_;  // a refined map goes out once it passed its trial
   std::vector<calibration::AnchorEstimate> map_;
   double period_s_;
   double last_refine_s_ = -1.0;

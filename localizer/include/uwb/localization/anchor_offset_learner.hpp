@@ -74,9 +74,11 @@ class AnchorOffsetLearner {
 
   const AnchorOffsetOptions& options() const noexcept { return options_; }
 
-  // The map in use. Everything learnt is dropped when the anchor set or any anchor's offset or
-  // offset variance differs from the last map (a new calibration estimated them: what was learnt
-  // corrected the old values); positions may change (moving anchors). Returns true on a reset.
+  // The map in use; positions may change (moving anchors, a refined map). When the anchors are
+  // the same but their offsets or variances differ (a new calibration estimated them), what was
+  // learnt is carried over: re-expressed about the new offsets, with the new map's variances as
+  // its prior (see rebase()). Everything learnt is dropped only when the anchor set changes.
+  // Returns true when something learnt was dropped.
   bool set_map(const std::vector<MapAnchor>& anchors);
 
   // Adds the learnt offset to range_offset_m of every range to an anchor that has been learnt
@@ -113,6 +115,8 @@ class AnchorOffsetLearner {
   };
 
   void reset();
+  bool rebase(const std::vector<MapAnchor>& anchors);
+  double prior_information(const MapAnchor& anchor) const;
   int local_index(Segment& segment, int slot);
   void add_scaled(const Segment& segment, double sign, Eigen::MatrixXd& info, Eigen::VectorXd& vec) const;
   void close_segment(Segment& segment);
