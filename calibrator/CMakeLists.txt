@@ -29,7 +29,8 @@ add_library(uwb::calibration ALIAS uwb_calibration)
 target_include_directories(uwb_calibration
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-# The refiner fixes tag updates with the localizer's solver (DDS-free as well).
-target_link_libraries(uwb_calibration PUBLIC Eigen3::Eigen PRIVATE Ceres::ceres uwb::localization)
+# The refiner and the map trial fix tag updates with the localizer's solver (DDS-free as well; its
+# options are in map_trial.hpp, hence public).
+target_link_libraries(uwb_calibration PUBLIC Eigen3::Eigen uwb::localization PRIVATE Ceres::ceres)
 target_compile_features(uwb_calibration PUBLIC cxx_std_17)
 uwb_warnings(uwb_calibration)

@@ -174,13 +174,13 @@ Refinement MapRefiner::refine(double stamp_s) {
   const AdjustmentReport report = adjust(trial, m.updates, m.pairs, m.options);
   out.updates = m.updates.size();
   out.pairs = m.pairs.size();
-  m.updates.clear();
-  m.pairs.clear();
   out.ok = report.ok;
   out.reason = report.reason;
   out.discounted = report.discounted;
   out.residual_rms_m = report.residual_rms_m;
   if (!report.ok) return out;
+  m.updates.clear();
+  m.pairs.clear();
   m.belief = std::move(trial);
   out.anchors = to_map(*m.belief);
   return out;
@@ -208,6 +208,13 @@ Eigen::MatrixXd MapRefiner::joint_covariance() const {
 
 std::vector<CarriedOffset> MapRefiner::carried_offsets() const {
   return impl_->belief ? offsets_of(*impl_->belief) : std::vector<CarriedOffset>{};
+}
+
+std::vector<CarriedOffset> MapRefiner::carried_offsets_at(double stamp_s) const {
+  if (!impl_->belief) return {};
+  MapBelief b = *impl_->belief;
+  if (std::isfinite(stamp_s)) diffuse(b, stamp_s, impl_->options);
+  return offsets_of(b);
 }
 
 bool MapRefiner::moved_beyond_sigma(const std::vector<AnchorEstimate>& published) const {

@@ -15,8 +15,10 @@ target_link_libraries(calibrator_tests PRIVATE uwb::calibration GTest::gtest_mai
 uwb_warnings(calibrator_tests)
 gtest_discover_tests(calibrator_tests DISCOVERY_TIMEOUT 60)
 
-# The calibrator participant's DDS-free parts: its protocol (coordinator), diagnostics, origin watch.
-add_executable(calibrator_node_tests coordinator_test.cpp origin_device_watch_test.cpp calibrator_health_test.cpp)
+# The calibrator participant's DDS-free parts: its protocol (coordinator), diagnostics, origin watch,
+# the map keeper and the state file.
+add_executable(calibrator_node_tests coordinator_test.cpp origin_device_watch_test.cpp calibrator_health_test.cpp
+  map_keeper_test.cpp)
 target_link_libraries(calibrator_node_tests PRIVATE uwb_calibrator_node GTest::gtest_main)
 uwb_warnings(calibrator_node_tests)
 gtest_discover_tests(calibrator_node_tests DISCOVERY_TIMEOUT 60)

@@ -253,5 +253,23 @@ TEST(MapRefiner, RefusesWithoutAMapOrEnoughUpdates) {
   EXPECT_EQ(validate_refiner_options(options()), nullptr);
 }
 
+// A refinement that fails leaves the map as it was and keeps what was added for the next one.
+TEST(MapRefiner, AFailedRefinementKeepsItsUpdates) {
+  std::mt19937 rng(3);
+  const Site s = make_site(rng);
+  const auto start = taped(s, rng, 0.2, 0.3);
+  MapRefiner refiner(options());
+  // A covariance that is not one (negative variances): the adjustment cannot take it as a prior.
+  const Eigen::MatrixXd broken = -Eigen::MatrixXd::Identity(32, 32);
+  refiner.reset(start, 0.0, &broken);
+  for (int k = 0; k < 200; ++k) refiner.add(simulate(s, k % 3, k, true, rng));
+  const std::size_t pending = refiner.pending_updates();
+  ASSERT_GE(pending, refiner.options().min_updates);
+  const Refinement r = refiner.refine(20.0);
+  EXPECT_FALSE(r.ok);
+  EXPECT_EQ(refiner.pending_updates(), pending) << r.reason;
+  for (std::size_t i = 0; i < start.size(); ++i) EXPECT_EQ(refiner.map()[i].position, start[i].position);
+}
+
 }  // namespace
 }  // namespace uwb::calibration

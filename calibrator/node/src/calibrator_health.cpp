@@ -37,10 +37,11 @@ dds::Diagnostic calibrator_health(const CalibratorFacts& f) {
     d.add("range_offsets_m", offsets_of(*f.map));
   }
   add_counters(d, f.stats);
-  d.add("tag_updates", std::to_string(f.refinement.tag_updates));
-  d.add("tag_updates_counted", std::to_string(f.refinement.counted));
-  d.add("refined_maps", std::to_string(f.refinement.refined_maps));
-  d.add("last_refinement", f.refinement.last.empty() ? "none" : f.refinement.last);
+  d.add("tag_updates", std::to_string(f.keeper.tag_updates));
+  d.add("tag_updates_counted", std::to_string(f.keeper.counted));
+  d.add("refined_maps", std::to_string(f.keeper.refined_maps));
+  d.add("refined_maps_held_back", std::to_string(f.keeper.held_back));
+  d.add("last_refinement", f.keeper.last.empty() ? "none" : f.keeper.last);
   if (!f.last_failure.empty()) {
     d.level = dds::Diagnostic::Warn;
     d.message = "last request failed: " + f.last_failure;

@@ -1,10 +1,7 @@
 #include "uwb/calibrator_node/calibrator_node.hpp"
 
-#include <algorithm>
-#include <cmath>
-#include <map>
+#include <filesystem>
 
-#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 #include "uwb/calibrator_node/calibrator_health.hpp"
@@ -20,71 +17,54 @@ namespace msg = uwb_msgs::msg;
 namespace st = msg::CalibrationStatus_Constants;
 namespace cmd = msg::CalibrationCommand_Constants;
 
-std::vector<calibration::AnchorSpec> anchor_specs(const config::Deployment& deployment) {
-  std::vector<calibration::AnchorSpec> specs;
-  for (const auto& a : deployment.anchors) {
-    calibration::AnchorSpec s;
-    s.id = a.id;
-    s.height = a.height;
-    s.position = a.position;
-    s.fixed = a.fixed;
-    specs.push_back(s);
+namespace {
+
+// The state file's map; a broken file must not stop calibration: it is kept aside, and the
+// calibrator starts as if there were none.
+std::optional<StoredMap> read_state(const std::string& path) {
+  if (path.empty()) return std::nullopt;
+  try {
+    return load_state(path);
+  } catch (const std::runtime_error& e) {
+    spdlog::error("{}; starting without a previous map", e.what());
+    std::error_code ec;
+    std::filesystem::rename(path, path + ".broken", ec);
+    return std::nullopt;
   }
-  return specs;
 }
 
-calibration::Options calibration_options(const config::Deployment& deployment) {
-  calibration::Options o;
-  o.method = deployment.calibrator.method == config::CalibrationMethod::Paper ? calibration::Method::Paper
-                                                                              : calibration::Method::Robust;
-  o.dimensions = deployment.calibrator.dimensions;
-  o.estimate_bias = deployment.calibrator.estimate_bias;
-  o.systematic_sigma_m = deployment.range_model.systematic_sigma_m;
-  o.offset_sigma_m = deployment.range_model.offset_sigma_m;
-  o.refuse_ambiguous_outliers = deployment.calibrator.refuse_ambiguous_outliers;
-  return o;
-}
-
-CoordinatorOptions coordinator_options(const config::Deployment& deployment) {
-  CoordinatorOptions o;
-  o.period_s = deployment.calibrator.period_s;
-  o.round_timeout_s = deployment.calibrator.round_timeout_s;
-  o.measurements_per_pair = deployment.calibrator.measurements_per_pair;
-  o.odometry_min_interval_s = deployment.calibrator.odometry.min_interval_s;
-  o.anchors = deployment.anchors.size();
-  return o;
-}
+}  // namespace
 
 CalibratorNode::CalibratorNode(dds::Participant& participant, const config::Deployment& deployment)
     : deployment_(deployment),
       specs_(anchor_specs(deployment)),
       solver_(calibration_options(deployment)),
-      refinement_(deployment),
-      surveyed_frame_(survey_map(deployment).has_value() &&
-                      std::none_of(deployment.anchors.begin(), deployment.anchors.end(),
-                                   [](const config::AnchorConfig& a) { return a.fixed; })),
+      keeper_(deployment),
       coordinator_(coordinator_options(deployment), Clock::now()),
       status_writer_(participant, dds::kCalibrationStatus),
       map_writer_(participant, dds::kAnchors),
       command_writer_(participant, dds::kCalibrationCommand),
       viz_(participant, deployment),
-      odometry_(deployment.uses_odometry() ? std::make_unique<OdometryLink>(participant, deployment, &viz_) : nullptr),
-      command_reader_(participant, dds::kCalibrationCommand,
-                      [this](const msg::CalibrationCommand& c) { on_command(c); }),
-      // On the receive thread: most of what comes is streamed tag ranges, dropped at once; a round
-      // is solved (CPU only, <= 20 ms at 64 anchors) and its state written to the page cache.
-      range_reader_(participant, dds::kRanges, [this](const msg::RangeArray& r) { on_round(r); },
-                    dds::Delivery::InListener),
-      diagnostics_reader_(participant, dds::kDiagnostics,
-                          [this](const diagnostic_msgs::msg::DiagnosticArray& d) { on_diagnostics(d); }) {
-  restore_state();
+      odometry_(deployment.uses_odometry() ? std::make_unique<OdometryLink>(participant, deployment, &viz_) : nullptr) {
+  start();
   // Before the timer thread: a writer that cannot be created throws while nothing runs yet.
   diagnostics_ = std::make_unique<dds::DiagnosticsPublisher>(participant, deployment_.network,
                                                              [this] { return diagnostics(); });
   timer_ = std::thread([this] { run_timer(); });
+  command_reader_ = std::make_unique<dds::Reader<msg::CalibrationCommandPubSubType>>(
+      participant, dds::kCalibrationCommand, [this](const msg::CalibrationCommand& c) { on_command(c); });
+  // On the receive thread: most of what comes is streamed tag ranges (a few microseconds each, a
+  // refinement now and then); a round is solved there too, and its state written to the page cache.
+  range_reader_ = std::make_unique<dds::Reader<msg::RangeArrayPubSubType>>(
+      participant, dds::kRanges, [this](const msg::RangeArray& r) { on_ranges(r); }, dds::Delivery::InListener);
+  diagnostics_reader_ = std::make_unique<dds::Reader<diagnostic_msgs::msg::DiagnosticArrayPubSubType>>(
+      participant, dds::kDiagnostics, [this](const diagnostic_msgs::msg::DiagnosticArray& d) { on_diagnostics(d); });
 }
 
 CalibratorNode::~CalibratorNode() {
+  command_reader_.reset();
+  range_reader_.reset();
+  diagnostics_reader_.reset();
   diagnostics_.reset();
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -104,64 +84,31 @@ std::optional<OdometryStats> CalibratorNode::odometry_stats() const {
   return odometry_->stats();
 }
 
-void CalibratorNode::restore_state() {
+// The first map: the state file's (republished), else the survey (every anchor has a position:
+// tags are fixed at once, and rounds and the tags' ranges refine it), else none until a round.
+void CalibratorNode::start() {
   const std::string& path = deployment_.calibrator.state_file;
-  if (path.empty()) {
-    publish_survey();
-    return;
-  }
-  std::optional<StoredMap> stored;
-  try {
-    stored = load_state(path);
-  } catch (const std::runtime_error& e) {
-    // A broken state file must not stop calibration: start from scratch, keep the file aside.
-    spdlog::error("{}; starting without a previous map", e.what());
-    std::error_code ec;
-    std::filesystem::rename(path, path + ".broken", ec);
-  }
-  if (stored) {
-    std::vector<uint16_t> want, have;
-    for (const auto& s : specs_) want.push_back(s.id);
-    for (const auto& a : stored->anchors) have.push_back(a.id);
-    if (want != have) {
-      spdlog::warn("{}: its anchors are not this deployment's; starting without a previous map "
-                   "(calibration ids continue from {})", path, stored->calibration_id);
-      std::lock_guard<std::mutex> lock(mutex_);
-      coordinator_.stats().calibration_id = stored->calibration_id;
-      stored.reset();
-    }
-  }
-  if (stored) {
-    spdlog::info("restored anchor map {} from {}", stored->calibration_id, path);
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      last_map_ = stored;
-      coordinator_.map_restored(stored->calibration_id, Clock::now());
-    }
-    publish_map(*stored);
-    if (odometry_) odometry_->on_map(*stored);
-    refinement_.on_map(stored->anchors, nullptr);
-    publish_status(stored->request_id, st::DONE, 1.0f, "restored from " + path);
-  } else {
-    publish_survey();
-  }
-}
-
-// Every anchor has a position (fixed, or a survey with its sigma): that is the first map, so that
-// tags are fixed at once; rounds and the tags' ranges refine it.
-void CalibratorNode::publish_survey() {
-  const auto survey = survey_map(deployment_);
-  if (!survey) {
+  std::string note;
+  std::unique_lock<std::mutex> in_order(publish_mutex_);
+  const std::optional<StoredMap> first = keeper_.start(read_state(path), dds::wall_now_s(), note);
+  const bool restored = note == "restored";
+  if (!restored && !note.empty()) spdlog::warn("{}: {}; starting without a previous map", path, note);
+  locked([&] {
+    if (restored) coordinator_.map_restored(first->calibration_id, Clock::now());
+    else coordinator_.stats().calibration_id = keeper_.last_id();
+  });
+  if (!first) {
+    in_order.unlock();
     publish_status(0, st::IDLE, 0.0f, "");
     return;
   }
-  std::unique_lock<std::mutex> in_order(publish_mutex_);
-  const StoredMap map = locked([&] { return accept_anchors(*survey, 0, 0.0); });
-  keep_and_publish(map);
-  refinement_.on_map(map.anchors, nullptr);
+  if (restored) publish_map(*first);  // the state file holds it already
+  else keep_and_publish(*first);
   in_order.unlock();
-  spdlog::info("map {} from the deployment's surveyed positions", map.calibration_id);
-  publish_status(0, st::IDLE, 0.0f, "map " + std::to_string(map.calibration_id) + " from the surveyed positions");
+  const std::string id = std::to_string(first->calibration_id);
+  spdlog::info("map {} {}", id, restored ? "restored from " + path : "from the deployment's surveyed positions");
+  if (restored) publish_status(first->request_id, st::DONE, 1.0f, "restored from " + path);
+  else publish_status(0, st::IDLE, 0.0f, "map " + id + " from the surveyed positions");
 }
 
 void CalibratorNode::on_command(const msg::CalibrationCommand& c) {
@@ -181,164 +128,83 @@ void CalibratorNode::on_diagnostics(const diagnostic_msgs::msg::DiagnosticArray&
   });
 }
 
-namespace {
-
-// What DONE says: the pairs discounted as NLOS, the range offsets, the solver's notes.
-std::string done_note(const calibration::Result& result) {
-  std::string note;
-  if (!result.discounted.empty()) {
-    note = fmt::format("{} pair(s) discounted as NLOS:", result.discounted.size());
-    for (const auto& d : result.discounted) note += fmt::format(" {}-{} ({:+.2f} m)", d.from, d.to, d.residual_m);
-  }
-  if (result.bias_estimated) {
-    note += fmt::format("{}range bias {:+.3f} m; range offsets:", note.empty() ? "" : "; ", result.bias_m);
-    for (const auto& a : result.anchors) note += fmt::format(" {} {:+.3f}", a.id, a.range_offset);
-  }
-  for (const std::string& n : result.notes) note += (note.empty() ? "" : "; ") + n;  // e.g. the ranges dropped
-  return note;
+void CalibratorNode::on_ranges(const msg::RangeArray& ranges) {
+  if (ranges.round() == 0) on_tag_ranges(ranges);
+  else on_round(ranges);
 }
 
-}  // namespace
-
-// Streamed tag ranges: one tag update per tag (initiator) in the sample, for the map's refinement.
+// Streamed tag ranges: one tag update per tag (initiator) in the sample, into the map's belief; a
+// refined map that passed its trial goes out as an ordinary map (request 0, the next
+// calibration_id), and while no round is in progress a DONE status of request 0 says so.
 void CalibratorNode::on_tag_ranges(const msg::RangeArray& ranges) {
-  if (!refinement_.enabled()) return;
-  std::map<uint16_t, calibration::TagUpdate> by_tag;
-  for (const msg::Range& r : ranges.ranges()) {
-    if (r.kind() != msg::Range_Constants::KIND_ANCHOR_TAG) continue;
-    calibration::TagUpdate& u = by_tag[r.initiator()];
-    u.tag = r.initiator();
-    if (u.ranges.empty()) {
-      const bool stamped = r.stamp().sec() != 0 || r.stamp().nanosec() != 0;
-      u.stamp_s = dds::to_seconds(stamped ? r.stamp() : ranges.header().stamp());
+  if (!keeper_.refines()) return;
+  for (const calibration::TagUpdate& update : tag_updates(ranges)) {
+    std::string note;
+    std::unique_lock<std::mutex> in_order(publish_mutex_);
+    const std::optional<StoredMap> map = keeper_.on_tag_update(update, dds::wall_now_s(), note);
+    if (!map) {
+      in_order.unlock();
+      if (!note.empty()) spdlog::info("{} (not published)", note);
+      continue;
     }
-    u.ranges.push_back({r.responder(), r.distance(), r.stddev()});
+    keep_and_publish(*map);
+    in_order.unlock();
+    const bool idle = locked([&] {
+      coordinator_.stats().calibration_id = map->calibration_id;
+      return coordinator_.phase() == Coordinator::Phase::Idle;
+    });
+    spdlog::info("map {}: {}", map->calibration_id, note);
+    if (idle) publish_status(0, st::DONE, 1.0f, "map " + std::to_string(map->calibration_id) + ": " + note);
   }
-  for (const auto& [tag, update] : by_tag) refine_from_tags(update);
 }
 
 void CalibratorNode::on_round(const msg::RangeArray& round) {
-  if (round.round() == 0) {
-    on_tag_ranges(round);
-    return;
-  }
   const std::vector<calibration::PairRange> pairs = round_pairs(round);
   if (pairs.empty()) return;
-  std::vector<calibration::AnchorPosition> previous;
-  std::vector<calibration::CarriedOffset> carried, refined = refinement_.carried_offsets();
-  const Coordinator::Actions taken = locked([&] {
-    Coordinator::Actions a = coordinator_.on_round(round.round(), dds::to_seconds(round.header().stamp()),
-                                                   dds::wall_now_s());
-    if (a.solve && last_map_) {
-      for (const auto& anchor : last_map_->anchors) previous.push_back({anchor.id, anchor.position});
-      // The tag refinement's belief keeps the common value's variance, which a refined map's does not.
-      const double dt = dds::wall_now_s() - last_map_->stamp_s;
-      carried = refined.empty() ? calibration::carry_offsets(last_map_->anchors, dt)
-                                : calibration::carry_offsets(std::move(refined), dt);
-    }
-    return a;
-  });
+  const double stamp_s = dds::to_seconds(round.header().stamp());
+  const Coordinator::Actions taken =
+      locked([&] { return coordinator_.on_round(round.round(), stamp_s, dds::wall_now_s()); });
   if (!taken.solve) return;
   carry_out(taken);  // SOLVING
+  const RoundPrior prior = keeper_.round_prior(stamp_s, dds::wall_now_s());
   calibration::Result result;
   {
     std::lock_guard<std::mutex> solve_lock(solve_mutex_);
-    result = solver_.calibrate(specs_, pairs, previous.empty() ? nullptr : &previous, &carried);
+    result = solver_.calibrate(specs_, pairs, prior.positions.empty() ? nullptr : &prior.positions, &prior.offsets);
   }
-  if (result.ok && surveyed_frame_) keep_survey_frame(pairs, result);
-  finish_round(round.round(), *taken.solve, result);
-}
-
-// In a surveyed frame without fixed anchors the round's own map is in the gauge's frame: the map
-// published is the round fused with the current one instead (its frame the survey's).
-void CalibratorNode::keep_survey_frame(const std::vector<calibration::PairRange>& pairs, calibration::Result& result) {
-  std::string note;
-  const auto fused = refinement_.fuse_round(pairs, result, note);
-  result.notes.push_back(note);
-  if (!fused) return;
-  result.anchors = *fused;
-  result.joint_covariance.resize(0, 0);
+  finish_round(round.round(), *taken.solve, pairs, stamp_s, std::move(result));
 }
 
 // The map is kept and published before DONE, so that whoever waits for DONE finds it.
-void CalibratorNode::finish_round(uint32_t round, uint32_t request_id, const calibration::Result& result) {
-  const std::string note = result.ok ? done_note(result) : result.reason;
+void CalibratorNode::finish_round(uint32_t round, uint32_t request_id, const std::vector<calibration::PairRange>& pairs,
+                                  double stamp_s, calibration::Result result) {
   std::optional<StoredMap> map;
   std::unique_lock<std::mutex> in_order(publish_mutex_);
+  if (result.ok) {
+    std::string fused;
+    map = keeper_.accept_round(pairs, result, request_id, stamp_s, dds::wall_now_s(), fused);
+    if (!fused.empty() && map) result.notes.push_back(fused);
+    if (!map) {
+      result.ok = false;
+      result.reason = fused;
+    }
+  }
+  const std::string note = result.ok ? done_note(result) : result.reason;
   const Coordinator::Actions done = locked([&] {
     coordinator_.stats().ranges_dropped +=
         result.input.dropped_invalid + result.input.dropped_unknown_id + result.input.dropped_self;
-    if (result.ok) map = accept_map(result, request_id);
-    return coordinator_.on_solved(request_id, result.ok, note, Clock::now());
+    if (map) coordinator_.stats().calibration_id = map->calibration_id;
+    return coordinator_.on_solved(request_id, map.has_value(), note, Clock::now());
   });
-  if (!map) {
-    in_order.unlock();
-    spdlog::warn("round {} (request {}) not solved: {}", round, request_id, result.reason);
-    carry_out(done);
-    return;
-  }
-  keep_and_publish(*map);
-  if (!surveyed_frame_) refinement_.on_map(result.anchors, &result.joint_covariance);
+  if (map) keep_and_publish(*map);
   in_order.unlock();
   carry_out(done);
+  if (!map) {
+    spdlog::warn("round {} (request {}) not solved: {}", round, request_id, note);
+    return;
+  }
   spdlog::info("map {} from round {} (request {}): residual {:.3f} m, {} iterations{}{}", map->calibration_id, round,
                request_id, result.residual_rms_m, result.iterations, note.empty() ? "" : "; ", note);
-}
-
-// The next calibration_id for a solved round. Called with mutex_ held.
-StoredMap CalibratorNode::accept_map(const calibration::Result& result, uint32_t request_id) {
-  return accept_anchors(result.anchors, request_id, result.residual_rms_m);
-}
-
-// The next calibration_id for a map (a round's, the survey, a refined one). Called with mutex_ held.
-StoredMap CalibratorNode::accept_anchors(const std::vector<calibration::AnchorEstimate>& anchors, uint32_t request_id,
-                                         double residual_rms) {
-  StoredMap map;
-  map.calibration_id = coordinator_.stats().calibration_id + 1;
-  map.request_id = request_id;
-  map.residual_rms = residual_rms;
-  map.stamp_s = dds::wall_now_s();
-  map.anchors = anchors;
-  coordinator_.stats().calibration_id = map.calibration_id;
-  last_map_ = map;
-  return map;
-}
-
-// A refined map goes out as an ordinary map (request 0, the next calibration_id); while no round
-// is in progress, a DONE status of request 0 says what the refinement did.
-void CalibratorNode::refine_from_tags(const calibration::TagUpdate& update) {
-  if (!refinement_.on_tag_update(update)) return;
-  std::vector<calibration::AnchorEstimate> published;
-  uint32_t refined_from = 0;
-  {
-    std::lock_guard<std::mutex> in_order(publish_mutex_);  // not between a round's map and its belief
-    locked([&] {
-      if (last_map_) published = last_map_->anchors;
-      refined_from = last_map_ ? last_map_->calibration_id : 0;
-    });
-  }
-  std::string note;
-  const auto refined = refinement_.refine(published, note);
-  if (!refined) {
-    if (!note.empty()) spdlog::info("{} (not published)", note);
-    return;
-  }
-  bool idle = false;
-  std::unique_lock<std::mutex> in_order(publish_mutex_);
-  std::optional<StoredMap> map = locked([&]() -> std::optional<StoredMap> {
-    // A round's map that came out while this refinement ran is newer: it is not overridden.
-    if (last_map_ && last_map_->calibration_id != refined_from) return std::nullopt;
-    idle = coordinator_.phase() == Coordinator::Phase::Idle;
-    return accept_anchors(*refined, 0, last_map_ ? last_map_->residual_rms : 0.0);
-  });
-  if (!map) {
-    spdlog::info("{} (not published: a newer map came out meanwhile)", note);
-    return;
-  }
-  keep_and_publish(*map);
-  in_order.unlock();
-  spdlog::info("map {} {}", map->calibration_id, note);
-  if (idle) publish_status(0, st::DONE, 1.0f, "map " + std::to_string(map->calibration_id) + " " + note);
 }
 
 // Kept before it is published: a calibrator killed in between must not come back with the map
@@ -352,6 +218,12 @@ void CalibratorNode::keep_and_publish(const StoredMap& map) {
     }
   }
   publish_map(map);
+}
+
+void CalibratorNode::publish_map(const StoredMap& map) {
+  const msg::AnchorMap message = to_message(map, deployment_.network);
+  map_writer_.publish(message);
+  viz_.on_map(map, message.header().stamp(), false);  // markers and /tf
   if (odometry_) odometry_->on_map(map);
 }
 
@@ -408,17 +280,11 @@ std::vector<dds::Diagnostic> CalibratorNode::diagnostics() {
     std::lock_guard<std::mutex> lock(mutex_);
     f.phase = coordinator_.phase_name();
     f.stats = coordinator_.stats();
-    f.map = last_map_;
     f.last_failure = last_failure_;
   }
-  f.refinement = refinement_.stats();
+  f.map = keeper_.current();
+  f.keeper = keeper_.stats();
   return {calibrator_health(f)};
-}
-
-void CalibratorNode::publish_map(const StoredMap& map) {
-  const msg::AnchorMap message = to_message(map, deployment_.network);
-  map_writer_.publish(message);
-  viz_.on_map(map, message.header().stamp(), false);  // markers and /tf
 }
 
 }  // namespace uwb::calibrator_node

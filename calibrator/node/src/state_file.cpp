@@ -33,7 +33,14 @@ void save_state(const std::string& path, const StoredMap& map) {
     out << YAML::Key << "range_offset" << YAML::Value << a.range_offset;
     out << YAML::Key << "range_offset_variance" << YAML::Value << a.range_offset_variance << YAML::EndMap;
   }
-  out << YAML::EndSeq << YAML::EndMap;
+  out << YAML::EndSeq;
+  if (map.joint.size() > 0) {
+    out << YAML::Key << "joint_covariance" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+    for (Eigen::Index r = 0; r < map.joint.rows(); ++r)
+      for (Eigen::Index c = 0; c < map.joint.cols(); ++c) out << map.joint(r, c);
+    out << YAML::EndSeq;
+  }
+  out << YAML::EndMap;
 
   const fs::path target(path);
   std::error_code ec;
@@ -88,6 +95,14 @@ std::optional<StoredMap> load_state(const std::string& path) {
           !(a.range_offset_variance >= 0.0) || !std::isfinite(a.range_offset_variance))
         throw bad("anchor " + std::to_string(a.id) + ": non-finite values or a negative range_offset_variance");
       m.anchors.push_back(a);
+    }
+    if (const auto j = root["joint_covariance"]) {
+      const auto n = static_cast<Eigen::Index>(4 * m.anchors.size());
+      if (!j.IsSequence() || static_cast<Eigen::Index>(j.size()) != n * n)
+        throw bad("joint_covariance needs " + std::to_string(n * n) + " values (4 per anchor, squared)");
+      m.joint.resize(n, n);
+      for (Eigen::Index k = 0; k < n * n; ++k) m.joint(k / n, k % n) = j[static_cast<std::size_t>(k)].as<double>();
+      if (!m.joint.allFinite()) throw bad("joint_covariance has non-finite values");
     }
     return m;
   } catch (const YAML::Exception& e) {

@@ -108,7 +108,8 @@ class MapRefiner {
   std::size_t pending_pairs() const;
 
   // The Bayesian update with what was added since the last one (see the header comment), at
-  // stamp_s (the random walk runs from the last one). On failure the map is left as it was.
+  // stamp_s (the random walk runs from the last one). On failure the map is left as it was, and
+  // so is what was added: the next refine() uses it too (the window's bound still applies).
   Refinement refine(double stamp_s);
 
   // The current belief as a map, in the order of reset()'s map. Its range_offset_variance is each
@@ -121,6 +122,8 @@ class MapRefiner {
   // The devices' offsets with their whole variance, common value included: the prior of the next
   // round (Calibrator::calibrate's carried offsets). Empty without a map.
   std::vector<CarriedOffset> carried_offsets() const;
+  // ... with the offsets' random walk run on to stamp_s (the belief itself is not changed).
+  std::vector<CarriedOffset> carried_offsets_at(double stamp_s) const;
 
   // True when the belief has an anchor beyond 1 sigma from where `published` has it, or a range
   // offset beyond its SD: a refined map worth publishing. The sigma is each anchor's given the

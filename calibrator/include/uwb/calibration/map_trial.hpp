@@ -49,6 +49,9 @@ class MapTrial {
   // kPending before, kNone when no trial is under way.
   Verdict add(const TagUpdate& update);
 
+  // Ends a trial under way without a verdict (a round's map superseded the candidate).
+  void clear() { verdict_ = Verdict::kNone; }
+
   Verdict verdict() const { return verdict_; }
   const std::vector<AnchorEstimate>& candidate() const { return candidate_; }
   // Why it failed, or what it measured when it passed.

@@ -7,8 +7,12 @@
 // reports on /diagnostics). A START repeated with the request_id of one already taken is ignored
 // (uwb_ctl repeats START until it is answered). A round published by anyone (round != 0)
 // is solved too and published with request_id 0. Every calibrator.period_s the node asks for a
-// round itself (START with request_id 0). The last map is kept in calibrator.state_file and
-// republished on start, and calibration_id keeps increasing across restarts.
+// round itself (START with request_id 0). The tags' streamed ranges (round 0) refine the map.
+//
+// A shell: the coordinator decides what a command or a round does, the MapKeeper holds the map
+// (and the state file's copy of it); this class converts messages, runs the round solver and
+// publishes. The last map is kept in calibrator.state_file and republished on start, and
+// calibration_id keeps increasing across restarts.
 #pragma once
 
 #include <chrono>
@@ -29,20 +33,17 @@
 
 #include "uwb/calibration/calibrator.hpp"
 #include "uwb/calibrator_node/anchor_viz.hpp"
-#include "uwb/calibrator_node/odometry_link.hpp"
 #include "uwb/calibrator_node/coordinator.hpp"
+#include "uwb/calibrator_node/map_keeper.hpp"
+#include "uwb/calibrator_node/node_options.hpp"
+#include "uwb/calibrator_node/odometry_link.hpp"
 #include "uwb/calibrator_node/state_file.hpp"
-#include "uwb/calibrator_node/tag_refinement.hpp"
 #include "uwb/config/deployment.hpp"
 #include "uwb/dds/diagnostics.hpp"
 #include "uwb/dds/reader.hpp"
 #include "uwb/dds/writer.hpp"
 
 namespace uwb::calibrator_node {
-
-// The deployment's anchors and calibrator: section as the library wants them.
-std::vector<calibration::AnchorSpec> anchor_specs(const config::Deployment& deployment);
-calibration::Options calibration_options(const config::Deployment& deployment);
 
 class CalibratorNode {
  public:
@@ -53,7 +54,7 @@ class CalibratorNode {
   CalibratorNode& operator=(const CalibratorNode&) = delete;
 
   Stats stats() const;
-  RefinementStats refinement_stats() const { return refinement_.stats(); }
+  KeeperStats keeper_stats() const { return keeper_.stats(); }
   // Odometry propagation counters; nullopt without anchors[].odometry_topic.
   std::optional<OdometryStats> odometry_stats() const;
 
@@ -63,12 +64,12 @@ class CalibratorNode {
   // The handlers convert messages, ask the coordinator (under mutex_) and carry out its actions.
   void on_command(const uwb_msgs::msg::CalibrationCommand& cmd);
   void on_diagnostics(const diagnostic_msgs::msg::DiagnosticArray& diagnostics);
+  void on_ranges(const uwb_msgs::msg::RangeArray& ranges);
   void on_round(const uwb_msgs::msg::RangeArray& round);
   void on_tag_ranges(const uwb_msgs::msg::RangeArray& ranges);
-  void refine_from_tags(const calibration::TagUpdate& update);  // on the receive thread
-  void publish_survey();    // the first map, when every anchor has a position
-  void finish_round(uint32_t round, uint32_t request_id, const calibration::Result& result);
-  void keep_survey_frame(const std::vector<calibration::PairRange>& pairs, calibration::Result& result);
+  void start();  // the state file's map or the survey, before any reader exists
+  void finish_round(uint32_t round, uint32_t request_id, const std::vector<calibration::PairRange>& pairs,
+                    double stamp_s, calibration::Result result);
   void run_timer();
   bool wait_tick();  // false once stopping
   void carry_out(const Coordinator::Actions& actions);  // never with mutex_ held
@@ -78,31 +79,25 @@ class CalibratorNode {
     return f();
   }
 
-  StoredMap accept_map(const calibration::Result& result, uint32_t request_id);  // with mutex_ held
-  StoredMap accept_anchors(const std::vector<calibration::AnchorEstimate>& anchors, uint32_t request_id,
-                           double residual_rms);  // with mutex_ held
   void keep_and_publish(const StoredMap& map);  // with publish_mutex_ held
+  void publish_map(const StoredMap& map);       // the wire, /tf and markers, the odometry link
   // Never with mutex_ held (it takes it to remember the last outcome for the diagnostics).
   void publish_status(uint32_t request_id, uint8_t state, float progress, const std::string& message);
   std::vector<dds::Diagnostic> diagnostics();
-  void publish_map(const StoredMap& map);
   void request_round();  // START with request_id 0 (periodic, or the odometry trigger)
-  void restore_state();
 
   const config::Deployment deployment_;
   const std::vector<calibration::AnchorSpec> specs_;
   calibration::Calibrator solver_;  // used under solve_mutex_
-  TagRefinement refinement_;        // thread-safe itself
-  const bool surveyed_frame_;       // every anchor surveyed, none fixed: rounds fuse into that frame
+  MapKeeper keeper_;                // thread-safe itself
 
   // Held from a map's calibration_id to its publication (before mutex_): a round's map (the solve
-  // thread) and a refined one (the range reader's thread) must reach the state file and the wire
-  // in the order of their ids.
+  // thread) and a refined one (the range reader's thread) reach the state file and the wire in
+  // the order of their ids.
   std::mutex publish_mutex_;
   mutable std::mutex mutex_;  // guards everything below but solver_
   std::mutex solve_mutex_;
   Coordinator coordinator_;
-  std::optional<StoredMap> last_map_;
   std::string last_failure_;  // of the last FAILED; cleared by DONE
   bool stopping_ = false;
   std::condition_variable wake_;
@@ -113,11 +108,11 @@ class CalibratorNode {
   AnchorViz viz_;  // every map published as RViz markers and /tf frames; before odometry_, which uses it
   std::unique_ptr<OdometryLink> odometry_;  // with anchors[].odometry_topic only
   std::thread timer_;
-  std::unique_ptr<dds::DiagnosticsPublisher> diagnostics_;  // created last in the constructor
-  // Readers last: they call back as soon as they exist, and stop first on destruction.
-  dds::Reader<uwb_msgs::msg::CalibrationCommandPubSubType> command_reader_;
-  dds::Reader<uwb_msgs::msg::RangeArrayPubSubType> range_reader_;
-  dds::Reader<diagnostic_msgs::msg::DiagnosticArrayPubSubType> diagnostics_reader_;
+  std::unique_ptr<dds::DiagnosticsPublisher> diagnostics_;
+  // Created last, once the first map is out (they call back as soon as they exist); stopped first.
+  std::unique_ptr<dds::Reader<uwb_msgs::msg::CalibrationCommandPubSubType>> command_reader_;
+  std::unique_ptr<dds::Reader<uwb_msgs::msg::RangeArrayPubSubType>> range_reader_;
+  std::unique_ptr<dds::Reader<diagnostic_msgs::msg::DiagnosticArrayPubSubType>> diagnostics_reader_;
 };
 
 }  // namespace uwb::calibrator_node

@@ -1,5 +1,8 @@
-// The calibrator's state file: the last anchor map, kept across restarts (calibrator.state_file).
+// The calibrator's state file: the last anchor map with its joint covariance, kept across restarts
+// (calibrator.state_file).
 #pragma once
+
+#include <Eigen/Core>
 
 #include <cstdint>
 #include <optional>
@@ -16,6 +19,9 @@ struct StoredMap {
   double residual_rms = 0.0;
   double stamp_s = 0.0;  // seconds since the epoch
   std::vector<calibration::AnchorEstimate> anchors;
+  // The joint covariance of positions and offsets (calibration::Result::joint_covariance's layout:
+  // 3 position coordinates per anchor, then one offset per anchor), or empty when the map has none.
+  Eigen::MatrixXd joint;
 };
 
 // Writes atomically (a temporary file renamed over the old one). Throws std::runtime_error.
