@@ -21,8 +21,14 @@ constexpr double kResidualCapM = 0.3;
 
 }  // namespace
 
+// Unlike the localizer's, a refiner's fix refuses to be ambiguous (learning from a mirror image
+// would teach the map the wrong geometry) and tests outliers at 0.1 % (a misplaced anchor makes
+// good ranges misfit; the adjustment's robust loss handles what the test lets through). Like the
+// localizer's, only a long range is left out: NLOS only lengthens a range, while a range that
+// reads short is evidence that an anchor is misplaced, which is what the refiner is there to find.
 localization::Options tag_fix_options(const RefinerOptions& o) {
   localization::Options l;
+  l.outliers_long_only = true;
   l.dimensions = o.tag_dimensions;
   l.tag_height = o.tag_height_m;
   l.height_prior_sigma_m = o.tag_dimensions == 3 ? o.tag_height_sigma_m : 0.0;

@@ -178,7 +178,11 @@ TEST(MapRefiner, MovingTagsRefineATapedMapWithAnHonestCovariance) {
   std::printf("[refiner] 20 runs, 3 moving tags, 100 s: anchor shape error %.4f -> %.4f m (RMS %.4f m, its bound "
               "%.4f m), NEES %.2f (2 expected), offset deviation error %.4f m\n",
               before, after, std::sqrt(sq_after), bound, nees, offset_error);
-  EXPECT_LT(after, 0.3 * before);
+  // The bound below is the property; this one says the tape is mostly gone. The simulation's pair
+  // errors are symmetric and it has no NLOS, so the refiner's long-only outlier test (right for
+  // real ranges, see tag_fix_options) keeps a short tail a two-sided test would drop: 0.31 of the
+  // tape where the two-sided test gave 0.30, with the RMS at 1.02 x its bound.
+  EXPECT_LT(after, 0.35 * before);
   EXPECT_LT(offset_error, 0.03);
   EXPECT_LT(nees, 2.0 * 2.0);  // honest within 2x: the rigid motion is the survey's, and is in it
   EXPECT_LT(std::sqrt(sq_after), 1.3 * bound);  // sequential windows of a robust loss: near the batch bound (1.07x)

@@ -3,7 +3,7 @@
 
 # The recorded runs' reader, the library replay and the taped-map session, compiled once for the
 # executables below.
-add_library(uwb_real_localizer_data STATIC real_data.cpp replay.cpp taped_map_session.cpp)
+add_library(uwb_real_localizer_data STATIC real_data.cpp replay.cpp taped_map_session.cpp taped_matrix.cpp)
 target_include_directories(uwb_real_localizer_data PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                            ${PROJECT_SOURCE_DIR}/tests/support)  # rigid_alignment.hpp
 target_link_libraries(uwb_real_localizer_data PUBLIC uwb::localization uwb::calibration)

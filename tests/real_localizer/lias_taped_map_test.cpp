@@ -10,6 +10,7 @@
 #include "replay.hpp"
 #include "rigid_alignment.hpp"
 #include "taped_map_session.hpp"
+#include "taped_matrix.hpp"
 
 namespace uwb::real_data {
 namespace {
@@ -116,6 +117,59 @@ TEST(LiasTapedMap, OtherSurveysOfTheSameRun) {
     EXPECT_LE(refined.survey.mean_m, 0.085) << "seed " << seed;
     EXPECT_LT(refined.shape_after_m, 0.4 * refined.shape_before_m) << "seed " << seed;
   }
+}
+
+// The matrix as a property (taped_matrix.hpp; lias_taped_matrix prints it for any seeds): ten tape
+// surveys x 2-D and 3-D, each run with and without the refinement. The goal is that a refined map
+// never costs the tags: in every third of every run no worse than the taped map alone. Over seeds
+// 1-20 the worst third is +0.0046 m (the first third of a tape that happens to be nearly rigid,
+// where the first refined maps cost a few millimetres before the later ones pay), so each third
+// is held to +0.006 m while the run as a whole must be better on average by 0.01 m.
+TEST(LiasTapedMap, RefinementHelpsTheTagsAcrossSeedsAndDimensions) {
+  const real_data::Run run = load_run(std::string(UWB_REAL_DATA_DIR) + "/lias_dynamic_fast");
+  double off_sum = 0.0, refined_sum = 0.0;
+  int runs = 0;
+  for (int dims : {2, 3})
+    for (unsigned seed = 1; seed <= 10; ++seed) {
+      TapedCase c{seed, dims, false};
+      const TapedScore off = run_taped_case(run, c);
+      c.refine = true;
+      const TapedScore r = run_taped_case(run, c);
+      const std::string at = std::to_string(dims) + "-D seed " + std::to_string(seed);
+      EXPECT_EQ(r.fixes, r.updates) << at;
+      EXPECT_GE(r.covered, 0.95) << at;
+      EXPECT_LT(r.shape_after_m, 0.4 * r.shape_before_m) << at;
+      EXPECT_LE(r.frame_removed_m, 0.08) << at;  // the surveyed map: 0.067 m; worst over seeds 1-20: 0.074 m
+      for (int k = 0; k < 3; ++k) EXPECT_LE(r.third[k], off.third[k] + 0.006) << at << ", third " << k;
+      off_sum += off.mean_m;
+      refined_sum += r.mean_m;
+      ++runs;
+    }
+  std::printf("[lias taped] %d runs: tags %.4f m on the taped map alone, %.4f m refined\n", runs, off_sum / runs,
+              refined_sum / runs);
+  EXPECT_LT(refined_sum / runs, off_sum / runs - 0.01);
+}
+
+// A poor tape (0.4 m per anchor, shape error ~0.37 m): the refined map's shape is near the
+// surveyed one in every run, and the tags gain on average. A tape whose errors happen to be nearly
+// one rigid motion (seed 6) leaves the localizer alone at 0.071 m, and there the refined map does
+// no better (0.071 m, its last third 0.008 m worse): no run may be worse on the whole.
+TEST(LiasTapedMap, APoorTapeIsMadeUpForAcrossSeeds) {
+  const real_data::Run run = load_run(std::string(UWB_REAL_DATA_DIR) + "/lias_dynamic_fast");
+  double off_sum = 0.0, refined_sum = 0.0;
+  for (unsigned seed = 1; seed <= 10; ++seed) {
+    TapedCase c{seed, 2, false, true, 0.4};
+    const TapedScore off = run_taped_case(run, c);
+    c.refine = true;
+    const TapedScore r = run_taped_case(run, c);
+    EXPECT_LT(r.shape_after_m, 0.07) << "seed " << seed;
+    EXPECT_LE(r.mean_m, off.mean_m + 0.002) << "seed " << seed;
+    off_sum += off.mean_m;
+    refined_sum += r.mean_m;
+  }
+  std::printf("[lias taped] 0.4 m tape, 10 runs: tags %.4f m on the taped map alone, %.4f m refined\n", off_sum / 10,
+              refined_sum / 10);
+  EXPECT_LT(refined_sum, off_sum - 10 * 0.03);
 }
 
 }  // namespace
