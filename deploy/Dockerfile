@@ -1,35 +1,64 @@
-# uwb-autocal in a container: Debian 12, the Debian packages of scripts/setup.sh (the same set
-# `make demo` installs), the project built with CMake and installed under /opt/uwb, run as the
-# unprivileged user `uwb`. One image for every participant; the first argument picks the role
-# (deploy/entrypoint.sh: devices, bridge, calibrator, localizer, sim, launch, ctl, discovery).
+# uwb-autocal in a container: one image for every participant, run as the unprivileged user `uwb`;
+# the first argument picks the role (deploy/entrypoint.sh: devices, bridge, calibrator, localizer,
+# sim, launch, ctl, discovery).
 #
 #   docker build -f deploy/Dockerfile -t uwb-autocal:0.1 .       # from the repository root
+#   podman build -f deploy/Dockerfile -t uwb-autocal:0.1 .       # the same (make test-containers)
 #   docker compose -f deploy/compose.yaml up                      # see deploy/README.md
 #
-# Checked without a container engine by scripts/check_dockerfile.py (make test).
-FROM debian:bookworm
+# Two stages. `build`: Debian 12, the packages of `scripts/setup.sh demo` (compilers, -dev
+# packages; the same set `make demo` installs), the project configured, built and installed.
+# `runtime` (the image): Debian 12, the shared libraries the executables link and fastdds-tools,
+# the executables in /opt/uwb/bin; no compiler, no headers. The package layers come before the
+# source copy, so a change of the sources rebuilds from `COPY . /usr/src/uwb-autocal` on.
+# The build context is the repository without build*/ and .git (.dockerignore at its root, which
+# docker and podman both read).
+
+# ---- build -----------------------------------------------------------------------------------------
+FROM debian:bookworm AS build
 
 ARG DEBIAN_FRONTEND=noninteractive
 ARG JOBS=2
 
 # The one list of Debian packages: scripts/setup.sh installs whatever of it is missing.
 COPY scripts/setup.sh /usr/local/share/uwb/setup.sh
-RUN bash /usr/local/share/uwb/setup.sh \
+RUN bash /usr/local/share/uwb/setup.sh demo \
  && rm -rf /var/lib/apt/lists/*
 
-# Build and install (tests and benchmarks off: the image runs the participants).
+# Build and install (tests and benchmarks off: the image runs the participants). /stage is what the
+# runtime stage copies: the executables, the QoS profiles and IDL, the entrypoint, the default
+# deployment file.
 COPY . /usr/src/uwb-autocal
-RUN cmake -S /usr/src/uwb-autocal -B /tmp/uwb-build -DCMAKE_BUILD_TYPE=RelWithAsserts \
+RUN test ! -e /usr/src/uwb-autocal/build \
+ && cmake -S /usr/src/uwb-autocal -B /tmp/uwb-build -DCMAKE_BUILD_TYPE=RelWithAsserts \
       -DUWB_BUILD_TESTS=OFF -DUWB_BUILD_BENCH=OFF \
  && cmake --build /tmp/uwb-build -j "${JOBS}" \
  && cmake --install /tmp/uwb-build --prefix /opt/uwb \
- && install -m 0755 /usr/src/uwb-autocal/deploy/entrypoint.sh /usr/local/bin/uwb-entrypoint \
- && install -D -m 0644 /usr/src/uwb-autocal/deploy/demo.yaml /etc/uwb/deployment.yaml \
+ && install -d /stage/opt/uwb \
+ && cp -a /opt/uwb/bin /opt/uwb/share /stage/opt/uwb/ \
+ && install -D -m 0755 /usr/src/uwb-autocal/deploy/entrypoint.sh /stage/usr/local/bin/uwb-entrypoint \
+ && install -D -m 0644 /usr/src/uwb-autocal/deploy/demo.yaml /stage/etc/uwb/deployment.yaml \
  && rm -rf /tmp/uwb-build
 
-# The unprivileged user; dialout for real DWM1001 serial devices (/dev/ttyACM*).
-RUN useradd --system --create-home --home-dir /home/uwb --shell /usr/sbin/nologin --groups dialout uwb \
+# ---- runtime ---------------------------------------------------------------------------------------
+FROM debian:bookworm AS runtime
+
+ARG DEBIAN_FRONTEND=noninteractive
+
+# The shared libraries of the executables (Fast DDS and Fast CDR, Ceres, yaml-cpp, SQLite, spdlog,
+# fmt) and fastdds-tools for the discovery role; the unprivileged user, in dialout for real
+# DWM1001 serial devices (/dev/ttyACM*), and the calibrator's state folder.
+RUN apt-get update \
+ && apt-get install -y --no-install-recommends \
+      libfastrtps2.9 libfastcdr1 libceres3 libyaml-cpp0.7 libsqlite3-0 libspdlog1.10 libfmt9 fastdds-tools \
+ && rm -rf /var/lib/apt/lists/* \
+ && useradd --system --create-home --home-dir /home/uwb --shell /usr/sbin/nologin --groups dialout uwb \
  && install -d -o uwb -g uwb /var/lib/uwb
+
+COPY --from=build /stage/ /
+# Every executable finds its libraries (a missing package fails the build here, not in the field).
+RUN if ldd /opt/uwb/bin/* | grep 'not found'; then exit 1; fi
+
 USER uwb
 WORKDIR /home/uwb
 
