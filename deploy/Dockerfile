@@ -6,8 +6,8 @@
 #   podman build -f deploy/Dockerfile -t uwb-autocal:0.1 .       # the same (make test-containers)
 #   docker compose -f deploy/compose.yaml up                      # see deploy/README.md
 #
-# Two stages. `build`: Debian 12, the packages of `scripts/setup.sh demo` (compilers, -dev
-# packages; the same set `make demo` installs), the project configured, built and installed.
+# Two stages. `build`: Debian 12, the packages of `scripts/setup.sh build` (compilers, -dev
+# packages, fastddsgen: what `make demo` installs less its plotting), the project built and installed.
 # `runtime` (the image): Debian 12, the shared libraries the executables link and fastdds-tools,
 # the executables in /opt/uwb/bin; no compiler, no headers. The package layers come before the
 # source copy, so a change of the sources rebuilds from `COPY . /usr/src/uwb-autocal` on.
@@ -22,22 +22,18 @@ ARG JOBS=2
 
 # The one list of Debian packages: scripts/setup.sh installs whatever of it is missing.
 COPY scripts/setup.sh /usr/local/share/uwb/setup.sh
-RUN bash /usr/local/share/uwb/setup.sh demo \
+RUN bash /usr/local/share/uwb/setup.sh build \
  && rm -rf /var/lib/apt/lists/*
 
-# Build and install (tests and benchmarks off: the image runs the participants). /stage is what the
-# runtime stage copies: the executables, the QoS profiles and IDL, the entrypoint, the default
-# deployment file.
+# Build and install (tests and benchmarks off: the image runs the participants). The runtime stage
+# copies /opt/uwb/bin (the executables) and /opt/uwb/share (QoS profiles, IDL); the libraries,
+# headers and CMake package stay here (`--target build` for an image to build against).
 COPY . /usr/src/uwb-autocal
 RUN test ! -e /usr/src/uwb-autocal/build \
  && cmake -S /usr/src/uwb-autocal -B /tmp/uwb-build -DCMAKE_BUILD_TYPE=RelWithAsserts \
       -DUWB_BUILD_TESTS=OFF -DUWB_BUILD_BENCH=OFF \
  && cmake --build /tmp/uwb-build -j "${JOBS}" \
  && cmake --install /tmp/uwb-build --prefix /opt/uwb \
- && install -d /stage/opt/uwb \
- && cp -a /opt/uwb/bin /opt/uwb/share /stage/opt/uwb/ \
- && install -D -m 0755 /usr/src/uwb-autocal/deploy/entrypoint.sh /stage/usr/local/bin/uwb-entrypoint \
- && install -D -m 0644 /usr/src/uwb-autocal/deploy/demo.yaml /stage/etc/uwb/deployment.yaml \
  && rm -rf /tmp/uwb-build
 
 # ---- runtime ---------------------------------------------------------------------------------------
@@ -55,7 +51,10 @@ RUN apt-get update \
  && useradd --system --create-home --home-dir /home/uwb --shell /usr/sbin/nologin --groups dialout uwb \
  && install -d -o uwb -g uwb /var/lib/uwb
 
-COPY --from=build /stage/ /
+COPY --from=build /opt/uwb/bin /opt/uwb/bin
+COPY --from=build /opt/uwb/share /opt/uwb/share
+COPY deploy/entrypoint.sh /usr/local/bin/uwb-entrypoint
+COPY deploy/demo.yaml /etc/uwb/deployment.yaml
 # Every executable finds its libraries (a missing package fails the build here, not in the field).
 RUN if ldd /opt/uwb/bin/* | grep 'not found'; then exit 1; fi
 

@@ -1,12 +1,22 @@
 # uwb-autocal on containers: one service per participant, all from the image of deploy/Dockerfile,
-# all reading deploy/compose.deployment.yaml (mounted as /etc/uwb/deployment.yaml).
+# all reading deploy/compose.deployment.yaml (mounted as /etc/uwb/deployment.yaml). Works with
+# `docker compose` and with `podman-compose` (also Debian 12's 1.0.3; make test-containers runs it).
 #
-#   docker compose -f deploy/compose.yaml up --build                 # multicast discovery
-#   ROS_DISCOVERY_SERVER=172.28.0.2:11811 \
-#     docker compose -f deploy/compose.yaml --profile discovery-server up --build
-#                                                                     # through a Discovery Server
-#   docker compose -f deploy/compose.yaml run --rm ctl calibrate     # the operator's client
+#   docker compose -f deploy/compose.yaml up --build -d            # multicast discovery
+#   docker compose -f deploy/compose.yaml run --rm ctl calibrate   # the operator's client
 #   docker compose -f deploy/compose.yaml run --rm ctl echo tags
+#
+#   podman-compose -p uwb-autocal -f deploy/compose.yaml up -d devices calibrator localizer
+#   podman-compose -p uwb-autocal -f deploy/compose.yaml run --rm -T --no-deps ctl calibrate
+#
+# Through a Discovery Server instead of multicast: add deploy/compose.discovery-server.yaml
+# (-f deploy/compose.yaml -f deploy/compose.discovery-server.yaml), see that file.
+#
+# Only what both tools do alike is used here: podman-compose 1.0.3 ignores `name:` (give it -p),
+# `profiles:` (name the services to `up`), a network's `ipam:` (it makes the network with an
+# address range of its own) and rejects a service's fixed `ipv4_address` (KeyError). Nothing here
+# depends on an address: the participants find each other by multicast on the `uwb` network, and
+# the Discovery Server by its service name.
 #
 # Every participant uses the `udp_only` participant profile (UWB_PARTICIPANT_PROFILE): containers
 # that share a network but not /dev/shm discover each other and then exchange no data through
@@ -23,9 +33,6 @@ x-participant: &participant
   environment:
     UWB_PARTICIPANT_PROFILE: udp_only
     ROS_DOMAIN_ID: ${ROS_DOMAIN_ID:-0}
-    # Empty: SIMPLE discovery over multicast. <ip>:<port>: every participant is a client of
-    # that Discovery Server (the discovery service below, profile discovery-server).
-    ROS_DISCOVERY_SERVER: ${ROS_DISCOVERY_SERVER:-}
   volumes:
     - ./compose.deployment.yaml:/etc/uwb/deployment.yaml:ro
   networks:
@@ -39,6 +46,7 @@ services:
     <<: *participant
     command: ["devices"]
 
+  # Its last map survives restarts in the volume calibrator-state: map ids continue from it.
   calibrator:
     <<: *participant
     command: ["calibrator"]
@@ -50,21 +58,9 @@ services:
     <<: *participant
     command: ["localizer"]
 
-  # Optional Fast DDS Discovery Server (`fastdds discovery`), at a fixed address so that
-  # ROS_DISCOVERY_SERVER can name it.
-  discovery:
-    <<: *participant
-    profiles: ["discovery-server"]
-    command: ["discovery"]
-    environment:
-      UWB_DISCOVERY_ID: "0"
-      UWB_DISCOVERY_LISTEN: 172.28.0.2
-      UWB_DISCOVERY_PORT: "11811"
-    networks:
-      uwb:
-        ipv4_address: 172.28.0.2
-
-  # The operator's client: `docker compose run --rm ctl calibrate | echo anchors|tags|ranges|status`.
+  # The operator's client: `docker compose run --rm ctl calibrate | echo anchors|tags|ranges|status`
+  # (podman-compose: `run --rm -T --no-deps ctl ...`; its `up` without service names starts this
+  # one too, which prints one status and exits).
   ctl:
     <<: *participant
     profiles: ["tools"]
@@ -77,6 +73,3 @@ volumes:
 
 networks:
   uwb:
-    ipam:
-      config:
-        - subnet: 172.28.0.0/24

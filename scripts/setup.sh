@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# Installs the Debian 12 packages uwb-autocal needs, and nothing else: setup.sh [demo].
+# Installs the Debian 12 packages uwb-autocal needs, and nothing else: setup.sh [build|demo].
 # Idempotent: when every package is present it returns at once without touching the network.
 set -euo pipefail
 
+# `setup.sh build`: what building the executables needs (deploy/Dockerfile's build stage).
 # `setup.sh demo`: what `make demo` needs (build the executables, run the demo, plot its report).
 # `setup.sh` (make test): also the tests' (GoogleTest, Cyclone DDS for interop, clang for the
 # fuzzers, network namespaces, openssl for DDS Security), the benchmarks' and the container's tools.
@@ -11,9 +12,11 @@ PACKAGES=(
   libfastrtps-dev libfastcdr-dev fastddsgen
   libceres-dev libeigen3-dev libyaml-cpp-dev libsqlite3-dev
   libcli11-dev libspdlog-dev libfmt-dev nlohmann-json3-dev
-  python3 python3-matplotlib python3-numpy python3-yaml
 )
-if [[ ${1:-all} != demo ]]; then
+if [[ ${1:-all} != build ]]; then
+  PACKAGES+=(python3 python3-matplotlib python3-numpy python3-yaml)
+fi
+if [[ ${1:-all} != demo && ${1:-all} != build ]]; then
   PACKAGES+=(
     fastdds-tools
     googletest libgtest-dev libgmock-dev libbenchmark-dev

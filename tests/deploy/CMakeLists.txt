@@ -34,13 +34,13 @@ uwb_warnings(test_shared_memory_check)
 # One label (gtest_discover_tests splits a list value; see tests/faults/CMakeLists.txt).
 gtest_discover_tests(test_shared_memory_check DISCOVERY_TIMEOUT 60 PROPERTIES LABELS deploy TIMEOUT 60)
 
-# The container files: Dockerfile and compose parse, every Debian package exists, the entrypoint's
-# roles run the executables of this build.
+# What a container engine cannot check in the container files (scripts/check_dockerfile.py); the
+# image and the compose deployment themselves: `make test-containers` (scripts/test_containers.sh).
 find_package(Python3 COMPONENTS Interpreter)
 if(Python3_Interpreter_FOUND)
   add_test(NAME Deploy.ContainerFilesCheck
            COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check_dockerfile.py
-                   --source ${PROJECT_SOURCE_DIR} --bin-dir ${CMAKE_BINARY_DIR}/bin)
+                   --source ${PROJECT_SOURCE_DIR})
   set_tests_properties(Deploy.ContainerFilesCheck PROPERTIES LABELS "deploy" TIMEOUT 120)
 endif()
 
