@@ -5,7 +5,7 @@ JOBS ?= $(shell nproc)
 CMAKE ?= cmake
 BUILD := build
 
-.PHONY: all setup setup-demo configure configure-demo build build-demo demo test test-faults-kill test-sanitize test-tsan bench fuzz clean
+.PHONY: all setup setup-demo configure configure-demo build build-demo demo test test-faults-kill test-sanitize test-tsan test-containers bench fuzz clean
 
 all: build
 
@@ -67,6 +67,13 @@ test-tsan: setup
 	@$(CMAKE) --build --preset tsan -j $(JOBS)
 	@TSAN_OPTIONS=halt_on_error=1 ctest --preset tsan -L threads -LE faults
 
+# The image of deploy/Dockerfile built with podman (base image by debootstrap, no registry) and the
+# deployment of deploy/compose.yaml run with podman-compose, tested through the containers
+# (scripts/test_containers.sh, as root; installs podman & co. when missing). Not part of `make test`:
+# the image build alone takes minutes. ARGS=--no-build tests the image as it is.
+test-containers:
+	@bash scripts/test_containers.sh $(ARGS)
+
 # Benchmarks; writes docs/performance.md.
 bench: build
 	@bash scripts/bench.sh
@@ -79,4 +86,4 @@ bench-load: build
 	  --markdown docs/performance/load.md --plot-dir docs/performance --plot-name scale_load_rss.png --link-base docs/performance
 
 clean:
-	rm -rf build build-sanitize build-tsan build-fuzz
+	rm -rf build build-sanitize build-tsan build-fuzz build-containers

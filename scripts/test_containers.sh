@@ -175,6 +175,13 @@ ctl() {
 compilers=$(podman run --rm --entrypoint sh "$IMAGE" -c 'for c in cc gcc g++ c++ clang cmake make ld; do command -v $c; done' || true)
 [[ -z $compilers ]] && pass "the runtime image has no compiler or build tool" || fail "the runtime image has: $compilers"
 
+# Every role of the entrypoint starts its program (the ones the deployment below does not run too).
+for role in bridge sim calibrator localizer ctl launch; do
+  out=$(podman run --rm "$IMAGE" "$role" --help 2>&1) && grep -q "uwb_" <<<"$out" ||
+    fail "entrypoint role $role --help: $(head -2 <<<"$out")"
+done
+pass "the entrypoint's roles bridge, sim, calibrator, localizer, ctl, launch start their programs"
+
 # -- multicast discovery (the default)
 COMPOSE_NOW=("${COMPOSE[@]}")
 say "podman-compose up -d ${PARTICIPANTS[*]}"
