@@ -163,12 +163,15 @@ wait_for() {
   done
 }
 logs_have() { podman logs "$1" 2>&1 | grep -qE "$2"; }
-# ctl ARGS...: uwb_ctl in a container of its own (compose's one-off `run`), output in $OUT.
+# ctl ARGS...: uwb_ctl in a container of its own (compose's one-off `run`); its output in $OUT, its
+# exit code returned (podman-compose 1.0.3 exits 0 and prints "exit code: N").
 ctl() {
-  local rc=0
-  OUT=$("${COMPOSE_NOW[@]}" run --rm -T --no-deps ctl "$@" 2>&1 | grep -v '^\(podman\|\*\*\|exit code\)' ) || rc=$?
-  printf '%s\n' "$OUT" >>"$LOGS/ctl.log"
-  return $rc
+  local raw rc
+  raw=$("${COMPOSE_NOW[@]}" run --rm -T --no-deps ctl "$@" 2>&1 </dev/null) || true
+  printf '%s\n' "$raw" >>"$LOGS/ctl.log"
+  rc=$(grep -oE '^exit code: -?[0-9]+' <<<"$raw" | tail -1 | grep -oE -- '-?[0-9]+$' || true)
+  OUT=$(grep -vE '^(podman |exit code:|\*\* |time=)' <<<"$raw" || true)
+  return "${rc:-1}"
 }
 
 # The runtime image has no compiler; the participants are not root.
@@ -264,7 +267,8 @@ for s in "${PARTICIPANTS[@]}"; do
   env=$(podman inspect -f '{{range .Config.Env}}{{println .}}{{end}}' "$(cnt "$s")" | grep '^ROS_DISCOVERY_SERVER=' || true)
   [[ $env == ROS_DISCOVERY_SERVER=?* ]] || fail "$s has no ROS_DISCOVERY_SERVER in Discovery Server mode"
 done
-if ctl calibrate --timeout 60 && map=$(grep -oE '^map [0-9]+' <<<"$OUT") && ctl echo tags --count 5 --timeout 30; then
+if ctl calibrate --timeout 60 && map=$(grep -oE '^map [0-9]+' <<<"$OUT") &&
+   ctl echo tags --count 5 --timeout 30 && (($(grep -cE ' tag [0-9a-f]{4} x ' <<<"$OUT") >= 5)); then
   pass "Discovery Server: ctl calibrate gets ${map%%$'\n'*}, ctl echo tags fixes; every participant a client ($env)"
 else
   fail "Discovery Server: $(tail -3 <<<"$OUT")"
@@ -283,7 +287,11 @@ podman network create "$SECURE_NET" >/dev/null
 secure=(--network "$SECURE_NET" --init -v "$ROOT/deploy/security.yaml:/etc/uwb/deployment.yaml:ro")
 with_keys=(-v "$KEYS:/tmp/uwb-demo/security:ro")
 podman run -d --name "${PROJECT}_secure_demo" "${secure[@]}" "${with_keys[@]}" "$IMAGE" launch --quiet >/dev/null
-say "the secured demo runs in ${PROJECT}_secure_demo; three ctl containers listen"
+# Its sim runs 60 steps (30 s): the listeners start once its localizer has a map.
+demo_logs() { podman exec "${PROJECT}_secure_demo" sh -c 'cat /tmp/uwb_launch_*/logs/uwb_localizer.log' 2>/dev/null; }
+wait_for 40 sh -c "podman exec ${PROJECT}_secure_demo sh -c 'cat /tmp/uwb_launch_*/logs/uwb_localizer.log' 2>/dev/null | grep -qE 'anchor map [0-9]+ with'" ||
+  fail "security: the secured demo's localizer got no map within 40 s"
+say "the secured demo runs in ${PROJECT}_secure_demo ($(demo_logs | grep -oE 'anchor map [0-9]+ with [0-9]+ anchors' | head -1)); three ctl containers listen"
 # Without certificates: the image's own deployment file (no security: section).
 podman run --rm --name "${PROJECT}_nokeys_anchors" --network "$SECURE_NET" "$IMAGE" ctl echo anchors --count 1 --timeout 25 \
   >"$LOGS/nokeys_anchors.log" 2>&1 & p1=$!
@@ -305,6 +313,7 @@ if ((rc1 == 1 && rc2 == 1)) && ! grep -qE ' map [0-9]+ | tag [0-9a-f]{4} x ' "$L
 else
   fail "security: the container without certificates: exits $rc1, $rc2: $(tail -1 "$LOGS/nokeys_anchors.log"; tail -1 "$LOGS/nokeys_tags.log")"
 fi
+podman exec "${PROJECT}_secure_demo" sh -c 'tail -n 30 /tmp/uwb_launch_*/logs/*.log' >"$LOGS/secure_demo_processes.log" 2>&1 || true
 podman rm -f -t 2 "${PROJECT}_secure_demo" >/dev/null 2>&1 || true
 
 # ---- the result -----------------------------------------------------------------------------------
