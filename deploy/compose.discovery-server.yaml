@@ -3,8 +3,8 @@
 # participant its client through ROS_DISCOVERY_SERVER, which names the server by its service name
 # (compose's DNS on the network), so no fixed address is needed.
 #
-#   docker compose -f deploy/compose.yaml -f deploy/compose.discovery-server.yaml up -d
-#   docker compose -f deploy/compose.yaml -f deploy/compose.discovery-server.yaml run --rm ctl calibrate
+#   docker compose -p uwb-autocal -f deploy/compose.yaml -f deploy/compose.discovery-server.yaml up -d
+#   docker compose -p uwb-autocal -f deploy/compose.yaml -f deploy/compose.discovery-server.yaml run --rm ctl calibrate
 #   podman-compose -p uwb-autocal -f deploy/compose.yaml -f deploy/compose.discovery-server.yaml \
 #     up -d discovery devices calibrator localizer
 x-client: &client

@@ -2,9 +2,9 @@
 # all reading deploy/compose.deployment.yaml (mounted as /etc/uwb/deployment.yaml). Works with
 # `docker compose` and with `podman-compose` (also Debian 12's 1.0.3; make test-containers runs it).
 #
-#   docker compose -f deploy/compose.yaml up --build -d            # multicast discovery
-#   docker compose -f deploy/compose.yaml run --rm ctl calibrate   # the operator's client
-#   docker compose -f deploy/compose.yaml run --rm ctl echo tags
+#   docker compose -p uwb-autocal -f deploy/compose.yaml up --build -d            # multicast discovery
+#   docker compose -p uwb-autocal -f deploy/compose.yaml run --rm ctl calibrate   # the operator's client
+#   docker compose -p uwb-autocal -f deploy/compose.yaml run --rm ctl echo tags
 #
 #   podman-compose -p uwb-autocal -f deploy/compose.yaml up -d devices calibrator localizer
 #   podman-compose -p uwb-autocal -f deploy/compose.yaml run --rm -T --no-deps ctl calibrate
@@ -12,17 +12,17 @@
 # Through a Discovery Server instead of multicast: add deploy/compose.discovery-server.yaml
 # (-f deploy/compose.yaml -f deploy/compose.discovery-server.yaml), see that file.
 #
-# Only what both tools do alike is used here: podman-compose 1.0.3 ignores `name:` (give it -p),
-# `profiles:` (name the services to `up`), a network's `ipam:` (it makes the network with an
-# address range of its own) and rejects a service's fixed `ipv4_address` (KeyError). Nothing here
-# depends on an address: the participants find each other by multicast on the `uwb` network, and
-# the Discovery Server by its service name.
+# Only what the tools do alike is used here. podman-compose 1.0.3 passes `${VAR:-}` (an empty
+# default) on literally, ignores `name:` and `profiles:` (name the services to `up`) and a
+# network's `ipam:` (it picks the address range itself), and rejects a service's fixed
+# `ipv4_address` (KeyError); docker-compose 1.29 (Debian 12's) rejects `name:`. So there is no
+# `name:` (-p names the project, else it is the folder's name, `deploy`), and nothing depends on an
+# address: the participants find each other by multicast on the `uwb` network, the Discovery
+# Server by its service name.
 #
 # Every participant uses the `udp_only` participant profile (UWB_PARTICIPANT_PROFILE): containers
 # that share a network but not /dev/shm discover each other and then exchange no data through
 # Fast DDS's shared-memory transport (deploy/README.md, "The /dev/shm trap").
-name: uwb-autocal
-
 x-participant: &participant
   image: uwb-autocal:0.1
   build:
