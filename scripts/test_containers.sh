@@ -8,15 +8,17 @@
 #   --no-build   test the image uwb-autocal:0.1 as it is (no podman build)
 #
 # 1. installs what is missing (podman, runc, podman-compose, debootstrap, netavark, aardvark-dns,
-#    catatonit, iptables for netavark) and writes the engine's settings into build-containers/containers.conf, used
-#    through CONTAINERS_CONF (never the machine's /etc/containers/containers.conf);
+#    catatonit, iptables for netavark, openssl for the test's certificates) and writes the engine's
+#    settings into build-containers/containers.conf, used through CONTAINERS_CONF (never the
+#    machine's /etc/containers/containers.conf);
 # 2. makes the base image debian:bookworm when it is absent (debootstrap from this machine's apt
 #    source, podman import; no image registry needed), kept in podman's store between runs;
 # 3. builds uwb-autocal:0.1 from deploy/Dockerfile (podman build, nice -n 10);
 # 4. runs the compose deployment and asserts, through the containers: see the checks below.
 #
-# Everything it starts is on podman networks of its own (project names uwbtest-*); they are
-# removed at the end (--keep leaves the last project up). Logs: build-containers/logs/.
+# Everything it starts is named uwbtest_* and on podman networks of its own (uwbtest_uwb,
+# uwbtest_secure); all of it is removed at the end (--keep leaves it up until the next run).
+# Logs: build-containers/logs/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$PWD
@@ -230,9 +232,8 @@ ctl echo anchors --count 1 --timeout 20 || true
 before=$(grep -oE ' map [0-9]+ \(request' <<<"$OUT" | grep -oE '[0-9]+' | head -1)
 restarts=$(podman inspect -f '{{.RestartCount}}' "$C")
 pid=$(podman inspect -f '{{.State.Pid}}' "$C")
-killed_at=$(date -u +%Y-%m-%dT%H:%M:%SZ)
-sleep 1
 kill -9 "$pid"
+killed_at=$(date -u +%Y-%m-%dT%H:%M:%S.%NZ)   # what the container logs after this is the restart's
 say "kill -9 $pid (the calibrator's container, last map ${before:-none})"
 if wait_for 60 sh -c "[ \$(podman inspect -f '{{.RestartCount}}' $C) -gt $restarts ] && [ \$(podman inspect -f '{{.State.Running}}' $C) = true ]"; then
   pass "the calibrator's container was restarted by its restart policy ($(podman inspect -f '{{.HostConfig.RestartPolicy.Name}}' "$C"), restarts $(podman inspect -f '{{.RestartCount}}' "$C"))"
@@ -246,8 +247,10 @@ if wait_for 30 sh -c "podman logs --since $killed_at $C 2>&1 | grep -q 'restored
 fi
 if [[ -n $restored && -n $before ]] && ((restored >= before)); then
   next=""
-  wait_for 60 sh -c "podman logs --since $killed_at $C 2>&1 | grep -qE '] map [0-9]+ from round'" &&
-    next=$(since | grep -oE '] map [0-9]+ from round' | grep -oE '[0-9]+' | head -1)
+  # The next map of any kind: a round's ("map N from round ...") or one refined from the tags'
+  # traffic ("map N refined ..."), whichever comes first.
+  wait_for 60 sh -c "podman logs --since $killed_at $C 2>&1 | grep -qE '\[info\] map [0-9]+ '" &&
+    next=$(since | grep -oE '\[info\] map [0-9]+ ' | grep -oE '[0-9]+' | head -1)
   if [[ -n $next ]] && ((next == restored + 1)); then
     pass "after the restart: map $restored restored from the state volume, the next map is $next (before the kill: $before)"
   else
@@ -258,6 +261,7 @@ else
 fi
 
 # -- a Discovery Server (compose.discovery-server.yaml): every participant is its client.
+for s in "${PARTICIPANTS[@]}"; do podman logs "$(cnt "$s")" >"$LOGS/multicast_$s.log" 2>&1 || true; done
 say "podman-compose down; up -d with deploy/compose.discovery-server.yaml"
 "${DS_COMPOSE[@]}" down -t 2 >"$LOGS/down.log" 2>&1 || true
 podman rm -f $(podman ps -aq --filter "label=io.podman.compose.project=$PROJECT") >/dev/null 2>&1 || true
@@ -287,18 +291,23 @@ podman network create "$SECURE_NET" >/dev/null
 secure=(--network "$SECURE_NET" --init -v "$ROOT/deploy/security.yaml:/etc/uwb/deployment.yaml:ro")
 with_keys=(-v "$KEYS:/tmp/uwb-demo/security:ro")
 podman run -d --name "${PROJECT}_secure_demo" "${secure[@]}" "${with_keys[@]}" "$IMAGE" launch --quiet >/dev/null
-# Its sim runs 60 steps (30 s): the listeners start once its localizer has a map.
+# The operator's listener starts with it (the demo's sim runs 60 steps, 30 s, then the launch
+# ends; under load a late join's handshakes can take most of that), the two without certificates
+# once its localizer has a map, so that they listen while maps and fixes flow.
+podman run --rm --name "${PROJECT}_operator_tags" "${secure[@]}" "${with_keys[@]}" "$IMAGE" ctl echo tags --count 3 --timeout 45 \
+  >"$LOGS/operator_tags.log" 2>&1 & p3=$!
 demo_logs() { podman exec "${PROJECT}_secure_demo" sh -c 'cat /tmp/uwb_launch_*/logs/uwb_localizer.log' 2>/dev/null; }
 wait_for 40 sh -c "podman exec ${PROJECT}_secure_demo sh -c 'cat /tmp/uwb_launch_*/logs/uwb_localizer.log' 2>/dev/null | grep -qE 'anchor map [0-9]+ with'" ||
   fail "security: the secured demo's localizer got no map within 40 s"
-say "the secured demo runs in ${PROJECT}_secure_demo ($(demo_logs | grep -oE 'anchor map [0-9]+ with [0-9]+ anchors' | head -1)); three ctl containers listen"
+say "the secured demo runs in ${PROJECT}_secure_demo ($(demo_logs | grep -oE 'anchor map [0-9]+ with [0-9]+ anchors' | head -1)); two ctl containers without certificates listen"
 # Without certificates: the image's own deployment file (no security: section).
-podman run --rm --name "${PROJECT}_nokeys_anchors" --network "$SECURE_NET" "$IMAGE" ctl echo anchors --count 1 --timeout 25 \
+podman run --rm --name "${PROJECT}_nokeys_anchors" --network "$SECURE_NET" "$IMAGE" ctl echo anchors --count 1 --timeout 20 \
   >"$LOGS/nokeys_anchors.log" 2>&1 & p1=$!
-podman run --rm --name "${PROJECT}_nokeys_tags" --network "$SECURE_NET" "$IMAGE" ctl echo tags --count 1 --timeout 25 \
+podman run --rm --name "${PROJECT}_nokeys_tags" --network "$SECURE_NET" "$IMAGE" ctl echo tags --count 1 --timeout 20 \
   >"$LOGS/nokeys_tags.log" 2>&1 & p2=$!
-podman run --rm --name "${PROJECT}_operator_tags" "${secure[@]}" "${with_keys[@]}" "$IMAGE" ctl echo tags --count 3 --timeout 25 \
-  >"$LOGS/operator_tags.log" 2>&1 & p3=$!
+sleep 5
+podman exec "${PROJECT}_secure_demo" sh -c 'tail -n 30 /tmp/uwb_launch_*/logs/*.log' >"$LOGS/secure_demo_processes.log" 2>&1 ||
+  fail "security: the secured demo ended before the listeners without certificates had listened 5 s"
 rc1=0 rc2=0 rc3=0
 wait $p1 || rc1=$?
 wait $p2 || rc2=$?
@@ -313,7 +322,6 @@ if ((rc1 == 1 && rc2 == 1)) && ! grep -qE ' map [0-9]+ | tag [0-9a-f]{4} x ' "$L
 else
   fail "security: the container without certificates: exits $rc1, $rc2: $(tail -1 "$LOGS/nokeys_anchors.log"; tail -1 "$LOGS/nokeys_tags.log")"
 fi
-podman exec "${PROJECT}_secure_demo" sh -c 'tail -n 30 /tmp/uwb_launch_*/logs/*.log' >"$LOGS/secure_demo_processes.log" 2>&1 || true
 podman rm -f -t 2 "${PROJECT}_secure_demo" >/dev/null 2>&1 || true
 
 # ---- the result -----------------------------------------------------------------------------------
