@@ -248,9 +248,9 @@ fi
 if [[ -n $restored && -n $before ]] && ((restored >= before)); then
   next=""
   # The next map of any kind: a round's ("map N from round ...") or one refined from the tags'
-  # traffic ("map N refined ..."), whichever comes first.
-  wait_for 60 sh -c "podman logs --since $killed_at $C 2>&1 | grep -qE '\[info\] map [0-9]+ '" &&
-    next=$(since | grep -oE '\[info\] map [0-9]+ ' | grep -oE '[0-9]+' | head -1)
+  # traffic ("map N refined ..."), whichever comes first; not the stats line "map N | commands ..."...
+  wait_for 60 sh -c "podman logs --since $killed_at $C 2>&1 | grep -qE '\[info\] map [0-9]+ (from|refined) '" &&
+    next=$(since | grep -oE '\[info\] map [0-9]+ (from|refined) ' | grep -oE '[0-9]+' | head -1)
   if [[ -n $next ]] && ((next == restored + 1)); then
     pass "after the restart: map $restored restored from the state volume, the next map is $next (before the kill: $before)"
   else
