@@ -1,8 +1,11 @@
 // Cost of the calibrator's refinement from tag traffic: 3 tags at 10 Hz ranging to 8 anchors,
 // moving at ~0.5 m/s; one iteration is one refine_period_s (5 s) of traffic: 150 updates added
-// (each fixed on the map and tested for motion), then one refine(). The counter core_percent is
-// the share of one core that this costs in real time (CPU time over the 5 s of traffic).
+// (each fixed on the map and tested for motion, and each judging the candidate on trial as the
+// calibrator's MapKeeper does), then one refine() and the trial of its map. The counter
+// core_percent is the share of one core that this costs in real time (CPU time over the 5 s of
+// traffic).
 #include "uwb/calibration/map_refiner.hpp"
+#include "uwb/calibration/map_trial.hpp"
 
 #include <benchmark/benchmark.h>
 
@@ -61,14 +64,19 @@ void BM_RefineFromTags(benchmark::State& state) {
   options.tag_dimensions = 2;
   options.tag_height_m = 0.97;
   MapRefiner refiner(options);
+  MapTrial trial(tag_fix_options(options));
   refiner.reset(map, 0.0);
   std::size_t counted = 0;
   std::size_t w = 0;
   double cpu_s = 0.0;
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
-    for (const TagUpdate& u : windows[w % windows.size()]) counted += refiner.add(u) ? 1 : 0;
+    for (const TagUpdate& u : windows[w % windows.size()]) {
+      counted += refiner.add(u) ? 1 : 0;
+      benchmark::DoNotOptimize(trial.add(u));
+    }
     benchmark::DoNotOptimize(refiner.refine(kWindowS * static_cast<double>(w + 1)));
+    trial.propose(refiner.map(), map);
     cpu_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (++w % windows.size() == 0) refiner.reset(map, 0.0);
   }
