@@ -20,50 +20,49 @@ class GaussianPrior final : public ceres::CostFunction {
   GaussianPrior(const MapBelief& belief, Eigen::MatrixXd whitening)
       : belief_(belief), r_(std::move(whitening)), mean_(belief.mean()) {
     set_num_residuals(belief.size());
+    block_of_.assign(belief.anchors.size(), 0);
     for (std::size_t i = 0; i < belief.anchors.size(); ++i)
-      if (belief.any_free(i)) {
+      if (belief.layout.any_free(i)) {
         mutable_parameter_block_sizes()->push_back(3);
+        block_of_[i] = position_blocks_.size();
         position_blocks_.push_back(i);
       }
     for (std::size_t i = 0; i < belief.anchors.size(); ++i) mutable_parameter_block_sizes()->push_back(1);
   }
 
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
-    Eigen::VectorXd theta(belief_.size());
-    std::size_t block = 0;
-    for (std::size_t i : position_blocks_) {
-      for (int k = 0; k < 3; ++k)
-        if (const int t = belief_.index[i][static_cast<std::size_t>(k)]; t >= 0) theta(t) = parameters[block][k];
-      ++block;
-    }
-    for (std::size_t i = 0; i < belief_.anchors.size(); ++i) theta(belief_.offset_index(i)) = parameters[block + i][0];
-    Eigen::Map<Eigen::VectorXd>(residuals, belief_.size()) = r_ * (theta - mean_);
+    const ThetaLayout& l = belief_.layout;
+    const double* const* offsets = parameters + position_blocks_.size();
+    const Eigen::VectorXd theta = l.pack([&](std::size_t i, int k) { return parameters[block_of_[i]][k]; },
+                                         [&](std::size_t i) { return offsets[i][0]; });
+    Eigen::Map<Eigen::VectorXd>(residuals, l.size()) = r_ * (theta - mean_);
     if (jacobians) fill_jacobians(jacobians);
     return true;
   }
 
  private:
   void fill_jacobians(double** jacobians) const {
-    const int m = belief_.size();
+    const ThetaLayout& l = belief_.layout;
+    const int m = l.size();
     std::size_t block = 0;
     for (std::size_t i : position_blocks_) {
       if (double* j = jacobians[block++]) {
         Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>> jac(j, m, 3);
         for (int k = 0; k < 3; ++k) {
-          const int t = belief_.index[i][static_cast<std::size_t>(k)];
-          if (t >= 0) jac.col(k) = r_.col(t);
+          if (l.at(i, k) >= 0) jac.col(k) = r_.col(l.at(i, k));
           else jac.col(k).setZero();
         }
       }
     }
-    for (std::size_t i = 0; i < belief_.anchors.size(); ++i)
-      if (double* j = jacobians[block + i]) Eigen::Map<Eigen::VectorXd>(j, m) = r_.col(belief_.offset_index(i));
+    for (std::size_t i = 0; i < l.anchors(); ++i)
+      if (double* j = jacobians[block + i]) Eigen::Map<Eigen::VectorXd>(j, m) = r_.col(l.offset(i));
   }
 
   const MapBelief& belief_;
   Eigen::MatrixXd r_;
   Eigen::VectorXd mean_;
-  std::vector<std::size_t> position_blocks_;
+  std::vector<std::size_t> position_blocks_;  // the anchors with a position block, in block order
+  std::vector<std::size_t> block_of_;         // per anchor: its position block (when it has one)
 };
 
 template <typename T>
@@ -131,7 +130,7 @@ void add_anchor_blocks(ceres::Problem& problem, const MapBelief& b, Parameters& 
   for (std::size_t i = 0; i < b.anchors.size(); ++i) {
     std::vector<int> held;
     for (int k = 0; k < 3; ++k)
-      if (b.index[i][static_cast<std::size_t>(k)] < 0) held.push_back(k);
+      if (b.layout.at(i, k) < 0) held.push_back(k);
     if (held.size() == 3) {
       problem.AddParameterBlock(p.position[i].data(), 3);
       problem.SetParameterBlockConstant(p.position[i].data());
@@ -147,7 +146,7 @@ void add_anchor_blocks(ceres::Problem& problem, const MapBelief& b, Parameters& 
 void add_prior(ceres::Problem& problem, const MapBelief& b, Parameters& p, const Eigen::MatrixXd& whitening) {
   std::vector<double*> blocks;
   for (std::size_t i = 0; i < b.anchors.size(); ++i)
-    if (b.any_free(i)) blocks.push_back(p.position[i].data());
+    if (b.layout.any_free(i)) blocks.push_back(p.position[i].data());
   for (double& o : p.offset) blocks.push_back(&o);
   problem.AddResidualBlock(new GaussianPrior(b, whitening), nullptr, blocks);
 }
@@ -189,7 +188,7 @@ void add_pairs(ceres::Problem& problem, const std::vector<WindowPair>& pairs, co
 bool marginal(ceres::Problem& problem, const MapBelief& b, Parameters& p, Eigen::MatrixXd& cov) {
   std::vector<const double*> blocks;
   for (std::size_t i = 0; i < b.anchors.size(); ++i)
-    if (b.any_free(i)) blocks.push_back(p.position[i].data());
+    if (b.layout.any_free(i)) blocks.push_back(p.position[i].data());
   for (const double& o : p.offset) blocks.push_back(&o);
   ceres::Covariance::Options co;
   co.num_threads = 1;
@@ -202,13 +201,8 @@ bool marginal(ceres::Problem& problem, const MapBelief& b, Parameters& p, Eigen:
 }
 
 Eigen::VectorXd theta_of(const MapBelief& b, const Parameters& p) {
-  Eigen::VectorXd theta(b.size());
-  for (std::size_t i = 0; i < b.anchors.size(); ++i) {
-    for (int k = 0; k < 3; ++k)
-      if (const int t = b.index[i][static_cast<std::size_t>(k)]; t >= 0) theta(t) = p.position[i][static_cast<std::size_t>(k)];
-    theta(b.offset_index(i)) = p.offset[i];
-  }
-  return theta;
+  return b.layout.pack([&](std::size_t i, int k) { return p.position[i][static_cast<std::size_t>(k)]; },
+                       [&](std::size_t i) { return p.offset[i]; });
 }
 
 void residual_stats(const std::vector<WindowUpdate>& updates, const std::vector<WindowPair>& pairs,

@@ -191,19 +191,7 @@ std::vector<AnchorEstimate> MapRefiner::map() const {
 }
 
 Eigen::MatrixXd MapRefiner::joint_covariance() const {
-  if (!impl_->belief) return {};
-  const MapBelief& b = *impl_->belief;
-  const auto n = static_cast<int>(b.anchors.size());
-  std::vector<std::pair<int, int>> rows;  // (theta index, joint index)
-  for (int i = 0; i < n; ++i) {
-    for (int k = 0; k < 3; ++k)
-      if (const int t = b.index[static_cast<std::size_t>(i)][static_cast<std::size_t>(k)]; t >= 0) rows.emplace_back(t, 3 * i + k);
-    rows.emplace_back(b.offset_index(static_cast<std::size_t>(i)), 3 * n + i);
-  }
-  Eigen::MatrixXd joint = Eigen::MatrixXd::Zero(4 * n, 4 * n);
-  for (const auto& [ti, ji] : rows)
-    for (const auto& [tj, jj] : rows) joint(ji, jj) = b.cov(ti, tj);
-  return joint;
+  return impl_->belief ? detail::joint_covariance(*impl_->belief) : Eigen::MatrixXd{};
 }
 
 std::vector<CarriedOffset> MapRefiner::carried_offsets() const {
@@ -227,13 +215,13 @@ bool MapRefiner::moved_beyond_sigma(const std::vector<AnchorEstimate>& published
     double m = 0.0;
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < 3; ++c) {
-        const int ir = b.index[i][static_cast<std::size_t>(r)], ic = b.index[i][static_cast<std::size_t>(c)];
+        const int ir = b.layout.at(i, r), ic = b.layout.at(i, c);
         if (ir >= 0 && ic >= 0)
           m += (b.anchors[i].position(r) - published[i].position(r)) * info(ir, ic) *
                (b.anchors[i].position(c) - published[i].position(c));
       }
     const double dv = b.offset(static_cast<Eigen::Index>(i)) - published[i].range_offset;
-    const int k = b.offset_index(i);
+    const int k = b.layout.offset(i);
     if (m >= 1.0 || dv * dv * info(k, k) >= 1.0) return true;
   }
   return false;
