@@ -46,6 +46,7 @@ std::optional<std::vector<localization::AnchorOffsetLearner::MapAnchor>> TapedMa
   if (last_refine_s_ < 0.0) {
     refiner_.reset(map_, u.stamp_s);
     last_refine_s_ = u.stamp_s;
+    history_.push_back({u.stamp_s, map_});
   }
   calibration::TagUpdate in{u.tag, u.stamp_s, {}};
   for (const auto& r : u.ranges) in.ranges.push_back({r.anchor_id, r.distance_m, r.stddev_m});
@@ -64,6 +65,7 @@ std::optional<std::vector<localization::AnchorOffsetLearner::MapAnchor>> TapedMa
   if (accepted) {
     map_ = *accepted;
     ++published_;
+    history_.push_back({u.stamp_s, map_});
     changed.emplace();
     for (const auto& a : map_) changed->push_back({a.id, a.range_offset, a.range_offset_variance});
   }

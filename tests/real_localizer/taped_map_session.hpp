@@ -33,6 +33,12 @@ class TapedMapSession {
 
   const std::vector<calibration::AnchorEstimate>& map() const { return map_; }
   int maps_published() const { return published_; }
+  // Every map the localizer was given, with the stamp from which it was in use (the first: the tape).
+  struct InUse {
+    double from_s = 0.0;
+    std::vector<calibration::AnchorEstimate> map;
+  };
+  const std::vector<InUse>& history() const { return history_; }
 
  private:
   std::optional<std::vector<localization::AnchorOffsetLearner::MapAnchor>> on_update(
@@ -44,6 +50,7 @@ class TapedMapSession {
   double period_s_;
   double last_refine_s_ = -1.0;
   int published_ = 0;
+  std::vector<InUse> history_;
 };
 
 // Mean horizontal distance of the map's anchors from the run's surveyed ones.

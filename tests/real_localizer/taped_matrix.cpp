@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "replay.hpp"
+#include "uwb/localization/localizer.hpp"
 #include "rigid_alignment.hpp"
 #include "taped_map_session.hpp"
 
@@ -44,6 +45,43 @@ double frame_removed(const Run& run, const std::vector<calibration::AnchorEstima
   return sum / std::max(1, n);
 }
 
+// The mean error (survey frame) of the updates stamped in [from, to) fixed on `map`.
+double mean_error_on(const Run& run, const std::vector<calibration::AnchorEstimate>& map, double from_s, double to_s,
+                     const test::Rigid2d& into_survey, const localization::Options& options) {
+  const localization::Localizer localizer(options);
+  double sum = 0.0;
+  int n = 0;
+  for (const TagUpdate& u : run.updates) {
+    if (u.stamp_s < from_s || u.stamp_s >= to_s) continue;
+    std::vector<localization::AnchorRange> ranges = u.ranges;
+    for (auto& r : ranges)
+      for (const auto& a : map)
+        if (a.id == r.anchor_id) {
+          r.anchor_position = a.position;
+          r.anchor_covariance = a.covariance;
+          r.range_offset_m = a.range_offset;
+          r.range_offset_variance_m2 = a.range_offset_variance;
+        }
+    const localization::Fix f = localizer.solve(ranges, localization::OffsetPrior{0.0, localization::kFreeOffset});
+    if (!f.ok) continue;
+    sum += (f.position.head<2>() - into_survey.apply(u.truth.head<2>())).norm();
+    ++n;
+  }
+  return n ? sum / n : 0.0;
+}
+
+void score_map_steps(const Run& run, const TapedMapSession& session, const test::Rigid2d& into_survey,
+                     const localization::Options& options, TapedScore& s) {
+  const auto& h = session.history();
+  for (std::size_t k = 1; k < h.size(); ++k) {
+    const double from = h[k].from_s, to = from + 5.0;
+    const double step = mean_error_on(run, h[k].map, from, to, into_survey, options) -
+                        mean_error_on(run, h[k - 1].map, from, to, into_survey, options);
+    s.worst_map_step_m = std::max(s.worst_map_step_m, step);
+    s.maps_worse += step > 0.0 ? 1 : 0;
+  }
+}
+
 }  // namespace
 
 TapedScore run_taped_case(const Run& run, const TapedCase& c) {
@@ -78,6 +116,7 @@ TapedScore run_taped_case(const Run& run, const TapedCase& c) {
   s.shape_before_m = aligned_anchor_error(run, taped);
   s.shape_after_m = aligned_anchor_error(run, session.map());
   s.maps = session.maps_published();
+  score_map_steps(run, session, into_survey, config.options, s);
   return s;
 }
 

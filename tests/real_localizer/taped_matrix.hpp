@@ -25,6 +25,11 @@ struct TapedScore {
   double shape_before_m = 0.0, shape_after_m = 0.0;  // the map's anchors after the best rigid alignment
   double covered = 0.0;               // share of fixes with x and y within 3 sigma
   int fixes = 0, updates = 0, maps = 0;
+  // Each published map against the one before it, on the 5 s of updates after it went out: every
+  // update fixed on both (as plain geometry: a fresh localizer, the tag's offset free), scored in
+  // the survey's frame. The largest excess of a new map's mean error over its predecessor's.
+  double worst_map_step_m = 0.0;
+  int maps_worse = 0;  // published maps with a positive excess
 };
 
 TapedScore run_taped_case(const Run& run, const TapedCase& c);
