@@ -36,7 +36,6 @@ namespace {
 using namespace std::chrono_literals;
 namespace msg = uwb_msgs::msg;
 
-constexpr int kDomain = uwb::test::domain::kTapedMapRealRun;
 
 // The run's parameters; UWB_TAPED_SEED, UWB_TAPED_SPEEDUP, UWB_TAPED_DIMS and UWB_TAPED_REFINE_S
 // override them (to run the matrix by hand: the same test at other seeds, paces and dimensions).
@@ -44,6 +43,8 @@ double setting(const char* name, double fallback) {
   const char* v = std::getenv(name);
   return v && *v ? std::atof(v) : fallback;
 }
+// UWB_TAPED_DOMAIN: another domain, so that runs by hand do not meet the test suite's.
+const int kDomain = static_cast<int>(setting("UWB_TAPED_DOMAIN", uwb::test::domain::kTapedMapRealRun));
 const unsigned kSeed = static_cast<unsigned>(setting("UWB_TAPED_SEED", 1));
 const double kSpeedUp = setting("UWB_TAPED_SPEEDUP", 10.0);
 const int kDims = static_cast<int>(setting("UWB_TAPED_DIMS", 3));
