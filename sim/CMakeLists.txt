@@ -19,7 +19,6 @@ uwb_warnings(uwb_sim_world)
 if(TARGET uwb_config)
   add_library(uwb_sim_emulator
     src/scenario.cpp
-    src/yaml_section.cpp
     src/fault.cpp
     src/pty.cpp
     src/port_link.cpp

@@ -1,82 +1,20 @@
 #include "uwb/config/deployment.hpp"
 
-#include "uwb/config/known_keys.hpp"
+#include "uwb/config/yaml_reader.hpp"
 
 #include <cerrno>
-#include <cstring>
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
 #include <set>
-#include <sstream>
 
 namespace uwb::config {
 namespace {
 
 namespace fs = std::filesystem;
 
-// Error lines read "<file>: <key>: <problem>".
-struct Reader {
-  std::string name;
-  fs::path base_dir;
-
-  [[noreturn]] void fail(const std::string& key, const std::string& problem) const {
-    throw ConfigError(name + ": " + key + ": " + problem);
-  }
-
-  template <typename T>
-  T scalar(const YAML::Node& node, const std::string& key, const char* what) const {
-    if (!node.IsScalar()) fail(key, std::string("expected ") + what);
-    try {
-      return node.as<T>();
-    } catch (const YAML::Exception&) {
-      fail(key, std::string("expected ") + what + ", got '" + node.Scalar() + "'");
-    }
-  }
-
-  double number(const YAML::Node& node, const std::string& key) const {
-    const double v = scalar<double>(node, key, "a number");
-    if (!std::isfinite(v)) fail(key, "expected a finite number, got '" + node.Scalar() + "'");
-    return v;
-  }
-
-  long integer(const YAML::Node& node, const std::string& key, long lo, long hi) const {
-    const long v = scalar<long>(node, key, "an integer");
-    if (v < lo || v > hi)
-      fail(key, "must be in " + std::to_string(lo) + ".." + std::to_string(hi) + ", got " +
-                    std::to_string(v));
-    return v;
-  }
-
-  bool boolean(const YAML::Node& node, const std::string& key) const {
-    return scalar<bool>(node, key, "true or false");
-  }
-
-  std::string string(const YAML::Node& node, const std::string& key) const {
-    return scalar<std::string>(node, key, "a string");
-  }
-
-  // A mapping of exactly these keys: an unknown one fails, naming the nearest (known_keys.hpp).
-  void require_map(const YAML::Node& node, const std::string& key, const KnownKeys& known) const {
-    if (!node.IsMap()) fail(key, "expected a mapping of keys");
-    check_keys(node, known, name, key);
-  }
-
-  std::string path(const YAML::Node& node, const std::string& key) const {
-    const std::string s = string(node, key);
-    if (s.empty()) fail(key, "expected a path, got an empty string");
-    const fs::path p(s);
-    return (p.is_absolute() ? p : base_dir / p).lexically_normal().string();
-  }
-
-  Eigen::Vector3d vec3(const YAML::Node& node, const std::string& key) const {
-    if (!node.IsSequence() || node.size() != 3) fail(key, "expected a list [x, y, z] in metres");
-    Eigen::Vector3d v;
-    for (int i = 0; i < 3; ++i) v[i] = number(node[i], key + "[" + std::to_string(i) + "]");
-    return v;
-  }
-};
+// Every error line reads "<file>: <key>: <problem>" (uwb/config/yaml_reader.hpp).
+using Reader = YamlReader;
 
 const KnownKeys kTopKeys = {"domain_id", "network", "qos_profiles", "participant_profile", "anchors",
                             "calibrator", "localizer", "range_model", "tf", "security", "devices",
@@ -94,9 +32,8 @@ AnchorConfig read_anchor(const Reader& r, const YAML::Node& n, const std::string
   if (n["fixed"]) a.fixed = r.boolean(n["fixed"], key + ".fixed");
   if (a.fixed && !a.position) r.fail(key + ".position", "fixed anchor without a position [x, y, z]");
   if (n["position_sigma_m"]) {
-    a.position_sigma_m = r.number(n["position_sigma_m"], key + ".position_sigma_m");
-    if (!(a.position_sigma_m > 0.0) || a.position_sigma_m > 100.0)
-      r.fail(key + ".position_sigma_m", "must be in (0, 100] metres");
+    a.position_sigma_m =
+        r.number(n["position_sigma_m"], key + ".position_sigma_m", Bounds::above_up_to(0.0, 100.0, "metres"));
     if (!a.position) r.fail(key + ".position_sigma_m", "is the uncertainty of a position: give position [x, y, z]");
   }
   if (n["odometry_topic"]) {
@@ -136,9 +73,8 @@ DeviceConfig read_device(const Reader& r, const YAML::Node& n, const std::string
   if (n["role"]) d.role = read_role(r, n["role"], key + ".role");
   if (!n["id"]) r.fail(key + ".id", "missing (anchor id, or the tag's short address)");
   d.id = static_cast<uint16_t>(r.integer(n["id"], key + ".id", 0, 65535));
-  if (n["range_scale"]) d.range_scale = r.number(n["range_scale"], key + ".range_scale");
+  if (n["range_scale"]) d.range_scale = r.number(n["range_scale"], key + ".range_scale", Bounds::positive());
   if (n["range_offset"]) d.range_offset = r.number(n["range_offset"], key + ".range_offset");
-  if (d.range_scale <= 0.0) r.fail(key + ".range_scale", "must be positive");
   return d;
 }
 
@@ -151,8 +87,7 @@ OdometryConfig read_odometry(const Reader& r, const YAML::Node& n) {
   const auto positive = [&](const char* name, double& field, bool zero_ok) {
     if (!n[name]) return;
     const std::string key = std::string("calibrator.odometry.") + name;
-    field = r.number(n[name], key);
-    if (field < 0.0 || (!zero_ok && field == 0.0)) r.fail(key, zero_ok ? "must be >= 0" : "must be positive");
+    field = r.number(n[name], key, zero_ok ? Bounds::at_least(0.0) : Bounds::positive());
   };
   positive("trigger_sigma_m", o.trigger_sigma_m, false);
   positive("scale_sigma", o.scale_sigma, true);
@@ -178,14 +113,12 @@ CalibratorConfig read_calibrator(const Reader& r, const YAML::Node& n) {
   if (n["estimate_bias"]) c.estimate_bias = r.boolean(n["estimate_bias"], "calibrator.estimate_bias");
   if (n["refuse_ambiguous_outliers"])
     c.refuse_ambiguous_outliers = r.boolean(n["refuse_ambiguous_outliers"], "calibrator.refuse_ambiguous_outliers");
-  if (n["period_s"]) {
-    c.period_s = r.number(n["period_s"], "calibrator.period_s");
-    if (c.period_s < 0) r.fail("calibrator.period_s", "must be >= 0 (0 = only on command)");
-  }
-  if (n["refine_period_s"]) {
-    c.refine_period_s = r.number(n["refine_period_s"], "calibrator.refine_period_s");
-    if (c.refine_period_s < 0) r.fail("calibrator.refine_period_s", "must be >= 0 (0 = never refined from tags)");
-  }
+  if (n["period_s"])
+    c.period_s = r.number(n["period_s"], "calibrator.period_s",
+                          Bounds::at_least(0.0, "seconds").with_note("0 = only on command"));
+  if (n["refine_period_s"])
+    c.refine_period_s = r.number(n["refine_period_s"], "calibrator.refine_period_s",
+                                 Bounds::at_least(0.0, "seconds").with_note("0 = never refined from tags"));
   if (n["state_file"]) c.state_file = r.path(n["state_file"], "calibrator.state_file");
   if (n["method"]) {
     const std::string m = r.string(n["method"], "calibrator.method");
@@ -193,10 +126,8 @@ CalibratorConfig read_calibrator(const Reader& r, const YAML::Node& n) {
     else if (m == "paper") c.method = CalibrationMethod::Paper;
     else r.fail("calibrator.method", "unknown method '" + m + "' (expected robust or paper)");
   }
-  if (n["round_timeout_s"]) {
-    c.round_timeout_s = r.number(n["round_timeout_s"], "calibrator.round_timeout_s");
-    if (c.round_timeout_s <= 0) r.fail("calibrator.round_timeout_s", "must be positive");
-  }
+  if (n["round_timeout_s"])
+    c.round_timeout_s = r.number(n["round_timeout_s"], "calibrator.round_timeout_s", Bounds::positive("seconds"));
   if (n["odometry"]) c.odometry = read_odometry(r, n["odometry"]);
   return c;
 }
@@ -210,8 +141,7 @@ RangeModelConfig read_range_model(const Reader& r, const YAML::Node& n) {
   auto non_negative = [&](const char* name, double& field) {
     if (!n[name]) return;
     const std::string key = std::string("range_model.") + name;
-    field = r.number(n[name], key);
-    if (!(field >= 0.0) || field > 10.0) r.fail(key, "must be in 0..10 metres");
+    field = r.number(n[name], key, Bounds::in(0.0, 10.0, "metres"));
   };
   non_negative("systematic_sigma_m", m.systematic_sigma_m);
   non_negative("offset_sigma_m", m.offset_sigma_m);
@@ -227,10 +157,9 @@ LocalizerConfig read_localizer(const Reader& r, const YAML::Node& n) {
   if (n["dimensions"]) l.dimensions = static_cast<int>(r.integer(n["dimensions"], "localizer.dimensions", 2, 3));
   if (n["tag_height"]) l.tag_height = r.number(n["tag_height"], "localizer.tag_height");
   if (n["tag_height"] && l.dimensions == 3) l.height_prior_sigma_m = 0.3;
-  if (n["height_prior_sigma_m"]) {
-    l.height_prior_sigma_m = r.number(n["height_prior_sigma_m"], "localizer.height_prior_sigma_m");
-    if (!(l.height_prior_sigma_m >= 0.0)) r.fail("localizer.height_prior_sigma_m", "must be >= 0 (0 = no prior)");
-  }
+  if (n["height_prior_sigma_m"])
+    l.height_prior_sigma_m = r.number(n["height_prior_sigma_m"], "localizer.height_prior_sigma_m",
+                                      Bounds::at_least(0.0, "metres").with_note("0 = no prior"));
   if (n["use_propagated_map"])
     l.use_propagated_map = r.boolean(n["use_propagated_map"], "localizer.use_propagated_map");
   if (n["shards"]) l.shards = static_cast<int>(r.integer(n["shards"], "localizer.shards", 1, 64));
@@ -250,10 +179,8 @@ TfConfig read_tf(const Reader& r, const YAML::Node& n) {
   r.require_map(n, "tf", kTfKeys);
   if (n["anchors"]) t.anchors = r.boolean(n["anchors"], "tf.anchors");
   if (n["tags"]) t.tags = r.boolean(n["tags"], "tf.tags");
-  if (n["max_rate_hz"]) {
-    t.max_rate_hz = r.number(n["max_rate_hz"], "tf.max_rate_hz");
-    if (!(t.max_rate_hz > 0.0) || t.max_rate_hz > 1000.0) r.fail("tf.max_rate_hz", "must be in (0, 1000] Hz");
-  }
+  if (n["max_rate_hz"])
+    t.max_rate_hz = r.number(n["max_rate_hz"], "tf.max_rate_hz", Bounds::above_up_to(0.0, 1000.0, "Hz"));
   return t;
 }
 
@@ -270,6 +197,8 @@ int Deployment::anchor_index(uint16_t id) const {
     if (anchors[i].id == id) return static_cast<int>(i);
   return -1;
 }
+
+namespace {
 
 // Replaces $run_dir in every value of the document, sections other tools own (sim:, launch:) included.
 void expand_run_dir(YAML::Node node, const std::string& run_dir) {
@@ -289,17 +218,11 @@ void expand_run_dir(YAML::Node node, const std::string& run_dir) {
   }
 }
 
-Deployment parse_deployment(const std::string& yaml_text, const std::string& name,
-                            const fs::path& base_dir) {
-  const Reader r{name, base_dir};
+Deployment read_deployment(const Reader& r, YAML::Node document) {
   Deployment d;
-  try {
-    d.root = YAML::Load(yaml_text);
-  } catch (const YAML::ParserException& e) {
-    throw ConfigError(name + ": line " + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
-  }
+  d.root = std::move(document);
   if (!d.root.IsMap()) r.fail("(top level)", "expected a mapping with anchors:, calibrator:, ...");
-  check_keys(d.root, kTopKeys, name, "");
+  r.check_keys(d.root, "", kTopKeys);
   const YAML::Node& root = d.root;
 
   if (root["domain_id"]) d.domain_id = static_cast<int>(r.integer(root["domain_id"], "domain_id", 0, 232));
@@ -334,7 +257,7 @@ Deployment parse_deployment(const std::string& yaml_text, const std::string& nam
   d.localizer = read_localizer(r, root["localizer"]);
   d.range_model = read_range_model(r, root["range_model"]);
   d.tf = read_tf(r, root["tf"]);
-  d.security = read_security(root["security"], name, base_dir);
+  d.security = read_security(root["security"], r.file(), r.base_dir());
   if (d.calibrator.dimensions == 3 && d.anchors.size() < 4)
     r.fail("anchors", "calibrator.dimensions 3 needs at least 4 anchors, got " + std::to_string(d.anchors.size()));
   if (d.uses_odometry()) {
@@ -364,16 +287,19 @@ Deployment parse_deployment(const std::string& yaml_text, const std::string& nam
   return d;
 }
 
+}  // namespace
+
+Deployment parse_deployment(const std::string& yaml_text, const std::string& name,
+                            const fs::path& base_dir) {
+  const Reader r(name, base_dir);
+  return read_deployment(r, r.parse(yaml_text));
+}
+
 Deployment load_deployment(const fs::path& file) {
   std::error_code ec;
   const fs::path abs = fs::absolute(file, ec).lexically_normal();
-  if (!fs::exists(abs)) throw ConfigError(file.string() + ": cannot read: no such file");
-  if (fs::is_directory(abs)) throw ConfigError(file.string() + ": cannot read: is a directory");
-  std::ifstream in(abs);
-  if (!in) throw ConfigError(file.string() + ": cannot read: " + std::strerror(errno));
-  std::stringstream ss;
-  ss << in.rdbuf();
-  Deployment d = parse_deployment(ss.str(), file.string(), abs.parent_path());
+  const Reader r(file.string(), abs.parent_path());
+  Deployment d = read_deployment(r, r.load());
   d.file = abs;
   return d;
 }

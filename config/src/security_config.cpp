@@ -3,41 +3,24 @@
 #include <yaml-cpp/yaml.h>
 
 #include "uwb/config/deployment.hpp"
-#include "uwb/config/known_keys.hpp"
+#include "uwb/config/yaml_reader.hpp"
 
 namespace uwb::config {
 namespace {
 
 namespace fs = std::filesystem;
 
-// Error lines read "<file>: security.<key>: <problem>", like the rest of the loader.
-struct SecurityReader {
-  std::string name;
-  fs::path base_dir;
+// Error lines read "<file>: security.<key>: <problem>", like the rest of the loader
+// (uwb/config/yaml_reader.hpp); the security-specific checks sit on top of the common reader.
+class SecurityReader : public YamlReader {
+ public:
+  using YamlReader::YamlReader;
 
-  [[noreturn]] void fail(const std::string& key, const std::string& problem) const {
-    throw ConfigError(name + ": " + key + ": " + problem);
-  }
-
-  std::string string(const YAML::Node& node, const std::string& key) const {
-    if (!node.IsScalar()) fail(key, "expected a string");
-    const std::string s = node.Scalar();
+  // A non-empty string.
+  std::string name_of(const YAML::Node& node, const std::string& key) const {
+    const std::string s = string(node, key);
     if (s.empty()) fail(key, "must not be empty");
     return s;
-  }
-
-  bool boolean(const YAML::Node& node, const std::string& key) const {
-    if (!node.IsScalar()) fail(key, "expected true or false");
-    try {
-      return node.as<bool>();
-    } catch (const YAML::Exception&) {
-      fail(key, "expected true or false, got '" + node.Scalar() + "'");
-    }
-  }
-
-  std::string path(const YAML::Node& node, const std::string& key) const {
-    const fs::path p(string(node, key));
-    return (p.is_absolute() ? p : base_dir / p).lexically_normal().string();
   }
 
   std::string existing_file(const YAML::Node& node, const std::string& key) const {
@@ -59,13 +42,13 @@ const KnownKeys kIdentityKeys = {"certificate", "private_key", "permissions"};
 SecurityIdentityEntry read_identity(const SecurityReader& r, const YAML::Node& node, const std::string& key) {
   SecurityIdentityEntry e;
   if (node.IsScalar()) {
-    e.folder = r.string(node, key);
+    e.folder = r.name_of(node, key);
     if (e.folder.find('/') != std::string::npos || e.folder == "." || e.folder == "..")
       r.fail(key, "expected the name of a folder under security.keys, got '" + e.folder + "'");
     return e;
   }
   if (!node.IsMap()) r.fail(key, "expected an identity name or {certificate, private_key, permissions}");
-  check_keys(node, kIdentityKeys, r.name, key);
+  r.check_keys(node, key, kIdentityKeys);
   SecurityIdentity files;
   for (const std::string& k : kIdentityKeys)
     if (!node[k]) r.fail(key + "." + k, "missing");
@@ -88,9 +71,9 @@ const std::map<std::string, std::string>& default_security_identities() {
 std::optional<SecurityConfig> read_security(const YAML::Node& node, const std::string& name,
                                             const fs::path& base_dir) {
   if (!node) return std::nullopt;
-  const SecurityReader r{name, base_dir};
+  const SecurityReader r(name, base_dir);
   if (!node.IsMap()) r.fail("security", "expected a mapping (keys:, identities:, ...)");
-  check_keys(node, kKeys, r.name, "security");
+  r.check_keys(node, "security", kKeys);
   if (node["enabled"] && !r.boolean(node["enabled"], "security.enabled")) return std::nullopt;
 
   SecurityConfig c;
@@ -133,7 +116,7 @@ std::optional<SecurityConfig> read_security(const YAML::Node& node, const std::s
 }
 
 SecurityFiles security_files(const SecurityConfig& config, const std::string& participant_name) {
-  const SecurityReader r{config.source, {}};
+  const SecurityReader r(config.source);
   const auto it = config.identities.find(participant_name);
   if (it == config.identities.end())
     r.fail("security.identities", "no identity for participant '" + participant_name + "'");

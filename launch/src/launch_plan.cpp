@@ -8,7 +8,7 @@
 #include <set>
 #include <sstream>
 
-#include "uwb/config/known_keys.hpp"
+#include "uwb/config/yaml_reader.hpp"
 
 namespace uwb::launch {
 namespace {
@@ -20,33 +20,16 @@ const config::KnownKeys kProcessKeys = {"name", "executable", "args", "restart",
                                        "ends_launch", "wait_for_ports", "pass_config", "max_backoff_s"};
 const config::KnownKeys kLaunchKeys = {"processes", "grace_s", "port_timeout_s", "start_spacing_s"};
 
-struct SectionReader {
-  std::string file;
+using config::Bounds;
+// Every error line reads "<file>: launch.<key>: <problem>" (uwb/config/yaml_reader.hpp).
+using SectionReader = config::YamlReader;
 
-  [[noreturn]] void fail(const std::string& key, const std::string& problem) const {
-    throw ConfigError(file + ": " + key + ": " + problem);
-  }
-  template <typename T>
-  T scalar(const YAML::Node& n, const std::string& key, const char* what) const {
-    if (!n.IsScalar()) fail(key, std::string("expected ") + what);
-    try {
-      return n.as<T>();
-    } catch (const YAML::Exception&) {
-      fail(key, std::string("expected ") + what + ", got '" + n.Scalar() + "'");
-    }
-  }
-  std::chrono::milliseconds seconds(const YAML::Node& n, const std::string& key) const {
-    const double s = scalar<double>(n, key, "a number of seconds");
-    if (!std::isfinite(s) || s < 0 || s > 3600) fail(key, "must be in 0..3600 seconds");
-    return std::chrono::milliseconds(static_cast<long>(std::lround(s * 1000.0)));
-  }
-  void only_keys(const YAML::Node& n, const std::string& key, const config::KnownKeys& keys) const {
-    config::check_keys(n, keys, file, key);
-  }
-};
+// Supervision times (grace, port timeout, backoff): at most an hour.
+const Bounds kSeconds = Bounds::in(0.0, 3600.0, "seconds");
 
 RestartPolicy parse_policy(const SectionReader& r, const YAML::Node& n, const std::string& key) {
-  const std::string s = r.scalar<std::string>(n, key, "never, on-failure or always");
+  if (!n.IsScalar()) r.fail(key, "expected never, on-failure or always");
+  const std::string s = r.string(n, key);
   if (s == "never") return RestartPolicy::Never;
   if (s == "on-failure") return RestartPolicy::OnFailure;
   if (s == "always") return RestartPolicy::Always;
@@ -122,33 +105,32 @@ std::vector<ProcessSpec> listed_processes(const SectionReader& r, const YAML::No
     const YAML::Node n = list[i];
     const std::string key = "launch.processes[" + std::to_string(i) + "]";
     if (!n.IsMap()) r.fail(key, "expected a mapping {name, executable, args, restart, ...}");
-    r.only_keys(n, key, kProcessKeys);
+    r.check_keys(n, key, kProcessKeys);
     if (!n["executable"]) r.fail(key + ".executable", "missing");
     ProcessSpec p;
-    const std::string exe = r.scalar<std::string>(n["executable"], key + ".executable", "a program name or path");
+    if (!n["executable"].IsScalar()) r.fail(key + ".executable", "expected a program name or path");
+    const std::string exe = r.string(n["executable"], key + ".executable");
     p.executable = resolve_executable(exe, bin_dir);
     if (p.executable.empty()) r.fail(key + ".executable", "'" + exe + "' not found in " + bin_dir + " nor on PATH");
-    p.name = n["name"] ? r.scalar<std::string>(n["name"], key + ".name", "a string") : fs::path(exe).filename().string();
+    p.name = n["name"] ? r.string(n["name"], key + ".name") : fs::path(exe).filename().string();
     if (p.name.empty() || p.name.find('/') != std::string::npos) r.fail(key + ".name", "expected a non-empty name without '/'");
     if (!names.insert(p.name).second) r.fail(key + ".name", "'" + p.name + "' is used twice (names must be unique)");
-    const bool pass_config = n["pass_config"] ? r.scalar<bool>(n["pass_config"], key + ".pass_config", "true or false") : true;
+    const bool pass_config = n["pass_config"] ? r.boolean(n["pass_config"], key + ".pass_config") : true;
     if (pass_config) p.args = {"--config", d.file.string()};
     if (const YAML::Node args = n["args"]) {
       if (!args.IsSequence()) r.fail(key + ".args", "expected a list of strings");
       for (size_t j = 0; j < args.size(); ++j)
-        p.args.push_back(r.scalar<std::string>(args[j], key + ".args[" + std::to_string(j) + "]", "a string"));
+        p.args.push_back(r.string(args[j], key + ".args[" + std::to_string(j) + "]"));
     }
     if (n["restart"]) p.restart = parse_policy(r, n["restart"], key + ".restart");
     if (n["max_restarts"]) {
-      p.max_restarts = r.scalar<int>(n["max_restarts"], key + ".max_restarts", "an integer");
-      if (p.max_restarts < 0 || p.max_restarts > 1000000) r.fail(key + ".max_restarts", "must be in 0..1000000");
+      p.max_restarts = static_cast<int>(r.integer(n["max_restarts"], key + ".max_restarts", 0, 1000000));
     }
-    if (n["ends_launch"]) p.ends_launch = r.scalar<bool>(n["ends_launch"], key + ".ends_launch", "true or false");
+    if (n["ends_launch"]) p.ends_launch = r.boolean(n["ends_launch"], key + ".ends_launch");
     if (n["wait_for_ports"])
-      p.wait_for_ports = r.scalar<bool>(n["wait_for_ports"], key + ".wait_for_ports", "true or false");
+      p.wait_for_ports = r.boolean(n["wait_for_ports"], key + ".wait_for_ports");
     if (n["max_backoff_s"]) {
-      p.max_backoff = r.seconds(n["max_backoff_s"], key + ".max_backoff_s");
-      if (p.max_backoff < std::chrono::milliseconds(100)) r.fail(key + ".max_backoff_s", "must be at least 0.1 s");
+      p.max_backoff = r.seconds(n["max_backoff_s"], key + ".max_backoff_s", Bounds::in(0.1, 3600.0, "seconds"));
     }
     out.push_back(std::move(p));
   }
@@ -183,7 +165,7 @@ std::string resolve_executable(const std::string& name, const std::string& bin_d
 }
 
 LaunchPlan make_launch_plan(const config::Deployment& d, const std::string& bin_dir) {
-  SectionReader r{d.file.string()};
+  const SectionReader r(d.file.string());
   LaunchPlan plan;
   plan.domain_id = config::effective_domain_id(d);
   for (const auto& dev : d.devices) plan.ports.push_back(dev.port);
@@ -194,13 +176,14 @@ LaunchPlan make_launch_plan(const config::Deployment& d, const std::string& bin_
     return plan;
   }
   if (!section.IsMap()) r.fail("launch", "expected a mapping with processes: [...]");
-  r.only_keys(section, "launch", kLaunchKeys);
-  if (section["grace_s"]) plan.grace = r.seconds(section["grace_s"], "launch.grace_s");
-  if (section["port_timeout_s"]) plan.port_timeout = r.seconds(section["port_timeout_s"], "launch.port_timeout_s");
-  if (section["start_spacing_s"]) {
-    plan.start_spacing = r.seconds(section["start_spacing_s"], "launch.start_spacing_s");
-    if (plan.start_spacing > std::chrono::seconds(10)) r.fail("launch.start_spacing_s", "must be in 0..10 seconds");
-  }
+  r.check_keys(section, "launch", kLaunchKeys);
+  if (section["grace_s"]) plan.grace = r.seconds(section["grace_s"], "launch.grace_s", kSeconds);
+  if (section["port_timeout_s"])
+    plan.port_timeout = r.seconds(section["port_timeout_s"], "launch.port_timeout_s", kSeconds);
+  // The pause between two process starts (500 ms by default under DDS Security); at most 10 s.
+  if (section["start_spacing_s"])
+    plan.start_spacing =
+        r.seconds(section["start_spacing_s"], "launch.start_spacing_s", Bounds::in(0.0, 10.0, "seconds"));
   if (!section["processes"]) r.fail("launch.processes", "missing (list the processes to run)");
   plan.processes = listed_processes(r, section["processes"], d, bin_dir);
   return plan;

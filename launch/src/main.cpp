@@ -12,6 +12,7 @@
 #include <spdlog/spdlog.h>
 
 #include "uwb/app/cli.hpp"
+#include "uwb/config/yaml_reader.hpp"
 #include "uwb/launch/demo_monitor.hpp"
 #include "uwb/launch/demo_report.hpp"
 #include "uwb/launch/launch_plan.hpp"
@@ -29,17 +30,18 @@ struct SimFacts {
   uint64_t steps = 0;
 };
 
+// sim.steps as uwb_sim bounds it (sim/src/scenario.cpp).
+constexpr long kMaxSimSteps = 1000000000L;
+
 SimFacts sim_facts(const uwb::config::Deployment& d) {
   SimFacts f;
   const YAML::Node sim = d.root ? d.root["sim"] : YAML::Node();
   if (!sim || !sim.IsMap()) return f;
+  const uwb::config::YamlReader r(d.file.string(), d.file.parent_path());
   try {
-    if (sim["steps"]) f.steps = sim["steps"].as<uint64_t>();
-    if (sim["ground_truth"]) {
-      const fs::path p(sim["ground_truth"].as<std::string>());
-      f.ground_truth = (p.is_absolute() ? p : d.file.parent_path() / p).lexically_normal().string();
-    }
-  } catch (const YAML::Exception&) {
+    if (sim["steps"]) f.steps = static_cast<uint64_t>(r.integer(sim["steps"], "sim.steps", 0, kMaxSimSteps));
+    if (sim["ground_truth"]) f.ground_truth = r.path(sim["ground_truth"], "sim.ground_truth");
+  } catch (const uwb::config::ConfigError&) {
     // uwb_sim reports a bad sim: section itself, with the key.
   }
   return f;

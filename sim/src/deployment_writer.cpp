@@ -22,7 +22,7 @@ std::string deployment_with_ports(const config::Deployment& d, const std::vector
   }
   if (YAML::Node sim = root["sim"]; sim && sim.IsMap() && sim["ground_truth"] &&
                                     sim["ground_truth"].IsScalar()) {
-    const fs::path gt = sim["ground_truth"].as<std::string>();
+    const fs::path gt = sim["ground_truth"].Scalar();
     if (gt.is_relative()) sim["ground_truth"] = (d.file.parent_path() / gt).lexically_normal().string();
   }
   YAML::Emitter out;

@@ -7,12 +7,13 @@
 #include <utility>
 
 #include "uwb/sim/dwm1001.hpp"
-#include "yaml_section.hpp"
+#include "uwb/config/yaml_reader.hpp"
 
 namespace uwb::sim {
 
 namespace fs = std::filesystem;
-using detail::YamlReader;
+using config::Bounds;
+using config::YamlReader;
 
 namespace {
 
@@ -36,7 +37,7 @@ RangingModel ranging_preset(const YamlReader& r, const YAML::Node& n, const std:
 
 void read_pair_keys(const YamlReader& r, const YAML::Node& n, const std::string& key, RangingModel& m) {
   auto num = [&](const char* k, double& v, double lo, double hi) {
-    if (n[k]) v = r.number_in(n[k], key + "." + k, lo, hi);
+    if (n[k]) v = r.number(n[k], key + "." + k, Bounds::in(lo, hi));
   };
   num("device_offset_mean", m.device_offset_mean, -10.0, 10.0);
   num("device_offset_sd", m.device_offset_sd, 0.0, 10.0);
@@ -53,23 +54,22 @@ void read_pair_keys(const YamlReader& r, const YAML::Node& n, const std::string&
 RangingModel read_ranging(const YamlReader& r, const YAML::Node& n, const std::string& key,
                           bool anchors, RangingModel m) {
   if (!n) return m;
-  r.require_map(n, key);
-  r.only_keys(n, key, {"model", "sigma", "sigma_per_m", "offset", "bias_per_m", "quantum", "nlos_probability",
+  r.require_map(n, key, {"model", "sigma", "sigma_per_m", "offset", "bias_per_m", "quantum", "nlos_probability",
                        "nlos_min", "nlos_max", "dropout_probability", "max_range", "device_offset_mean",
                        "device_offset_sd", "pair_sigma", "pair_correlation_m", "pair_nlos_fraction",
                        "pair_nlos_min", "pair_nlos_max", "pair_far_nlos_fraction", "pair_far_nlos_min",
                        "pair_far_nlos_max"});
   m = ranging_preset(r, n, key, anchors, m);
-  if (n["sigma"]) m.sigma = r.number_in(n["sigma"], key + ".sigma", 0.0, 10.0);
-  if (n["sigma_per_m"]) m.sigma_per_m = r.number_in(n["sigma_per_m"], key + ".sigma_per_m", 0.0, 1.0);
-  if (n["offset"]) m.offset = r.number_in(n["offset"], key + ".offset", -10.0, 10.0);
-  if (n["bias_per_m"]) m.bias_per_m = r.number_in(n["bias_per_m"], key + ".bias_per_m", -0.5, 0.5);
-  if (n["quantum"]) m.quantum = r.number_in(n["quantum"], key + ".quantum", 0.0, 1.0);
-  if (n["nlos_probability"]) m.nlos_probability = r.number_in(n["nlos_probability"], key + ".nlos_probability", 0.0, 1.0);
-  if (n["nlos_min"]) m.nlos_min = r.number_in(n["nlos_min"], key + ".nlos_min", 1e-6, 100.0);
-  if (n["nlos_max"]) m.nlos_max = r.number_in(n["nlos_max"], key + ".nlos_max", 1e-6, 100.0);
-  if (n["dropout_probability"]) m.dropout_probability = r.number_in(n["dropout_probability"], key + ".dropout_probability", 0.0, 1.0);
-  if (n["max_range"]) m.max_range = r.number_in(n["max_range"], key + ".max_range", 0.0, 10000.0);
+  if (n["sigma"]) m.sigma = r.number(n["sigma"], key + ".sigma", Bounds::in(0.0, 10.0));
+  if (n["sigma_per_m"]) m.sigma_per_m = r.number(n["sigma_per_m"], key + ".sigma_per_m", Bounds::in(0.0, 1.0));
+  if (n["offset"]) m.offset = r.number(n["offset"], key + ".offset", Bounds::in(-10.0, 10.0));
+  if (n["bias_per_m"]) m.bias_per_m = r.number(n["bias_per_m"], key + ".bias_per_m", Bounds::in(-0.5, 0.5));
+  if (n["quantum"]) m.quantum = r.number(n["quantum"], key + ".quantum", Bounds::in(0.0, 1.0));
+  if (n["nlos_probability"]) m.nlos_probability = r.number(n["nlos_probability"], key + ".nlos_probability", Bounds::in(0.0, 1.0));
+  if (n["nlos_min"]) m.nlos_min = r.number(n["nlos_min"], key + ".nlos_min", Bounds::in(1e-6, 100.0));
+  if (n["nlos_max"]) m.nlos_max = r.number(n["nlos_max"], key + ".nlos_max", Bounds::in(1e-6, 100.0));
+  if (n["dropout_probability"]) m.dropout_probability = r.number(n["dropout_probability"], key + ".dropout_probability", Bounds::in(0.0, 1.0));
+  if (n["max_range"]) m.max_range = r.number(n["max_range"], key + ".max_range", Bounds::in(0.0, 10000.0));
   read_pair_keys(r, n, key, m);
   if (const std::string why = validate(m); !why.empty()) r.fail(key, why);
   return m;
@@ -79,7 +79,7 @@ MotionSpec read_motion(const YamlReader& r, const YAML::Node& n, const std::stri
   MotionSpec m;
   if (!n) return m;
   if (n.IsMap()) {
-    r.only_keys(n, key, {"model", "velocity", "noise", "max_step", "weights"});
+    r.check_keys(n, key, {"model", "velocity", "noise", "max_step", "weights"});
     if (!n["model"]) r.fail(key + ".model", "missing (static, paper, random_walk or in_hull)");
   } else if (!n.IsScalar()) {
     r.fail(key, "expected a model name or a mapping {model: ..., ...}");
@@ -91,8 +91,8 @@ MotionSpec read_motion(const YamlReader& r, const YAML::Node& n, const std::stri
   m.kind = *kind;
   if (n.IsMap()) {
     if (n["velocity"]) m.velocity = r.vec3(n["velocity"], key + ".velocity");
-    if (n["noise"]) m.noise = r.number_in(n["noise"], key + ".noise", 0.0, 100.0);
-    if (n["max_step"]) m.max_step = r.number_in(n["max_step"], key + ".max_step", 0.0, 100.0);
+    if (n["noise"]) m.noise = r.number(n["noise"], key + ".noise", Bounds::in(0.0, 100.0));
+    if (n["max_step"]) m.max_step = r.number(n["max_step"], key + ".max_step", Bounds::in(0.0, 100.0));
     if (n["weights"]) m.weights = r.numbers(n["weights"], key + ".weights");
   }
   return m;
@@ -113,8 +113,7 @@ std::vector<SimEntity> read_entities(const YamlReader& r, const YAML::Node& n, c
   for (std::size_t i = 0; i < n.size(); ++i) {
     const std::string k = key + "[" + std::to_string(i) + "]";
     const YAML::Node e = n[i];
-    r.require_map(e, k);
-    r.only_keys(e, k, {"id", "position", "motion"});
+    r.require_map(e, k, {"id", "position", "motion"});
     if (!e["id"]) r.fail(k + ".id", "missing");
     SimEntity s;
     s.key = k;
@@ -155,23 +154,22 @@ Scenario scenario_from_deployment(config::Deployment deployment) {
   const config::Deployment& d = s.deployment;
   const std::string file = d.file.empty() ? std::string("(deployment)") : d.file.string();
   const fs::path base = d.file.empty() ? fs::current_path() : d.file.parent_path();
-  const YamlReader r(file);
+  const YamlReader r(file, base);
 
   const YAML::Node& root = d.root;
   const YAML::Node sim = root["sim"];
   if (sim) {
-    r.require_map(sim, "sim");
-    r.only_keys(sim, "sim", {"seed", "step_s", "steps", "duration_s", "ground_truth", "area", "anchors",
+    r.require_map(sim, "sim", {"seed", "step_s", "steps", "duration_s", "ground_truth", "area", "anchors",
                              "tags", "ranging", "tiers", "pans", "faults"});
   }
-  const YAML::Node no_sim = YAML::Load("{}");
+  const YAML::Node no_sim(YAML::NodeType::Map);
   auto key = [&](const char* k) { return sim ? sim[k] : no_sim[k]; };  // missing keys stay undefined
 
   WorldConfig& w = s.world;
   if (key("seed")) w.seed = static_cast<uint64_t>(r.integer(key("seed"), "sim.seed", 0, 0x7FFFFFFFFFFFFFFFL));
-  if (key("step_s")) w.step_s = r.number_in(key("step_s"), "sim.step_s", 0.001, 3600.0);
+  if (key("step_s")) w.step_s = r.number(key("step_s"), "sim.step_s", Bounds::in(0.001, 3600.0, "seconds"));
   if (key("steps")) s.steps = static_cast<uint64_t>(r.integer(key("steps"), "sim.steps", 0, 1000000000L));
-  if (key("duration_s")) s.duration_s = r.number_in(key("duration_s"), "sim.duration_s", 0.0, 1e9);
+  if (key("duration_s")) s.duration_s = r.number(key("duration_s"), "sim.duration_s", Bounds::in(0.0, 1e9, "seconds"));
   if (s.steps > 0 && s.duration_s > 0.0) r.fail("sim.duration_s", "give steps or duration_s, not both");
   if (key("ground_truth")) {
     const std::string p = r.string(key("ground_truth"), "sim.ground_truth");
@@ -229,8 +227,7 @@ Scenario scenario_from_deployment(config::Deployment deployment) {
   }
 
   if (const YAML::Node area = key("area")) {
-    r.require_map(area, "sim.area");
-    r.only_keys(area, "sim.area", {"min", "max"});
+    r.require_map(area, "sim.area", {"min", "max"});
     if (!area["min"] || !area["max"]) r.fail("sim.area", "needs min: [x, y, z] and max: [x, y, z]");
     w.area.min = r.vec3(area["min"], "sim.area.min");
     w.area.max = r.vec3(area["max"], "sim.area.max");
@@ -245,26 +242,23 @@ Scenario scenario_from_deployment(config::Deployment deployment) {
   w.anchor_ranging = RangingModel{};
   w.tag_ranging = tag_default;
   if (const YAML::Node ranging = key("ranging")) {
-    r.require_map(ranging, "sim.ranging");
-    r.only_keys(ranging, "sim.ranging", {"anchors", "tags"});
+    r.require_map(ranging, "sim.ranging", {"anchors", "tags"});
     w.anchor_ranging = read_ranging(r, ranging["anchors"], "sim.ranging.anchors", true, w.anchor_ranging);
     w.tag_ranging = read_ranging(r, ranging["tags"], "sim.ranging.tags", false, w.tag_ranging);
   }
 
   s.tiers.measurements_per_pair = d.calibrator.measurements_per_pair;
   if (const YAML::Node t = key("tiers")) {
-    r.require_map(t, "sim.tiers");
-    r.only_keys(t, "sim.tiers", {"measurements_per_pair", "pair_timeout_s", "measurement_interval_s"});
+    r.require_map(t, "sim.tiers", {"measurements_per_pair", "pair_timeout_s", "measurement_interval_s"});
     if (t["measurements_per_pair"])
       s.tiers.measurements_per_pair = static_cast<int>(r.integer(t["measurements_per_pair"], "sim.tiers.measurements_per_pair", 1, 1000));
-    if (t["pair_timeout_s"]) s.tiers.pair_timeout_s = r.number_in(t["pair_timeout_s"], "sim.tiers.pair_timeout_s", 0.0, 60.0);
+    if (t["pair_timeout_s"]) s.tiers.pair_timeout_s = r.number(t["pair_timeout_s"], "sim.tiers.pair_timeout_s", Bounds::in(0.0, 60.0, "seconds"));
     if (t["measurement_interval_s"])
-      s.tiers.measurement_interval_s = r.number_in(t["measurement_interval_s"], "sim.tiers.measurement_interval_s", 0.0, 10.0);
+      s.tiers.measurement_interval_s = r.number(t["measurement_interval_s"], "sim.tiers.measurement_interval_s", Bounds::in(0.0, 10.0, "seconds"));
   }
 
   if (const YAML::Node p = key("pans")) {
-    r.require_map(p, "sim.pans");
-    r.only_keys(p, "sim.pans", {"max_anchors", "anchor_positions", "stream_period_s"});
+    r.require_map(p, "sim.pans", {"max_anchors", "anchor_positions", "stream_period_s"});
     if (p["max_anchors"]) s.pans.max_anchors = static_cast<std::size_t>(r.integer(p["max_anchors"], "sim.pans.max_anchors", 0, 255));
     if (p["anchor_positions"]) {
       const std::string v = r.string(p["anchor_positions"], "sim.pans.anchor_positions");
@@ -272,7 +266,7 @@ Scenario scenario_from_deployment(config::Deployment deployment) {
       if (!k) r.fail("sim.pans.anchor_positions", "unknown value '" + v + "' (expected initial, true or configured)");
       s.pans.anchor_positions = *k;
     }
-    if (p["stream_period_s"]) s.pans.stream_period_s = r.number_in(p["stream_period_s"], "sim.pans.stream_period_s", 0.01, 60.0);
+    if (p["stream_period_s"]) s.pans.stream_period_s = r.number(p["stream_period_s"], "sim.pans.stream_period_s", Bounds::in(0.01, 60.0, "seconds"));
   }
 
   // Devices must map onto the world.
@@ -296,8 +290,7 @@ Scenario scenario_from_deployment(config::Deployment deployment) {
     for (std::size_t i = 0; i < faults.size(); ++i) {
       const std::string k = "sim.faults[" + std::to_string(i) + "]";
       const YAML::Node f = faults[i];
-      r.require_map(f, k);
-      r.only_keys(f, k, {"kind", "port", "at_s", "at_step", "duration_s", "count"});
+      r.require_map(f, k, {"kind", "port", "at_s", "at_step", "duration_s", "count"});
       if (!f["kind"]) r.fail(k + ".kind", "missing (garbage, truncate, vanish, stuck_tlv or hang)");
       const std::string kind_name = r.string(f["kind"], k + ".kind");
       const auto kind = fault_kind_from_string(kind_name);
@@ -308,7 +301,7 @@ Scenario scenario_from_deployment(config::Deployment deployment) {
         r.fail(k + ".port", "no device has port " + port);
       }
       std::optional<double> amount;
-      if (f["duration_s"]) amount = r.number_in(f["duration_s"], k + ".duration_s", 0.0, 1e9);
+      if (f["duration_s"]) amount = r.number(f["duration_s"], k + ".duration_s", Bounds::in(0.0, 1e9, "seconds"));
       if (f["count"]) amount = static_cast<double>(r.integer(f["count"], k + ".count", 1, 100000));
       Fault fault;
       try {
@@ -317,7 +310,7 @@ Scenario scenario_from_deployment(config::Deployment deployment) {
         r.fail(k, e.what());
       }
       if (f["at_s"] && f["at_step"]) r.fail(k, "give at_s or at_step, not both");
-      if (f["at_s"]) fault.at_s = r.number_in(f["at_s"], k + ".at_s", 0.0, 1e9);
+      if (f["at_s"]) fault.at_s = r.number(f["at_s"], k + ".at_s", Bounds::in(0.0, 1e9, "seconds"));
       if (f["at_step"]) fault.at_s = static_cast<double>(r.integer(f["at_step"], k + ".at_step", 0, 1000000000L)) * w.step_s;
       s.faults.push_back(fault);
     }

@@ -1,4 +1,4 @@
-add_executable(test_config deployment_test.cpp unknown_keys_test.cpp)
+add_executable(test_config deployment_test.cpp unknown_keys_test.cpp yaml_reader_test.cpp)
 target_link_libraries(test_config PRIVATE uwb_config GTest::gtest_main)
 target_compile_definitions(test_config PRIVATE UWB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 uwb_warnings(test_config)
@@ -18,4 +18,4 @@ if(_uwb_all_readers)
   set_tests_properties(config_unknown_key_exits_2 PROPERTIES LABELS config TIMEOUT 120)
 endif()
 # Not in a unity batch: file-local helpers named like deployment_test.cpp's.
-set_source_files_properties(unknown_keys_test.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+set_source_files_properties(unknown_keys_test.cpp yaml_reader_test.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

@@ -113,7 +113,7 @@ TEST(Deployment, RangeModelAndRealRangeDefaults) {
                        .localizer.height_prior_sigma_m,
                    0.0);
   EXPECT_EQ(error_of(std::string(kAnchors) + "range_model: {systematic_sigma_m: -1}\n"),
-            "site.yaml: range_model.systematic_sigma_m: must be in 0..10 metres");
+            "site.yaml: range_model.systematic_sigma_m: must be in 0..10 metres, got -1");
   EXPECT_EQ(error_of(std::string(kAnchors) + "range_model: 3\n"), "site.yaml: range_model: expected a mapping of keys");
 }
 
@@ -278,9 +278,9 @@ TEST(Deployment, OdometryMistakes) {
             "site.yaml: anchors[0].odometry_topic: expected an absolute ROS 2 topic name like /robot1/odom, "
             "got 'robot1/odom'");
   EXPECT_EQ(error_of(std::string(kOdometryAnchors) + "calibrator:\n  odometry: {trigger_sigma_m: 0}\n"),
-            "site.yaml: calibrator.odometry.trigger_sigma_m: must be positive");
+            "site.yaml: calibrator.odometry.trigger_sigma_m: must be > 0, got 0");
   EXPECT_EQ(error_of(std::string(kOdometryAnchors) + "calibrator:\n  odometry: {scale_sigma: -1}\n"),
-            "site.yaml: calibrator.odometry.scale_sigma: must be >= 0");
+            "site.yaml: calibrator.odometry.scale_sigma: must be >= 0, got -1");
   EXPECT_EQ(error_of(std::string(kOdometryAnchors) + "calibrator:\n  odometry: 3\n"),
             "site.yaml: calibrator.odometry: expected a mapping of keys");
   EXPECT_EQ(error_of(std::string(kAnchors) + "calibrator:\n  odometry: {trigger_sigma_m: 0.2}\n"),
@@ -308,8 +308,9 @@ TEST(Deployment, TfSection) {
   const Deployment off = parse(std::string(kAnchors) + "tf: false\n");
   EXPECT_FALSE(off.tf.anchors);
   EXPECT_FALSE(off.tf.tags);
-  EXPECT_EQ(error_of(std::string(kAnchors) + "tf: {max_rate_hz: 0}\n"), "site.yaml: tf.max_rate_hz: must be in (0, 1000] Hz");
-  EXPECT_EQ(error_of(std::string(kAnchors) + "tf: {max_rate_hz: 5000}\n"), "site.yaml: tf.max_rate_hz: must be in (0, 1000] Hz");
+  EXPECT_EQ(error_of(std::string(kAnchors) + "tf: {max_rate_hz: 0}\n"), "site.yaml: tf.max_rate_hz: must be > 0 and <= 1000 Hz, got 0");
+  EXPECT_EQ(error_of(std::string(kAnchors) + "tf: {max_rate_hz: 5000}\n"),
+            "site.yaml: tf.max_rate_hz: must be > 0 and <= 1000 Hz, got 5000");
   EXPECT_EQ(error_of(std::string(kAnchors) + "tf: {max_rate: 5}\n"),
             "site.yaml: tf.max_rate: unknown key (did you mean max_rate_hz?)");
   EXPECT_EQ(error_of(std::string(kAnchors) + "tf: {tags: sometimes}\n"),

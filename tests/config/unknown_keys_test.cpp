@@ -5,7 +5,7 @@
 
 #include "load_error.hpp"
 #include "uwb/config/deployment.hpp"
-#include "uwb/config/known_keys.hpp"
+#include "uwb/config/yaml_reader.hpp"
 
 namespace {
 using uwb::config::check_keys;

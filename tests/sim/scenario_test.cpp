@@ -122,6 +122,7 @@ TEST(Scenario, ErrorsAreOneLineNamingTheKey) {
       {edit("{id: 0x1A01, position: [2, 2, 1.0]", "{id: 0x1A01, position: [20, 2, 1.0]"),
        "/base/test.yaml: sim.tags[0].position: not inside the anchors' hull"},
       {edit("step_s: 0.25", "step_s: fast"), "/base/test.yaml: sim.step_s: expected a number, got 'fast'"},
+      {edit("step_s: 0.25", "step_s: 0"), "/base/test.yaml: sim.step_s: must be in 0.001..3600 seconds, got 0"},
       {edit("{id: 7, position: [1, 1, 0.5]}", "{id: 7, position: [100, 1, 0.5]}\n  area: {min: [-1, -1, 0], max: [10, 10, 2]}"),
        "/base/test.yaml: sim: tag 7: initial position lies outside the area"},
       {edit("anchor_positions: configured", "anchor_positions: guessed"), "/base/test.yaml: sim.pans.anchor_positions: unknown value 'guessed'"},
