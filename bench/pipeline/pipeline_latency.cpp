@@ -153,8 +153,9 @@ struct Path {
 
 // `samples` on each path, the paths taking turns tick by tick at `rate` Hz (path k at ticks k,
 // k + n, k + 2n, ...): every path sees the machine as the others do, so the ratios between them do
-// not depend on where the scheduler happened to put the processes while one path ran alone (on a
-// 2-vCPU guest a wake-up costs 7-15 µs on one vCPU and 50-60 µs across). Latencies (µs) per path.
+// not depend on where the scheduler happened to put the processes while one path ran alone (a
+// wake-up across processes costs several times more when it must wake another CPU than when both
+// share one; docs/performance.md has the figures of a 2-vCPU guest). Latencies (µs) per path.
 std::vector<std::vector<double>> measure_interleaved(int samples, double rate, const std::vector<Path>& paths) {
   std::vector<std::vector<Clock::time_point>> sent(paths.size(), std::vector<Clock::time_point>(static_cast<size_t>(samples)));
   for (const Path& path : paths) path.arrivals->reset(samples);

@@ -75,8 +75,9 @@ cal::Options calibrator_options(Case c, Method m, bool estimate_bias) {
   if (c == Case::Realistic) {
     // The deployment's range model (docs/real_ranges.md). Rounds whose NLOS pair cannot be named
     // stay refused (the library's default; the deployment's false publishes them with grown
-    // covariance): on 4 anchors that keeps the previous map, which measured better here (robust
-    // tag mean 0.139 m against 0.167 m over the study's 20 runs).
+    // covariance). 4 anchors give 6 pairs for 5 unknowns in 2-D: the one redundant range shows
+    // that some pair is NLOS but not which, so keeping the previous map is safer than publishing
+    // a map bent by that pair.
     o.systematic_sigma_m = 0.07;
     o.offset_sigma_m = 0.06;
   }
