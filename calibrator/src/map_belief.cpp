@@ -122,7 +122,7 @@ void diffuse(MapBelief& b, double stamp_s, const RefinerOptions& o) {
 
 // The offsets' covariance about their mean, M P M with M = I - 1 1^T / n: what a tag sees (its
 // own offset takes up their common value).
-Eigen::MatrixXd deviation_covariance(const MapBelief& b) {
+static Eigen::MatrixXd deviation_covariance(const MapBelief& b) {
   const auto n = static_cast<Eigen::Index>(b.anchors.size());
   const Eigen::MatrixXd m = Eigen::MatrixXd::Identity(n, n) - Eigen::MatrixXd::Constant(n, n, 1.0 / static_cast<double>(n));
   return m * b.cov.bottomRightCorner(n, n) * m;

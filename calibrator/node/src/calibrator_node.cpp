@@ -45,7 +45,7 @@ calibration::Options calibration_options(const config::Deployment& deployment) {
   return o;
 }
 
-CoordinatorOptions coordinator_options(const config::Deployment& deployment) {
+static CoordinatorOptions coordinator_options(const config::Deployment& deployment) {
   CoordinatorOptions o;
   o.period_s = deployment.calibrator.period_s;
   o.round_timeout_s = deployment.calibrator.round_timeout_s;
