@@ -19,7 +19,7 @@ set(UWB_BRIDGE_PARSER_SOURCES
   CACHE INTERNAL "bridge parser sources")
 # Sessions: pure state machines over the parsers.
 set(UWB_BRIDGE_SESSION_SOURCES
-  ${CMAKE_CURRENT_SOURCE_DIR}/src/names.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/device_status.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/range.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/session.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/tiers_session.cpp

@@ -4,7 +4,7 @@ add_library(uwb_calibration STATIC
   src/calibrator.cpp
   src/near_planar.cpp
   src/carried_offsets.cpp
-  src/consensus_configuration.cpp
+  src/consensus_starts.cpp
   src/crlb.cpp
   src/dense_solver.cpp
   src/frame_model.cpp
@@ -15,9 +15,9 @@ add_library(uwb_calibration STATIC
   src/map_frame.cpp
   src/map_refiner.cpp
   src/map_summary.cpp
-  src/mds_configuration.cpp
+  src/mds_start.cpp
   src/measurements.cpp
-  src/paper_configuration.cpp
+  src/paper_start.cpp
   src/paper_solver.cpp
   src/relocalization.cpp
   src/robust_search.cpp

@@ -1,4 +1,4 @@
-// The strings of the bridge's enums (device states; device kinds: device_kind.hpp).
+// device_status.hpp: the strings of the device states, and a status in one line.
 #include "uwb/bridge/device_status.hpp"
 
 namespace uwb::bridge {

@@ -56,8 +56,8 @@ struct Calibrator::Impl {
     detail::SolverWorkspace solver;
     detail::RelocalizationWorkspace relo;
     std::vector<int> suspects, suspect_count;
-    std::vector<Eigen::Vector3d> config, positions, rival_positions;
-    std::vector<std::vector<Eigen::Vector3d>> configs;
+    std::vector<Eigen::Vector3d> start_points, positions, rival_positions;  // start_points: a solver start
+    std::vector<std::vector<Eigen::Vector3d>> start_sets;  // consensus starts, best first
     std::vector<Eigen::VectorXd> starts;
     std::vector<std::pair<double, Eigen::VectorXd>> candidates;  // (consensus cost, solution)
     Eigen::VectorXd x_alt, x_start, x_cons, x_mds;

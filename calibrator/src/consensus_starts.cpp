@@ -1,7 +1,7 @@
 // A start that NLOS ranges cannot bend: the network is grown anchor by anchor from a base
 // triangle (3-D: tetrahedron), each anchor placed at the candidate point (where two of its range
 // circles / three spheres to placed anchors meet) that most of its ranges agree with. Several
-// bases are tried; each gives a configuration, ranked by its count of consistent pairs.
+// bases are tried; each gives a start (a point set), ranked by its count of consistent pairs.
 #include "frame_model.hpp"
 #include "initial_guess.hpp"
 
@@ -108,7 +108,7 @@ bool best_placement(const PairTable& t, int dims, double tol, const std::vector<
   return best_u >= 0;
 }
 
-// Pairs whose range agrees with the configuration within tol, and their squared error.
+// Pairs whose range agrees with the point set within tol, and their squared error.
 int count_consistent(const PairTable& t, double tol, const std::vector<Eigen::Vector3d>& pos, double& inlier_ss) {
   int consistent = 0;
   inlier_ss = 0.0;
@@ -124,7 +124,7 @@ int count_consistent(const PairTable& t, double tol, const std::vector<Eigen::Ve
   return consistent;
 }
 
-// Grows a configuration from `base`; returns the number of consistent pairs (-1 if stuck).
+// Grows a point set from `base`; returns the number of consistent pairs (-1 if stuck).
 int grow(const PairTable& t, int dims, double tol, const std::vector<int>& base, std::vector<Eigen::Vector3d>& pos,
          double& inlier_ss) {
   const int n = t.n;
@@ -254,15 +254,15 @@ bool base_from(const PairTable& t, int dims, int a, std::vector<int>& base) {
 
 }  // namespace
 
-bool consensus_configurations(const std::vector<AnchorSpec>& anchors, int dims, const MeasurementSet& set,
+bool consensus_starts(const std::vector<AnchorSpec>& anchors, int dims, const MeasurementSet& set,
                               double bias, double tolerance_m, int max_bases,
-                              std::vector<std::vector<Eigen::Vector3d>>& configs) {
-  configs.clear();
+                              std::vector<std::vector<Eigen::Vector3d>>& sets) {
+  sets.clear();
   const int n = static_cast<int>(anchors.size());
   const PairTable t = pair_table(anchors, dims, set, bias);
   // Bases: for the best-connected anchors a, the farthest b, then the c (and e) spanning most.
   const std::vector<int> order = by_degree(t);
-  std::vector<std::pair<std::pair<int, double>, std::size_t>> ranked;  // (score, ss), index into configs
+  std::vector<std::pair<std::pair<int, double>, std::size_t>> ranked;  // (score, ss), index into sets
   std::vector<Eigen::Vector3d> pos;
   std::vector<int> base;
   for (int k = 0; k < std::min(max_bases, n); ++k) {
@@ -270,16 +270,16 @@ bool consensus_configurations(const std::vector<AnchorSpec>& anchors, int dims, 
     double ss = 0.0;
     const int score = grow(t, dims, tolerance_m, base, pos, ss);
     if (score < 0) continue;
-    ranked.push_back({{-score, ss}, configs.size()});
-    configs.push_back(pos);
+    ranked.push_back({{-score, ss}, sets.size()});
+    sets.push_back(pos);
   }
   // Most consistent pairs first.
   std::sort(ranked.begin(), ranked.end());
   std::vector<std::vector<Eigen::Vector3d>> sorted;
-  sorted.reserve(configs.size());
-  for (const auto& r : ranked) sorted.push_back(std::move(configs[r.second]));
-  configs.swap(sorted);
-  return !configs.empty();
+  sorted.reserve(sets.size());
+  for (const auto& r : ranked) sorted.push_back(std::move(sets[r.second]));
+  sets.swap(sorted);
+  return !sets.empty();
 }
 
 }  // namespace uwb::calibration::detail

@@ -8,8 +8,8 @@
 
 namespace uwb::calibration::detail {
 
-bool mds_configuration(const std::vector<AnchorSpec>& anchors, int dims, const MeasurementSet& set,
-                       MdsWorkspace& ws, std::vector<Eigen::Vector3d>& config,
+bool mds_start(const std::vector<AnchorSpec>& anchors, int dims, const MeasurementSet& set,
+                       MdsWorkspace& ws, std::vector<Eigen::Vector3d>& points,
                        double& weakest_extent, std::string& reason) {
   const Eigen::Index n = static_cast<Eigen::Index>(anchors.size());
   ws.dist.setZero(n, n);
@@ -79,12 +79,12 @@ bool mds_configuration(const std::vector<AnchorSpec>& anchors, int dims, const M
     reason = "classical MDS failed on the distance matrix";
     return false;
   }
-  config.assign(anchors.size(), Eigen::Vector3d::Zero());
+  points.assign(anchors.size(), Eigen::Vector3d::Zero());
   for (int k = 0; k < dims; ++k) {
     const Eigen::Index col = n - 1 - k;  // eigenvalues ascending
     const double lambda = std::max(es.eigenvalues()(col), 0.0);
     const double s = std::sqrt(lambda);
-    for (Eigen::Index a = 0; a < n; ++a) config[static_cast<std::size_t>(a)](k) = s * es.eigenvectors()(a, col);
+    for (Eigen::Index a = 0; a < n; ++a) points[static_cast<std::size_t>(a)](k) = s * es.eigenvectors()(a, col);
   }
   weakest_extent = std::sqrt(std::max(es.eigenvalues()(n - dims), 0.0) / static_cast<double>(n));
   return true;

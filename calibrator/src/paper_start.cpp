@@ -5,8 +5,8 @@
 
 namespace uwb::calibration::detail {
 
-bool paper_configuration(const std::vector<AnchorSpec>& anchors, int dims, const MeasurementSet& set,
-                         std::vector<Eigen::Vector3d>& config, std::string& reason) {
+bool paper_start(const std::vector<AnchorSpec>& anchors, int dims, const MeasurementSet& set,
+                         std::vector<Eigen::Vector3d>& points, std::string& reason) {
   const std::size_t n = anchors.size();
   std::vector<double> sum(2 * n, 0.0);
   std::vector<int> cnt(2 * n, 0);
@@ -36,8 +36,8 @@ bool paper_configuration(const std::vector<AnchorSpec>& anchors, int dims, const
              " and " + std::to_string(anchors[1].id);
     return false;
   }
-  config.assign(n, Eigen::Vector3d::Zero());
-  config[1] = Eigen::Vector3d(d01, 0.0, 0.0);
+  points.assign(n, Eigen::Vector3d::Zero());
+  points[1] = Eigen::Vector3d(d01, 0.0, 0.0);
   const double z0 = anchors[0].height.value_or(0.0);
   for (std::size_t k = 2; k < n; ++k) {
     double d0 = 0.0, d1 = 0.0;
@@ -49,7 +49,7 @@ bool paper_configuration(const std::vector<AnchorSpec>& anchors, int dims, const
     }
     const double x = (d0 * d0 - d1 * d1 + d01 * d01) / (2.0 * d01);
     const double y = std::sqrt(std::max(d0 * d0 - x * x, 0.0));
-    config[k] = Eigen::Vector3d(x, y, dims == 3 ? anchors[k].height.value_or(z0) - z0 : 0.0);
+    points[k] = Eigen::Vector3d(x, y, dims == 3 ? anchors[k].height.value_or(z0) - z0 : 0.0);
   }
   return true;
 }

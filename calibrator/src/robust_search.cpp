@@ -36,7 +36,7 @@ double Calibrator::Impl::discounted_fraction(const Problem& p, const LossSpec& l
   return res.empty() ? 0.0 : static_cast<double>(k) / static_cast<double>(res.size());
 }
 
-// How far a range may be from a configuration and still agree with it (consensus starts, rival
+// How far a range may be from a start point set and still agree with it (consensus starts, rival
 // maps): 6 median sigmas, at least 0.15 m.
 double Calibrator::Impl::consensus_tolerance() {
   auto& sig = search.sig;
@@ -51,10 +51,10 @@ bool Calibrator::Impl::start_from_mds(const std::vector<AnchorSpec>& anchors, co
                                       std::string& reason) {
   const FrameModel& frame = round.frame;
   double extent = 0.0;
-  if (!mds_configuration(anchors, frame.dims, round.set, search.mds, search.config, extent, reason)) return false;
+  if (!mds_start(anchors, frame.dims, round.set, search.mds, search.start_points, extent, reason)) return false;
   if (frame.kind != FrameKind::Pinned && extent < options.min_extent_m) return refuse_flat(extent, reason);
-  align_to_frame(frame, anchors, search.config, round.previous());
-  to_params(frame, p, search.config, nullptr, out);
+  align_to_frame(frame, anchors, search.start_points, round.previous());
+  to_params(frame, p, search.start_points, nullptr, out);
   return true;
 }
 
@@ -63,11 +63,11 @@ bool Calibrator::Impl::start(const std::vector<AnchorSpec>& anchors, const Probl
                              std::string& reason) {
   from_previous = round.prev_complete;
   if (!from_previous) return start_from_mds(anchors, p, summary.x, reason);
-  auto& config = search.config;
-  config.resize(anchors.size());
-  for (std::size_t i = 0; i < anchors.size(); ++i) config[i] = *round.prev[i];
-  align_to_frame(round.frame, anchors, config, &round.prev);
-  to_params(round.frame, p, config, nullptr, summary.x);
+  auto& points = search.start_points;
+  points.resize(anchors.size());
+  for (std::size_t i = 0; i < anchors.size(); ++i) points[i] = *round.prev[i];
+  align_to_frame(round.frame, anchors, points, &round.prev);
+  to_params(round.frame, p, points, nullptr, summary.x);
   return true;
 }
 
@@ -153,14 +153,14 @@ bool Calibrator::Impl::search_outliers(const std::vector<AnchorSpec>& anchors, c
   const double bias = p.with_bias ? summary.x(p.bias_index()) : 0.0;
   const double tol = consensus_tolerance();
   const int bases = n <= 16 ? 8 : 3;
-  if (!consensus_configurations(anchors, round.frame.dims, round.set, bias, tol, bases, search.configs)) return true;
+  if (!consensus_starts(anchors, round.frame.dims, round.set, bias, tol, bases, search.start_sets)) return true;
   if (!by_consensus) {
     refine_consensus_start(anchors, p, out);
     return true;
   }
   if (round.prev_complete) {  // one more start: where the anchors were
-    search.configs.emplace_back();
-    for (const auto& q : round.prev) search.configs.back().push_back(*q);
+    search.start_sets.emplace_back();
+    for (const auto& q : round.prev) search.start_sets.back().push_back(*q);
   }
   double best = choose_by_consensus(anchors, p, tol, out);
   best = try_suspect_places(anchors, p, tol, best, out);
@@ -172,7 +172,7 @@ bool Calibrator::Impl::search_outliers(const std::vector<AnchorSpec>& anchors, c
   return true;
 }
 
-// The first consensus configuration, refined with the final loss, replaces the solution when its
+// The first consensus start, refined with the final loss, replaces the solution when its
 // robust cost is lower.
 void Calibrator::Impl::refine_consensus_start(const std::vector<AnchorSpec>& anchors, const Problem& p,
                                               Result& out) {
@@ -180,9 +180,9 @@ void Calibrator::Impl::refine_consensus_start(const std::vector<AnchorSpec>& anc
   Eigen::VectorXd& x = summary.x;
   Eigen::VectorXd& x_cons = search.x_cons;
   const Eigen::VectorXd x_before = x;  // the consensus start takes its bias and offsets
-  auto& cfg = search.configs.front();
-  align_to_frame(round.frame, anchors, cfg, round.previous());
-  to_params(round.frame, p, cfg, &x_before, x_cons);
+  auto& points = search.start_sets.front();
+  align_to_frame(round.frame, anchors, points, round.previous());
+  to_params(round.frame, p, points, &x_before, x_cons);
   const SolveReport rc = solve_lm(p, loss, options.max_iterations, x_cons, search.solver);
   out.iterations += rc.iterations;
   if (rc.singular) return;
@@ -190,7 +190,7 @@ void Calibrator::Impl::refine_consensus_start(const std::vector<AnchorSpec>& anc
   if (robust_cost(p, loss, x_cons, search.solver) < robust_cost(p, loss, x, search.solver) - 1e-9) x.swap(x_cons);
 }
 
-// Each base's configuration is a candidate outlier set: refine each with a tail that does not
+// Each base's start is a candidate outlier set: refine each with a tail that does not
 // pull (Bounded), keep the one that explains the most ranges (consensus cost), the current
 // solution included. The candidates stay in search.candidates for rival_map. Returns the best cost.
 double Calibrator::Impl::choose_by_consensus(const std::vector<AnchorSpec>& anchors, const Problem& p, double tol,
@@ -213,10 +213,10 @@ double Calibrator::Impl::choose_by_consensus(const std::vector<AnchorSpec>& anch
   search.candidates.clear();
   search.candidates.emplace_back(best, x);
   search.starts.clear();
-  for (auto& cfg : search.configs) {
-    align_to_frame(round.frame, anchors, cfg, round.previous());
-    to_params(round.frame, p, cfg, &x_before, x_cons);
-    // Bases often grow the same configuration: refine each distinct one once.
+  for (auto& points : search.start_sets) {
+    align_to_frame(round.frame, anchors, points, round.previous());
+    to_params(round.frame, p, points, &x_before, x_cons);
+    // Bases often grow the same start: refine each distinct one once.
     bool seen = false;
     for (const auto& s0 : search.starts) seen = seen || (s0 - x_cons).lpNorm<Eigen::Infinity>() < tol;
     if (seen) continue;

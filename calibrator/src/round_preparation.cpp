@@ -140,9 +140,9 @@ Problem Calibrator::Impl::problem() const {
 }
 
 bool Calibrator::Impl::paper_solve(const std::vector<AnchorSpec>& anchors, Result& out, std::string& reason) {
-  if (!paper_configuration(anchors, options.dimensions, round.set, search.config, reason)) return false;
-  align_to_frame(round.frame, anchors, search.config, nullptr);
-  project(round.frame, search.config, summary.x);
+  if (!paper_start(anchors, options.dimensions, round.set, search.start_points, reason)) return false;
+  align_to_frame(round.frame, anchors, search.start_points, nullptr);
+  project(round.frame, search.start_points, summary.x);
   const PaperSolveReport pr = solve_paper_ceres(round.frame, round.set.list, options.max_iterations, summary.x);
   out.iterations = pr.iterations;
   if (!pr.usable) reason = "the least-squares solve failed: " + pr.message;

@@ -58,10 +58,10 @@ double Calibrator::Impl::try_suspect_places(const std::vector<AnchorSpec>& ancho
       for (const auto& t : tried) near = near || (t - place.position).norm() < tol;
       if (near) continue;
       tried.push_back(place.position);
-      search.config = from;
-      search.config[ku] = place.position;
-      align_to_frame(frame, anchors, search.config, round.previous());
-      to_params(frame, p, search.config, &x_from, search.x_alt);
+      search.start_points = from;
+      search.start_points[ku] = place.position;
+      align_to_frame(frame, anchors, search.start_points, round.previous());
+      to_params(frame, p, search.start_points, &x_from, search.x_alt);
       const SolveReport r = solve_lm(p, bounded, options.max_iterations, search.x_alt, search.solver);
       out.iterations += r.iterations;
       if (r.singular) continue;
