@@ -145,7 +145,7 @@ TEST(Deployment, OutOfRange) {
   EXPECT_EQ(error_of(std::string(kAnchors) + "calibrator:\n  dimensions: 4\n"),
             "site.yaml: calibrator.dimensions: must be in 2..3, got 4");
   EXPECT_EQ(error_of(std::string(kAnchors) + "calibrator:\n  period_s: -1\n"),
-            "site.yaml: calibrator.period_s: must be >= 0 (0 = only on command)");
+            "site.yaml: calibrator.period_s: must be >= 0 seconds, got -1 (0 = only on command)");
 }
 
 TEST(Deployment, UnknownProtocol) {
