@@ -1,5 +1,6 @@
-// The one reader of YAML documents (deployment files, their sim: and launch: sections, state
-// files): typed getters that check what they read, and one error line for every problem,
+// The one reader of YAML documents (deployment files with their security:, sim: and launch:
+// sections; any other document, e.g. a state file, through load()): typed getters that check what
+// they read, and one error line for every problem,
 //   <file>: <key path>: <problem>
 // e.g. "site.yaml: calibrator.dimensions: must be in 2..3, got 4". Bounds print as plain numbers
 // (0.001, 3600), never as "0.001000". Unknown keys of a mapping are refused, naming the nearest
