@@ -8,7 +8,7 @@
 namespace uwb::bridge {
 
 namespace {
-constexpr std::size_t kReadChunk = 4096;
+constexpr std::size_t kReadChunk = 4096;  // bytes per read(); a poll reads up to kMaxReadsPerPoll chunks
 constexpr int kMaxReadsPerPoll = 16;  // then yield to the other devices
 constexpr Duration kPathCheckPeriod = std::chrono::seconds(1);
 }  // namespace

@@ -11,6 +11,7 @@ namespace uwb::bridge {
 
 namespace {
 
+// The firmware prints 255 in both bytes of a mean or SD it has no measurement for.
 constexpr uint32_t kMissing = 255;
 
 // A row for n anchors is at most 4n values of "255 , " (6 bytes) plus the leading blank.

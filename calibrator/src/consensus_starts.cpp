@@ -13,6 +13,8 @@
 namespace uwb::calibration::detail {
 namespace {
 
+// An anchor's candidate points come from pairs of its placed partners, shortest ranges first: at
+// most this many partners, so at most 15 pairs of circles (spheres) per anchor and step.
 constexpr int kMaxPartners = 6;
 
 struct PairTable {

@@ -37,7 +37,7 @@ namespace st = msg::CalibrationStatus_Constants;
 using Clock = std::chrono::steady_clock;
 using namespace std::chrono_literals;
 
-constexpr auto kResendPeriod = 250ms;
+constexpr auto kResendPeriod = 250ms;  // START is sent again this often until answered
 constexpr auto kAckTimeout = 10s;        // START answered by the calibrator and the origin's bridge
 constexpr auto kBridgeSilence = 1500ms;  // no origin bridge on /diagnostics by then: not ours
 

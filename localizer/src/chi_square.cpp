@@ -7,9 +7,9 @@
 namespace uwb::localization {
 namespace {
 
-constexpr double kEpsilon = 1e-16;
-constexpr double kTiny = 1e-300;
-constexpr int kMaxTerms = 100000;
+constexpr double kEpsilon = 1e-16;  // relative size of the last term (series, fraction): double precision
+constexpr double kTiny = 1e-300;    // Lentz's guard against a zero denominator, near the smallest double
+constexpr int kMaxTerms = 100000;   // bounds both loops should kEpsilon never be reached
 
 // Lower regularised gamma P(a, x) by its power series; accurate for x < a + 1.
 double lower_gamma_series(double a, double x) {

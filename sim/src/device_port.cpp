@@ -9,6 +9,8 @@
 namespace uwb::sim {
 
 namespace {
+// Output written before any host opened the port is held, up to this many bytes, for the first
+// host; output while no host is connected after that is dropped, as on a UART.
 constexpr std::size_t kMaxHeld = 4096;
 }
 

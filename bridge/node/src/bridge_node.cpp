@@ -18,6 +18,7 @@ namespace msg = uwb_msgs::msg;
 using bridge::Clock;
 
 namespace {
+// Budget of one tag-range sample: 100 ranges is about 3 KB, one UDP datagram without fragmentation.
 constexpr std::size_t kMaxRangesPerSample = 100;
 }  // namespace
 

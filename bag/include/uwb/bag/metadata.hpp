@@ -42,6 +42,7 @@ struct Metadata {
   std::vector<FileInformation> files;  // version >= 5
 };
 
+// The metadata.yaml version write_metadata() emits: Humble's, which every later rosbag2 reads.
 inline constexpr int kWrittenMetadataVersion = 5;
 
 // Parses the text of a metadata.yaml; `origin` names it in errors. Throws BagError

@@ -16,6 +16,7 @@
 
 namespace uwb::dds {
 
+// One bit of ShardMask per shard.
 inline constexpr int kMaxShards = 64;
 // Bit s set: shard s is alive.
 using ShardMask = uint64_t;
