@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <random>
 #include <string>
 
@@ -196,6 +197,16 @@ TEST(StateFile, KeepsTheJointCovariance) {
   map.joint.resize(0, 0);  // a map without one has none in the file
   save_state(path.string(), map);
   EXPECT_EQ(load_state(path.string())->joint.size(), 0);
+  {
+    std::ofstream f(path, std::ios::app);
+    f << "joint_covariance: [1, 2, 3]\n";  // not 12 x 12
+  }
+  try {
+    load_state(path.string());
+    ADD_FAILURE() << "a joint covariance of the wrong size was read";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("joint_covariance: needs 144 values"), std::string::npos) << e.what();
+  }
   std::filesystem::remove(path);
 }
 

@@ -19,21 +19,6 @@ constexpr double kTapeErrorM = 0.2;
 constexpr double kTapeSigmaM = 0.3;
 constexpr double kRefinePeriodS = 5.0;
 
-// The localizer node's options for the LIAS deployment (3-D at tag_height 0.971, range_model defaults).
-ReplayConfig node_config() {
-  ReplayConfig c;
-  c.options.dimensions = 3;
-  c.options.tag_height = 0.971;
-  c.options.height_prior_sigma_m = 0.3;
-  c.options.systematic_sigma_m = 0.07;
-  c.options.refuse_ambiguous = false;
-  c.options.outliers_long_only = true;
-  c.options.outlier_false_alarm = 0.01;
-  c.offset = TagOffset::kTracked;
-  c.learn_anchor_offsets = true;
-  return c;
-}
-
 // The tags scored in the survey's frame: the truth moved by the best rigid motion of the surveyed
 // anchors onto the taped ones (the frame a survey defines; no range can see a rigid motion).
 struct FrameScore {
@@ -53,7 +38,7 @@ struct Outcome {
 Outcome run_taped(const real_data::Run& run, unsigned seed, bool refine) {
   const auto taped = taped_map(run, kTapeErrorM, kTapeSigmaM, seed);
   TapedMapSession session(taped, lias_refiner_options(), refine ? kRefinePeriodS : 1e9);
-  ReplayConfig config = node_config();
+  ReplayConfig config = lias_node_config(3);
   config.map_for = session.hook();
   const test::Rigid2d into_survey = survey_frame(run, taped);
   Outcome o;

@@ -69,15 +69,33 @@ std::optional<std::vector<localization::AnchorOffsetLearner::MapAnchor>> TapedMa
     changed.emplace();
     for (const auto& a : map_) changed->push_back({a.id, a.range_offset, a.range_offset_variance});
   }
+  use_map(map_, ranges);
+  return changed;
+}
+
+void use_map(const std::vector<calibration::AnchorEstimate>& map, std::vector<localization::AnchorRange>& ranges) {
   for (auto& r : ranges)
-    for (const auto& a : map_)
+    for (const auto& a : map)
       if (a.id == r.anchor_id) {
         r.anchor_position = a.position;
         r.anchor_covariance = a.covariance;
         r.range_offset_m = a.range_offset;
         r.range_offset_variance_m2 = a.range_offset_variance;
       }
-  return changed;
+}
+
+ReplayConfig lias_node_config(int dims) {
+  ReplayConfig c;
+  c.options.dimensions = dims;
+  c.options.tag_height = 0.971;
+  c.options.height_prior_sigma_m = dims == 3 ? 0.3 : 0.0;
+  c.options.systematic_sigma_m = 0.07;
+  c.options.refuse_ambiguous = false;
+  c.options.outliers_long_only = true;
+  c.options.outlier_false_alarm = 0.01;
+  c.offset = TagOffset::kTracked;
+  c.learn_anchor_offsets = true;
+  return c;
 }
 
 double mean_anchor_error(const Run& run, const std::vector<calibration::AnchorEstimate>& map) {

@@ -16,6 +16,13 @@
 
 namespace uwb::real_data {
 
+// The ranges' anchors as `map` has them: positions, covariances and range offsets.
+void use_map(const std::vector<calibration::AnchorEstimate>& map, std::vector<localization::AnchorRange>& ranges);
+
+// The localizer node's options for the LIAS deployment (tag_height 0.971, range_model defaults),
+// in `dimensions`, as the replay takes them (tag offset tracked, anchor offsets learnt).
+ReplayConfig lias_node_config(int dimensions);
+
 // Every anchor of the run moved `error_m` in a random horizontal direction (seeded): a tape survey.
 std::vector<calibration::AnchorEstimate> taped_map(const Run& run, double error_m, double sigma_m, unsigned seed);
 

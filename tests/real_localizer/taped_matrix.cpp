@@ -11,21 +11,6 @@
 namespace uwb::real_data {
 namespace {
 
-// The localizer node's options for the LIAS deployment (tag_height 0.971, range_model defaults).
-ReplayConfig node_config(int dims) {
-  ReplayConfig c;
-  c.options.dimensions = dims;
-  c.options.tag_height = 0.971;
-  c.options.height_prior_sigma_m = dims == 3 ? 0.3 : 0.0;
-  c.options.systematic_sigma_m = 0.07;
-  c.options.refuse_ambiguous = false;
-  c.options.outliers_long_only = true;
-  c.options.outlier_false_alarm = 0.01;
-  c.offset = TagOffset::kTracked;
-  c.learn_anchor_offsets = true;
-  return c;
-}
-
 // The final map's frame removed: the fixes moved by the rigid motion of its anchors onto the truth.
 double frame_removed(const Run& run, const std::vector<calibration::AnchorEstimate>& map,
                      const std::vector<Eigen::Vector2d>& fixes) {
@@ -54,14 +39,7 @@ double mean_error_on(const Run& run, const std::vector<calibration::AnchorEstima
   for (const TagUpdate& u : run.updates) {
     if (u.stamp_s < from_s || u.stamp_s >= to_s) continue;
     std::vector<localization::AnchorRange> ranges = u.ranges;
-    for (auto& r : ranges)
-      for (const auto& a : map)
-        if (a.id == r.anchor_id) {
-          r.anchor_position = a.position;
-          r.anchor_covariance = a.covariance;
-          r.range_offset_m = a.range_offset;
-          r.range_offset_variance_m2 = a.range_offset_variance;
-        }
+    use_map(map, ranges);
     const localization::Fix f = localizer.solve(ranges, localization::OffsetPrior{0.0, localization::kFreeOffset});
     if (!f.ok) continue;
     sum += (f.position.head<2>() - into_survey.apply(u.truth.head<2>())).norm();
@@ -89,7 +67,7 @@ TapedScore run_taped_case(const Run& run, const TapedCase& c) {
   calibration::RefinerOptions ro = lias_refiner_options();
   ro.tag_dimensions = c.dimensions;
   TapedMapSession session(taped, ro, c.refine ? 5.0 : 1e9, c.trial);
-  ReplayConfig config = node_config(c.dimensions);
+  ReplayConfig config = lias_node_config(c.dimensions);
   config.map_for = session.hook();
   const test::Rigid2d into_survey = survey_frame(run, taped);
   std::vector<Eigen::Vector2d> fixes(run.updates.size(), Eigen::Vector2d::Constant(NAN));

@@ -83,7 +83,7 @@ MapKeeper::MapKeeper(const config::Deployment& d)
       refiner_(refiner_options(d)),
       trial_(calibration::tag_fix_options(refiner_options(d))) {
   for (const config::AnchorConfig& a : d.anchors)
-    if (!a.odometry_topic.empty()) carried_.push_back(a.id);
+    if (!a.odometry_topic.empty()) on_robots_.push_back(a.id);
 }
 
 std::optional<StoredMap> MapKeeper::start(std::optional<StoredMap> restored, double wall_s, std::string& note) {
@@ -223,7 +223,7 @@ StoredMap MapKeeper::publish(std::vector<calibration::AnchorEstimate> anchors, E
 // Anchors the new map puts beyond 3 sigma (of both maps together) from where the belief had them:
 // a robot moved them, and tags must not pull them back.
 std::vector<uint16_t> MapKeeper::moved_since(const std::vector<calibration::AnchorEstimate>& map) const {
-  std::vector<uint16_t> moved = carried_;
+  std::vector<uint16_t> moved = on_robots_;
   for (const auto& a : map)
     for (const auto& b : refiner_.map())
       if (a.id == b.id) {

@@ -8,6 +8,9 @@
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
+#include "uwb/config/deployment.hpp"
+#include "uwb/config/yaml_reader.hpp"
+
 namespace uwb::calibrator_node {
 namespace fs = std::filesystem;
 
@@ -60,53 +63,89 @@ void save_state(const std::string& path, const StoredMap& map) {
   }
 }
 
+namespace {
+
+// "<path>: <problem>" without the reader's own "<path>: " in front of the problem.
+std::string problem_of(const std::string& path, const std::exception& e) {
+  const std::string what = e.what();
+  return what.rfind(path + ": ", 0) == 0 ? what.substr(path.size() + 2) : what;
+}
+
+const config::KnownKeys kStateKeys = {"calibration_id", "request_id", "residual_rms", "stamp", "anchors",
+                                      "joint_covariance"};
+const config::KnownKeys kAnchorKeys = {"id", "position", "covariance", "is_fixed", "range_offset",
+                                       "range_offset_variance"};
+
+calibration::AnchorEstimate read_anchor(const config::YamlReader& r, const YAML::Node& n, const std::string& key) {
+  r.require_map(n, key, kAnchorKeys);
+  calibration::AnchorEstimate a;
+  a.id = static_cast<uint16_t>(r.integer(n["id"], key + ".id", 0, 65535));
+  const std::string name = "anchor " + std::to_string(a.id);
+  // The reader refuses NaN and inf; the message names the anchor, as a user looks it up.
+  const auto values = [&](const YAML::Node& v, std::size_t count, const char* what) {
+    if (!v.IsSequence() || v.size() != count) r.fail(key, name + ": " + what + " needs " + std::to_string(count) + " values");
+    std::vector<double> out;
+    for (const YAML::Node& x : v) {
+      try {
+        out.push_back(r.number(x, key + "." + what));
+      } catch (const config::ConfigError& e) {
+        r.fail(key, name + ": non-finite values (" + problem_of(r.file(), e) + ")");
+      }
+    }
+    return out;
+  };
+  const std::vector<double> p = values(n["position"], 3, "position");
+  a.position = Eigen::Vector3d(p[0], p[1], p[2]);
+  if (n["covariance"]) {
+    const std::vector<double> c = values(n["covariance"], 9, "covariance");
+    for (int k = 0; k < 9; ++k) a.covariance(k / 3, k % 3) = c[static_cast<std::size_t>(k)];
+  }
+  if (n["is_fixed"]) a.is_fixed = r.boolean(n["is_fixed"], key + ".is_fixed");
+  // (State files written before range offsets were estimated have neither key: 0 = none known.)
+  if (n["range_offset"]) a.range_offset = r.number(n["range_offset"], key + ".range_offset");
+  if (n["range_offset_variance"])
+    a.range_offset_variance = r.number(n["range_offset_variance"], key + ".range_offset_variance",
+                                       config::Bounds::at_least(0.0, "m^2"));
+  return a;
+}
+
+Eigen::MatrixXd read_joint(const config::YamlReader& r, const YAML::Node& j, std::size_t anchors) {
+  const auto n = static_cast<Eigen::Index>(4 * anchors);
+  const std::vector<double> v = r.numbers(j, "joint_covariance");
+  if (static_cast<Eigen::Index>(v.size()) != n * n)
+    r.fail("joint_covariance", "needs " + std::to_string(n * n) + " values (4 per anchor, squared), got " +
+                                   std::to_string(v.size()));
+  Eigen::MatrixXd joint(n, n);
+  for (Eigen::Index k = 0; k < n * n; ++k) joint(k / n, k % n) = v[static_cast<std::size_t>(k)];
+  return joint;
+}
+
+}  // namespace
+
 std::optional<StoredMap> load_state(const std::string& path) {
   if (!fs::exists(path)) return std::nullopt;
-  auto bad = [&](const std::string& what) { return std::runtime_error(path + ": " + what); };
+  const config::YamlReader r(path);
   YAML::Node root;
   try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::Exception& e) {
-    throw bad(std::string("not a readable state file: ") + e.what());
+    root = r.load();
+  } catch (const config::ConfigError& e) {
+    throw std::runtime_error(path + ": not a readable state file (" + problem_of(path, e) + ")");
   }
+  if (!root.IsMap() || !root["calibration_id"] || !root["anchors"] || !root["anchors"].IsSequence())
+    throw std::runtime_error(path + ": not a state file (needs calibration_id and anchors)");
   try {
+    r.check_keys(root, "", kStateKeys);
     StoredMap m;
-    if (!root.IsMap() || !root["calibration_id"] || !root["anchors"] || !root["anchors"].IsSequence())
-      throw bad("not a state file (needs calibration_id and anchors)");
-    m.calibration_id = root["calibration_id"].as<uint32_t>();
-    if (root["request_id"]) m.request_id = root["request_id"].as<uint32_t>();
-    if (root["residual_rms"]) m.residual_rms = root["residual_rms"].as<double>();
-    if (root["stamp"]) m.stamp_s = root["stamp"].as<double>();
-    for (const auto& n : root["anchors"]) {
-      calibration::AnchorEstimate a;
-      a.id = n["id"].as<uint16_t>();
-      const auto p = n["position"];
-      if (!p.IsSequence() || p.size() != 3) throw bad("anchor " + std::to_string(a.id) + ": position needs 3 values");
-      for (int k = 0; k < 3; ++k) a.position[k] = p[k].as<double>();
-      if (const auto c = n["covariance"]) {
-        if (!c.IsSequence() || c.size() != 9) throw bad("anchor " + std::to_string(a.id) + ": covariance needs 9 values");
-        for (int k = 0; k < 9; ++k) a.covariance(k / 3, k % 3) = c[k].as<double>();
-      }
-      if (n["is_fixed"]) a.is_fixed = n["is_fixed"].as<bool>();
-      // (State files written before range offsets were estimated have neither key: 0 = none known.)
-      if (n["range_offset"]) a.range_offset = n["range_offset"].as<double>();
-      if (n["range_offset_variance"]) a.range_offset_variance = n["range_offset_variance"].as<double>();
-      if (!a.position.allFinite() || !a.covariance.allFinite() || !std::isfinite(a.range_offset) ||
-          !(a.range_offset_variance >= 0.0) || !std::isfinite(a.range_offset_variance))
-        throw bad("anchor " + std::to_string(a.id) + ": non-finite values or a negative range_offset_variance");
-      m.anchors.push_back(a);
-    }
-    if (const auto j = root["joint_covariance"]) {
-      const auto n = static_cast<Eigen::Index>(4 * m.anchors.size());
-      if (!j.IsSequence() || static_cast<Eigen::Index>(j.size()) != n * n)
-        throw bad("joint_covariance needs " + std::to_string(n * n) + " values (4 per anchor, squared)");
-      m.joint.resize(n, n);
-      for (Eigen::Index k = 0; k < n * n; ++k) m.joint(k / n, k % n) = j[static_cast<std::size_t>(k)].as<double>();
-      if (!m.joint.allFinite()) throw bad("joint_covariance has non-finite values");
-    }
+    m.calibration_id = static_cast<uint32_t>(r.integer(root["calibration_id"], "calibration_id", 0, 4294967295L));
+    if (root["request_id"]) m.request_id = static_cast<uint32_t>(r.integer(root["request_id"], "request_id", 0, 4294967295L));
+    if (root["residual_rms"]) m.residual_rms = r.number(root["residual_rms"], "residual_rms");
+    if (root["stamp"]) m.stamp_s = r.number(root["stamp"], "stamp");
+    for (std::size_t i = 0; i < root["anchors"].size(); ++i)
+      m.anchors.push_back(read_anchor(r, root["anchors"][i], "anchors[" + std::to_string(i) + "]"));
+    if (const YAML::Node j = root["joint_covariance"]) m.joint = read_joint(r, j, m.anchors.size());
     return m;
-  } catch (const YAML::Exception& e) {
-    throw bad(std::string("malformed state file: ") + e.what());
+  } catch (const config::ConfigError& e) {
+    throw std::runtime_error(path + ": malformed state file: " + problem_of(path, e));
   }
 }
 

@@ -32,7 +32,7 @@ struct TagOffsetOptions {
   double initial_sigma_m = 0.15;
   // Prior SD (mean 0) of a tag with no state; +inf (kFreeOffset's SD): none, b is found from the
   // update's own ranges (dimensions + 1 of them determine it; one more tests for an outlier, two
-  // more name it). A finite value (e.g. initial_sigma_m, as before issue #25) keeps a 4-anchor
+  // more name it). A finite value (e.g. initial_sigma_m, the localizer's earlier rule) keeps a 4-anchor
   // 2-D update from trading b against the position, but throws the ranges of a tag far outside
   // it out as NLOS until the state catches up.
   double first_sigma_m = std::numeric_limits<double>::infinity();

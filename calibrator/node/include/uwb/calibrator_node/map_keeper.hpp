@@ -93,7 +93,7 @@ class MapKeeper {
   const bool surveyed_frame_;  // every anchor surveyed, none fixed: rounds fuse into that frame
   const std::vector<calibration::AnchorSpec> specs_;
   const std::optional<std::vector<calibration::AnchorEstimate>> survey_;
-  std::vector<uint16_t> carried_;  // anchors with an odometry_topic: robots move them, tags must not
+  std::vector<uint16_t> on_robots_;  // anchors with an odometry_topic: robots move them, tags must not
 
   mutable std::mutex mutex_;
   calibration::MapRefiner refiner_;
