@@ -9,6 +9,7 @@ add_library(uwb_localization STATIC
   src/range_set.cpp
   src/shape_covariance.cpp
   src/tag_offset_tracker.cpp
+  src/tag_pipeline.cpp
 )
 add_library(uwb::localization ALIAS uwb_localization)
 target_include_directories(uwb_localization

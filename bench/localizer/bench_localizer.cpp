@@ -2,10 +2,13 @@
 //   bench_localizer --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
+#include <mutex>
+
 #include "bench_data.hpp"
 #include "ceres_reference_fix.hpp"
 #include "uwb/localization/crlb.hpp"
 #include "uwb/localization/localizer.hpp"
+#include "uwb/localization/tag_pipeline.hpp"
 
 namespace uwb::localization::bench {
 namespace {
@@ -104,6 +107,49 @@ void BM_CeresTinySolverFix(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 
+// The localizer node's whole per-update work (TagPipeline: ranges against the map, stamp checks,
+// tracked solve with the learnt offsets, learning from the fix), 16 tags in turn; Locked: under
+// an uncontended mutex, as the node calls it (once for the update, once for the learning).
+template <int D, int N, bool Locked>
+void BM_TagPipelineUpdate(benchmark::State& state) {
+  const auto sets = bench_sets(N, D);
+  TagPipelineOptions o;
+  o.solver = options_for(D);
+  TagPipeline pipeline(o);
+  AnchorMap map;
+  map.calibration_id = 1;
+  for (const AnchorRange& r : sets[0].ranges)
+    map.anchors.push_back({r.anchor_id, r.anchor_position, Eigen::Matrix3d::Identity() * 1e-4, true, 0.0, 0.0});
+  pipeline.take_map(map, false);
+  std::vector<TagUpdate> updates(sets.size());
+  for (std::size_t k = 0; k < sets.size(); ++k) {
+    updates[k].tag = static_cast<std::uint16_t>(0x1A00 + k % 16);
+    for (const AnchorRange& r : sets[k].ranges) updates[k].ranges.push_back({r.anchor_id, r.distance_m, r.stddev_m});
+  }
+  std::mutex mutex;
+  UpdateResult result;
+  double stamp = 1.7e9;
+  std::size_t k = 0;
+  int failed = 0;
+  for (auto _ : state) {
+    TagUpdate& u = updates[k];
+    u.stamp_s = stamp += 0.001;
+    if (Locked) {
+      { std::lock_guard<std::mutex> lock(mutex); pipeline.update(u, stamp, result); }
+      std::lock_guard<std::mutex> lock(mutex);
+      pipeline.learn_from(u, result);
+    } else {
+      pipeline.update(u, stamp, result);
+      pipeline.learn_from(u, result);
+    }
+    failed += result.fix.ok ? 0 : 1;
+    benchmark::DoNotOptimize(result.fix);
+    k = (k + 1) % updates.size();
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.counters["failed"] = failed;
+}
+
 BENCHMARK_TEMPLATE(BM_Fix, 2, 4);
 BENCHMARK_TEMPLATE(BM_Fix, 2, 8);
 BENCHMARK_TEMPLATE(BM_Fix, 2, 16);
@@ -119,6 +165,10 @@ BENCHMARK_TEMPLATE(BM_CeresTinySolverFix, 2, 4);
 BENCHMARK_TEMPLATE(BM_CeresTinySolverFix, 3, 8);
 BENCHMARK_TEMPLATE(BM_CeresNaiveFix, 2, 4);
 BENCHMARK_TEMPLATE(BM_CeresNaiveFix, 3, 8);
+BENCHMARK_TEMPLATE(BM_TagPipelineUpdate, 2, 8, false);
+BENCHMARK_TEMPLATE(BM_TagPipelineUpdate, 2, 8, true);
+BENCHMARK_TEMPLATE(BM_TagPipelineUpdate, 3, 8, false);
+BENCHMARK_TEMPLATE(BM_TagPipelineUpdate, 3, 8, true);
 
 }  // namespace
 }  // namespace uwb::localization::bench

@@ -14,6 +14,7 @@ add_executable(test_localizer
   offset_monte_carlo_test.cpp
   outliers_test.cpp
   tag_offset_tracker_test.cpp
+  tag_pipeline_test.cpp
 )
 target_link_libraries(test_localizer PRIVATE uwb::localization GTest::gtest_main Threads::Threads)
 target_include_directories(test_localizer PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
@@ -32,4 +33,4 @@ target_link_libraries(localizer_node_tests PRIVATE uwb_localizer_node GTest::gte
 uwb_warnings(localizer_node_tests)
 gtest_discover_tests(localizer_node_tests DISCOVERY_TIMEOUT 60)
 # Not in a unity batch: file-local helpers and test-suite generators named like the other files'.
-set_source_files_properties(anchor_offset_learner_test.cpp outliers_test.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+set_source_files_properties(anchor_offset_learner_test.cpp outliers_test.cpp tag_pipeline_test.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

@@ -9,6 +9,7 @@
 
 #include "scenarios.hpp"
 #include "uwb/localization/localizer.hpp"
+#include "uwb/localization/tag_pipeline.hpp"
 
 namespace {
 std::atomic<long> g_allocations{0};
@@ -64,6 +65,48 @@ TEST(Allocation, NoHeapOnAnyPath) {
     EXPECT_EQ(allocations_during(localizer, few, fix), 0);
     EXPECT_FALSE(fix.ok);
   }
+}
+
+// The localizer's per-update path (ranges collected against the map, the stamp checks, the tracked
+// solve) once the tag has been seen, and learning from the fix with the tag offset tracker; a
+// standing tag, as most are between two of their moves. Not with the anchor offset learner: it
+// solves for its offsets (on the heap) once per refresh_period_s and keeps a few small buffers
+// per fix it learns from.
+TEST(Allocation, NoHeapPerTagUpdate) {
+  TagPipelineOptions o;
+  o.learn_anchor_offsets = false;
+  o.solver.dimensions = 2;
+  o.solver.tag_height = 1.0;
+  TagPipeline pipeline(o);
+  AnchorMap map;
+  map.calibration_id = 1;
+  const auto anchors = test::anchor_layout(8, 2);
+  for (std::size_t i = 0; i < anchors.size(); ++i)
+    map.anchors.push_back({static_cast<std::uint16_t>(i + 1), anchors[i], Eigen::Matrix3d::Identity() * 1e-4, i == 0,
+                           0.0, 0.0});
+  pipeline.take_map(map, false);
+  const Eigen::Vector3d tag(3, 4, 1.0);
+  TagUpdate update;
+  update.tag = 0x1A01;
+  UpdateResult result;
+  long update_allocations = 0, learn_allocations = 0;
+  for (int k = 0; k < 200; ++k) {
+    update.stamp_s = 1.7e9 + 0.1 * k;
+    update.ranges.clear();
+    for (const auto& a : map.anchors)
+      update.ranges.push_back({a.id, (tag - a.position).norm() + 0.001 * ((k + a.id) % 3), 0.05});
+    const long before = g_allocations.load();
+    pipeline.update(update, update.stamp_s, result);
+    const long solved = g_allocations.load();
+    pipeline.learn_from(update, result);
+    if (k >= 100) {  // past the first updates: the tag, its segment and the buffers exist
+      update_allocations += solved - before;
+      learn_allocations += g_allocations.load() - solved;
+    }
+    ASSERT_EQ(result.outcome, UpdateResult::Outcome::kFixed);
+  }
+  EXPECT_EQ(update_allocations, 0);
+  EXPECT_EQ(learn_allocations, 0);
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 #include "uwb/calibrator_node/round_pairs.hpp"
 #include "uwb/dds/convert.hpp"
 #include "uwb/dds/stamp.hpp"
+#include "uwb/dds/tag_updates.hpp"
 #include "uwb/dds/topics.hpp"
 
 namespace uwb::calibrator_node {
@@ -203,18 +204,9 @@ std::string done_note(const calibration::Result& result) {
 // Streamed tag ranges: one tag update per tag (initiator) in the sample, for the map's refinement.
 void CalibratorNode::on_tag_ranges(const msg::RangeArray& ranges) {
   if (!refinement_.enabled()) return;
-  std::map<uint16_t, calibration::TagUpdate> by_tag;
-  for (const msg::Range& r : ranges.ranges()) {
-    if (r.kind() != msg::Range_Constants::KIND_ANCHOR_TAG) continue;
-    calibration::TagUpdate& u = by_tag[r.initiator()];
-    u.tag = r.initiator();
-    if (u.ranges.empty()) {
-      const bool stamped = r.stamp().sec() != 0 || r.stamp().nanosec() != 0;
-      u.stamp_s = dds::to_seconds(stamped ? r.stamp() : ranges.header().stamp());
-    }
-    u.ranges.push_back({r.responder(), r.distance(), r.stddev()});
-  }
-  for (const auto& [tag, update] : by_tag) refine_from_tags(update);
+  std::vector<calibration::TagUpdate> updates;
+  dds::group_tag_updates(ranges, updates);
+  for (const calibration::TagUpdate& update : updates) refine_from_tags(update);
 }
 
 void CalibratorNode::on_round(const msg::RangeArray& round) {
