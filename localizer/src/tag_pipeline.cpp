@@ -4,6 +4,7 @@
 #include <cmath>
 #include <set>
 #include <stdexcept>
+#include <utility>
 
 #include "uwb/localization/shape_covariance.hpp"
 
@@ -60,15 +61,37 @@ TagPipeline::TagPipeline(const TagPipelineOptions& options)
     throw std::invalid_argument(std::string("anchor offset learner options: ") + why);
 }
 
-MapOutcome TagPipeline::take_map(const AnchorMap& map, bool propagated) {
-  MapOutcome outcome;
-  outcome.problem = map_problem(map);
-  if (!outcome.problem.empty()) {
+PreparedMap TagPipeline::prepare_map(const AnchorMap& map) {
+  PreparedMap prepared;
+  prepared.calibration_id = map.calibration_id;
+  prepared.outcome.problem = map_problem(map);
+  if (!prepared.outcome.problem.empty()) {
+    prepared.outcome.kind = MapOutcome::Kind::kRefused;
+    return prepared;
+  }
+  const std::vector<Eigen::Matrix3d> covariances = anchor_covariances(map, prepared.outcome);
+  prepared.anchors.reserve(map.anchors.size());
+  prepared.offsets.reserve(map.anchors.size());
+  for (std::size_t i = 0; i < map.anchors.size(); ++i) {
+    const AnchorMap::Anchor& a = map.anchors[i];
+    AnchorRange ref;
+    ref.anchor_id = a.id;
+    ref.anchor_position = a.position;
+    ref.anchor_covariance = covariances[i];
+    ref.range_offset_m = a.range_offset_m;
+    ref.range_offset_variance_m2 = a.range_offset_variance_m2;
+    prepared.anchors[a.id] = ref;
+    prepared.offsets.push_back({a.id, a.range_offset_m, a.range_offset_variance_m2});
+  }
+  return prepared;
+}
+
+MapOutcome TagPipeline::take_map(PreparedMap map, bool propagated) {
+  MapOutcome outcome = std::move(map.outcome);
+  if (outcome.kind == MapOutcome::Kind::kRefused) {
     ++stats_.maps_refused;
-    outcome.kind = MapOutcome::Kind::kRefused;
     return outcome;
   }
-  const std::vector<Eigen::Matrix3d> covariances = anchor_covariances(map, outcome);
   const bool older = has_map_ && map.calibration_id < map_calibration_id_;
   if (propagated && older) {
     // The calibrator publishes the propagated map of calibration k only after map k; one that
@@ -79,18 +102,9 @@ MapOutcome TagPipeline::take_map(const AnchorMap& map, bool propagated) {
   }
   // A received map older than the one in use is still the newest received: taken.
   if (!propagated && older) outcome.older_than = map_calibration_id_;
-  anchors_.clear();
-  for (std::size_t i = 0; i < map.anchors.size(); ++i) {
-    const AnchorMap::Anchor& a = map.anchors[i];
-    AnchorRange ref;
-    ref.anchor_id = a.id;
-    ref.anchor_position = a.position;
-    ref.anchor_covariance = covariances[i];
-    ref.range_offset_m = a.range_offset_m;
-    ref.range_offset_variance_m2 = a.range_offset_variance_m2;
-    anchors_[a.id] = ref;
-  }
-  set_learner_map(map, outcome);
+  anchors_ = std::move(map.anchors);
+  set_learner_map(map.offsets, outcome);
+  map_offsets_ = std::move(map.offsets);
   has_map_ = true;
   map_calibration_id_ = map.calibration_id;
   if (propagated) {
@@ -104,15 +118,10 @@ MapOutcome TagPipeline::take_map(const AnchorMap& map, bool propagated) {
 
 // Every map goes to the anchor offset learner: it re-expresses what it learnt about new offsets
 // of the same anchors and drops it only when the anchor set changes.
-void TagPipeline::set_learner_map(const AnchorMap& map, MapOutcome& outcome) {
-  map_anchor_ids_.clear();
-  for (const AnchorMap::Anchor& a : map.anchors) map_anchor_ids_.push_back(a.id);
+void TagPipeline::set_learner_map(const std::vector<AnchorOffsetLearner::MapAnchor>& offsets, MapOutcome& outcome) {
   if (!options_.learn_anchor_offsets) return;
-  std::vector<AnchorOffsetLearner::MapAnchor> anchors;
-  anchors.reserve(map.anchors.size());
-  for (const AnchorMap::Anchor& a : map.anchors) anchors.push_back({a.id, a.range_offset_m, a.range_offset_variance_m2});
   const std::uint64_t learnt = anchor_offsets_.fixes_learnt();
-  if (anchor_offsets_.set_map(anchors)) outcome.learnt_dropped = learnt;
+  if (anchor_offsets_.set_map(offsets)) outcome.learnt_dropped = learnt;
   stats_.anchor_offset_fixes = anchor_offsets_.fixes_learnt();
 }
 
@@ -242,8 +251,8 @@ LearnOutcome TagPipeline::learn_from(const TagUpdate& update, const UpdateResult
 std::vector<std::pair<std::uint16_t, AnchorOffsetLearner::Estimate>> TagPipeline::anchor_offset_report(double stamp_s) {
   std::vector<std::pair<std::uint16_t, AnchorOffsetLearner::Estimate>> out;
   if (!options_.learn_anchor_offsets) return out;
-  for (std::uint16_t id : map_anchor_ids_)
-    if (const auto e = anchor_offsets_.estimate(id, stamp_s)) out.emplace_back(id, *e);
+  for (const AnchorOffsetLearner::MapAnchor& a : map_offsets_)
+    if (const auto e = anchor_offsets_.estimate(a.id, stamp_s)) out.emplace_back(a.id, *e);
   return out;
 }
 

@@ -22,8 +22,8 @@ builtin_interfaces::msg::Time stamp(int32_t sec, uint32_t nanosec) {
   return t;
 }
 
-msg::Range range(uint16_t initiator, uint16_t responder, float distance, uint8_t kind = msg::Range_Constants::KIND_ANCHOR_TAG,
-                 builtin_interfaces::msg::Time at = stamp(0, 0)) {
+msg::Range range(uint16_t initiator, uint16_t responder, float distance,
+                 uint8_t kind = msg::Range_Constants::KIND_ANCHOR_TAG, builtin_interfaces::msg::Time at = stamp(0, 0)) {
   msg::Range r;
   r.initiator(initiator);
   r.responder(responder);

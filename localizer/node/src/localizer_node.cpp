@@ -7,6 +7,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <fmt/format.h>
@@ -199,11 +200,12 @@ Stats LocalizerNode::stats() const {
 }
 
 void LocalizerNode::on_map(const msg::AnchorMap& m, bool propagated) {
-  const localization::AnchorMap map = to_map(m);
+  // Checked and read before the lock: the range reader's updates wait only for the swap.
+  localization::PreparedMap map = localization::TagPipeline::prepare_map(to_map(m));
   localization::MapOutcome out;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    out = pipeline_.take_map(map, propagated);
+    out = pipeline_.take_map(std::move(map), propagated);
     if (out.kind == localization::MapOutcome::Kind::kTaken && sharding_) sharding_->ready();
   }
   log_map(m, propagated, out);
@@ -223,6 +225,7 @@ void LocalizerNode::on_ranges(const msg::RangeArray& r) {
     }
     on_tag_update(updates_[i], stamps_[i], now_s);
   }
+  if (ignored == 0 && not_served == 0) return;
   std::lock_guard<std::mutex> lock(mutex_);
   ignored_ranges_ += ignored;
   not_served_ += not_served;
@@ -239,13 +242,22 @@ void LocalizerNode::on_tag_update(const localization::TagUpdate& update, const b
   if (result_.outcome != localization::UpdateResult::Outcome::kFixed) return;
   publish_fix(update.tag, stamp, result_.fix, result_.calibration_id);
   // Learning does not change the fix: after its TagFix is written.
-  std::lock_guard<std::mutex> lock(mutex_);
-  const localization::LearnOutcome learnt = pipeline_.learn_from(update, result_);
+  localization::LearnOutcome learnt;
+  std::vector<std::pair<uint16_t, localization::AnchorOffsetLearner::Estimate>> anchors;
+  uint64_t anchor_fixes = 0;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    learnt = pipeline_.learn_from(update, result_);
+    if (learnt.anchor_offsets_report_due) {
+      anchors = pipeline_.anchor_offset_report(update.stamp_s);
+      anchor_fixes = pipeline_.stats().anchor_offset_fixes;
+    }
+  }
   if (learnt.anchor_offsets_report_due) {
     std::string line;
-    for (const auto& [id, e] : pipeline_.anchor_offset_report(update.stamp_s))
+    for (const auto& [id, e] : anchors)
       line += fmt::format(" {}: {:+.3f} (sd {:.3f})", id, e.offset_m, std::sqrt(e.variance_m2));
-    spdlog::info("learnt anchor range offsets from {} fixes, m:{}", pipeline_.stats().anchor_offset_fixes, line);
+    spdlog::info("learnt anchor range offsets from {} fixes, m:{}", anchor_fixes, line);
   }
   // Now and then per tag: what the tracker has learnt (the metres this tag's ranges read long).
   if (const auto& state = learnt.tag_offset_report)

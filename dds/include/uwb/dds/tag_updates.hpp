@@ -36,7 +36,8 @@ std::size_t group_tag_updates(const uwb_msgs::msg::RangeArray& sample, std::vect
     }
     const auto begin = updates.begin();
     const auto end = begin + static_cast<std::ptrdiff_t>(count);
-    auto at = std::lower_bound(begin, end, range.initiator(), [](const Update& u, std::uint16_t tag) { return u.tag < tag; });
+    auto at = std::lower_bound(begin, end, range.initiator(),
+                               [](const Update& u, std::uint16_t tag) { return u.tag < tag; });
     if (at == end || at->tag != range.initiator()) {
       // A new tag: the first unused entry is moved into its place (no copy of any ranges).
       const std::ptrdiff_t index = at - begin;
@@ -47,8 +48,8 @@ std::size_t group_tag_updates(const uwb_msgs::msg::RangeArray& sample, std::vect
       const bool stamped = range.stamp().sec() != 0 || range.stamp().nanosec() != 0;
       const builtin_interfaces::msg::Time& stamp = stamped ? range.stamp() : sample.header().stamp();
       if (stamps) {
-        const auto s = stamps->begin() + index;
-        std::rotate(s, stamps->begin() + static_cast<std::ptrdiff_t>(count), stamps->begin() + static_cast<std::ptrdiff_t>(count) + 1);
+        const auto s = stamps->begin() + index, spare_stamp = stamps->begin() + static_cast<std::ptrdiff_t>(count);
+        std::rotate(s, spare_stamp, spare_stamp + 1);
         *s = stamp;
       }
       at = first;

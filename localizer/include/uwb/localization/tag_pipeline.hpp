@@ -108,6 +108,14 @@ struct MapOutcome {
   std::optional<std::uint64_t> learnt_dropped;
 };
 
+// A map checked and read (prepare_map()), ready for take_map().
+struct PreparedMap {
+  std::uint32_t calibration_id = 0;
+  MapOutcome outcome;  // kRefused with its problem, or how the covariances were read
+  std::unordered_map<std::uint16_t, AnchorRange> anchors;         // id -> position, covariance, offset
+  std::vector<AnchorOffsetLearner::MapAnchor> offsets;            // the map's order
+};
+
 // The outcome of one update; the caller keeps one and passes it to every update (its vectors
 // keep their capacity: no allocation per update).
 struct UpdateResult {
@@ -142,9 +150,14 @@ class TagPipeline {
   const TagPipelineOptions& options() const noexcept { return options_; }
   const Localizer& solver() const noexcept { return solver_; }
 
+  // The part of taking a map that reads nothing of the pipeline: its check and the reading of its
+  // covariances (the costly part, for a large map). Needs no lock: the owner calls it before
+  // taking its lock for take_map().
+  static PreparedMap prepare_map(const AnchorMap& map);
   // A new anchor map (`propagated`: from /uwb/anchors/propagated, which is not ordered with the
   // received maps). A refused or stale map leaves the map in use as it was.
-  MapOutcome take_map(const AnchorMap& map, bool propagated);
+  MapOutcome take_map(PreparedMap map, bool propagated);
+  MapOutcome take_map(const AnchorMap& map, bool propagated) { return take_map(prepare_map(map), propagated); }
 
   // One tag update against the map in use; `now_s` is the wall clock (the clock-set-back rule).
   void update(const TagUpdate& update, double now_s, UpdateResult& result);
@@ -171,14 +184,14 @@ class TagPipeline {
   bool learns() const noexcept { return options_.tag_offsets.initial_sigma_m > 0.0; }
   bool take_stamp(const TagUpdate& update, double now_s);
   std::uint64_t collect_ranges(const TagUpdate& update, UpdateResult& result);
-  void set_learner_map(const AnchorMap& map, MapOutcome& outcome);
+  void set_learner_map(const std::vector<AnchorOffsetLearner::MapAnchor>& offsets, MapOutcome& outcome);
 
   TagPipelineOptions options_;
   Localizer solver_;
   TagOffsetTracker tag_offsets_;     // per tag: the metres its ranges read long
   AnchorOffsetLearner anchor_offsets_;  // per anchor: what its ranges read long beyond the map's offset
   double anchor_offsets_reported_s_ = -1e300;
-  std::vector<std::uint16_t> map_anchor_ids_;  // of the map in use, in the map's order
+  std::vector<AnchorOffsetLearner::MapAnchor> map_offsets_;  // of the map in use, in the map's order
 
   bool has_map_ = false;
   std::uint32_t map_calibration_id_ = 0;
