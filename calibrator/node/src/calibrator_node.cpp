@@ -9,6 +9,7 @@
 #include "uwb/calibrator_node/round_pairs.hpp"
 #include "uwb/dds/convert.hpp"
 #include "uwb/dds/stamp.hpp"
+#include "uwb/dds/tag_updates.hpp"
 #include "uwb/dds/topics.hpp"
 
 namespace uwb::calibrator_node {
@@ -138,7 +139,9 @@ void CalibratorNode::on_ranges(const msg::RangeArray& ranges) {
 // calibration_id), and while no round is in progress a DONE status of request 0 says so.
 void CalibratorNode::on_tag_ranges(const msg::RangeArray& ranges) {
   if (!keeper_.refines()) return;
-  for (const calibration::TagUpdate& update : tag_updates(ranges)) {
+  std::vector<calibration::TagUpdate> updates;
+  dds::group_tag_updates(ranges, updates);
+  for (const calibration::TagUpdate& update : updates) {
     std::string note;
     std::unique_lock<std::mutex> in_order(publish_mutex_);
     const std::optional<StoredMap> map = keeper_.on_tag_update(update, dds::wall_now_s(), note);
