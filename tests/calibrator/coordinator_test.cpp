@@ -61,6 +61,49 @@ TEST(Coordinator, ANewerRequestSupersedesAndAPeriodicStartJoins) {
   EXPECT_EQ(*c.on_round(1, 0.0, kWall).solve, 8u);
 }
 
+// The round being solved ends as it ends; a START that came meanwhile is measured next, its round
+// solved for it and answered DONE (or FAILED at its timeout), not counted as periodic.
+TEST(Coordinator, AStartWhileARoundIsSolvingIsMeasuredNextAndAnswered) {
+  Coordinator c(options(10.0), t0);
+  auto a = c.on_round(1, kWall, kWall);  // nobody asked: a periodic round, being solved
+  ASSERT_TRUE(a.solve);
+  EXPECT_EQ(*a.solve, 0u);
+  expect_status(c.on_start(7, 0, t0 + milliseconds(5)), 0, 7, State::Measuring);
+  a = c.on_solved(0, true, "", t0 + milliseconds(10));
+  expect_status(a, 0, 0, State::Done);
+  ASSERT_EQ(a.statuses.size(), 1u);
+  EXPECT_EQ(c.phase(), Coordinator::Phase::Measuring);
+  EXPECT_TRUE(c.on_start(7, 0, t0 + milliseconds(250)).statuses.empty());  // uwb_ctl's repeat
+  a = c.on_tick(t0 + milliseconds(300), 2, "");
+  expect_status(a, 0, 7, State::Measuring);  // its progress goes on
+  EXPECT_FALSE(a.send_start);
+  a = c.on_round(2, kWall + 1.0, kWall + 1.0);
+  ASSERT_TRUE(a.solve);
+  EXPECT_EQ(*a.solve, 7u);
+  expect_status(a, 0, 7, State::Solving);
+  expect_status(c.on_solved(7, true, "", t0 + seconds(1)), 0, 7, State::Done);
+  EXPECT_EQ(c.phase(), Coordinator::Phase::Idle);
+
+  // An operator's round being solved: its DONE, then the newer request measured, FAILED at its
+  // timeout when no round comes.
+  Coordinator d(options(), t0);
+  d.on_start(8, 0, t0);
+  ASSERT_EQ(*d.on_round(1, kWall, kWall).solve, 8u);
+  a = d.on_start(9, 0, t0 + milliseconds(20));
+  ASSERT_EQ(a.statuses.size(), 1u);  // 8 is not superseded: its round is in
+  expect_status(a, 0, 9, State::Measuring);
+  a = d.on_solved(8, false, "degenerate", t0 + milliseconds(30));
+  ASSERT_EQ(a.statuses.size(), 1u);
+  expect_status(a, 0, 8, State::Failed, "degenerate");
+  EXPECT_EQ(d.phase(), Coordinator::Phase::Measuring);
+  a = d.on_tick(t0 + milliseconds(5100), 2, "");
+  ASSERT_EQ(a.statuses.size(), 1u);
+  EXPECT_EQ(a.statuses[0].request_id, 9u);
+  EXPECT_EQ(a.statuses[0].state, State::Failed);
+  EXPECT_EQ(d.stats().timeouts, 1u);
+  EXPECT_EQ(d.phase(), Coordinator::Phase::Idle);
+}
+
 TEST(Coordinator, AbortAndUnknownCommands) {
   Coordinator c(options(), t0);
   EXPECT_TRUE(c.on_abort(3).statuses.empty());  // nothing being measured

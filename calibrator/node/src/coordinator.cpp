@@ -107,13 +107,17 @@ Coordinator::Actions Coordinator::on_round(uint32_t round, double stamp_s, doubl
   if (stamp_s > 0.0) last_round_stamp_s_ = stamp_s;
   const uint32_t request_id = phase_ == Phase::Measuring ? request_id_ : 0;
   phase_ = Phase::Solving;
+  ++solving_;
   return {{{request_id, State::Solving, 0.9f, ""}}, false, request_id};
 }
 
 Coordinator::Actions Coordinator::on_solved(uint32_t request_id, bool ok, const std::string& message,
                                             Clock::time_point now) {
   last_round_ = now;
-  phase_ = Phase::Idle;
+  if (solving_ > 0) --solving_;
+  // A START taken while this round was being solved is being measured now: it stays so, to get
+  // its own round (and DONE or FAILED), not the next periodic one's request 0.
+  if (phase_ == Phase::Solving) phase_ = solving_ > 0 ? Phase::Solving : Phase::Idle;
   if (!ok) {
     ++stats_.failures;
     return {{{request_id, State::Failed, 0.0f, message}}, false, std::nullopt};

@@ -5,6 +5,7 @@
 //
 //   Idle --START--> Measuring --round--> Solving --solved--> Idle
 //                   Measuring --timeout / ABORT / a newer START (superseded)--> Idle / Measuring
+//                   Solving --START--> Measuring (the round being solved still ends DONE/FAILED)
 //
 // - A START is taken once per request_id (the last 32 are remembered; uwb_ctl repeats it until it
 //   is answered). A periodic START (request 0: the period, the odometry trigger) joins a round
@@ -101,6 +102,7 @@ class Coordinator {
   const CoordinatorOptions options_;
   Phase phase_ = Phase::Idle;
   uint32_t request_id_ = 0;
+  unsigned solving_ = 0;  // rounds handed out by on_round() and not solved yet
   uint16_t measurements_per_pair_ = 0;
   Clock::time_point measuring_since_{};
   Clock::time_point last_progress_{};
