@@ -222,25 +222,32 @@ TEST(LocalizerShards, AKilledShardsTagsAreTakenWithinASecondAndHandedBack) {
   run.publish_for(3s);
   const auto restarted = Clock::now();
   run.start(1);
-  run.publish_for(3s);
+  run.publish_for(4s);
   const auto end = Clock::now();
   std::this_thread::sleep_for(500ms);
 
   const auto before = run.fix_counts(t0, killed);
   const auto kill_window = run.fix_counts(killed, killed + 1s);
   const auto without = run.fix_counts(killed + 1s, restarted);
-  const auto back_window = run.fix_counts(restarted, restarted + 1s);
-  const auto after = run.fix_counts(restarted + 1s, end);
+  // From the restart on: the process starts, discovers, gets the map, is heard, is handed its tags.
+  const auto back_window = run.fix_counts(restarted, end - 1500ms);
+  const auto after = run.fix_counts(end - 1500ms, end);
   const double takeover_s = run.last_unfixed_s(killed, restarted);
   std::cout << "takeover: the last update nobody fixed was sent " << takeover_s << " s after the kill\n";
   EXPECT_LT(takeover_s, 1.0);
   std::cout << "before the kill: " << describe(before) << "\nfirst second after it: " << describe(kill_window)
-            << "\nwithout shard 1: " << describe(without) << "\nfirst second after its restart: "
-            << describe(back_window) << "\nafter: " << describe(after) << "\n";
+            << "\nwithout shard 1: " << describe(without) << "\nfrom its restart to 1.5 s before the end: "
+            << describe(back_window) << "\nthe last 1.5 s: " << describe(after) << "\n";
   for (const auto* c : {&before, &without, &after})
     EXPECT_TRUE(c->size() == 1 && c->count(1) == 1) << describe(*c) << run.logs();
   // Inside the windows nothing is fixed three times (two shards at most think a tag theirs).
   EXPECT_EQ(kill_window.count(3) + back_window.count(3), 0u);
+  // The hand-back, at 600 updates a second: the restarted shard serves nothing until the others
+  // have heard it, then only updates stamped after their hand-over (not what the writer's
+  // history gives its new reader); the others hand its tags over at once.
+  const auto n = [](const std::map<int, int>& c, int fixes) { return c.count(fixes) ? c.at(fixes) : 0; };
+  EXPECT_LE(n(back_window, 2), 10) << describe(back_window) << run.logs();
+  EXPECT_LE(n(back_window, 0), 10) << describe(back_window) << run.logs();
   // The log says who serves what.
   const std::string survivor = run.shard(0).output() + run.shard(2).output();
   EXPECT_NE(survivor.find("taking its part of the tags of shards 1 (gone)"), std::string::npos) << survivor;

@@ -27,7 +27,7 @@ uwb_warnings(test_localizer_allocation)
 gtest_discover_tests(test_localizer_allocation DISCOVERY_TIMEOUT 60)
 
 # The localizer participant's DDS-free parts.
-add_executable(localizer_node_tests localizer_health_test.cpp shard_view_test.cpp)
+add_executable(localizer_node_tests localizer_health_test.cpp shard_view_test.cpp shard_handover_test.cpp)
 target_link_libraries(localizer_node_tests PRIVATE uwb_localizer_node GTest::gtest_main)
 uwb_warnings(localizer_node_tests)
 gtest_discover_tests(localizer_node_tests DISCOVERY_TIMEOUT 60)

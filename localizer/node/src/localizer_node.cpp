@@ -138,6 +138,7 @@ LocalizerNode::LocalizerNode(dds::Participant& participant, const config::Deploy
       shard_(shard),
       shards_(deployment.localizer.shards),
       shards_alive_(dds::all_shards(deployment.localizer.shards)),
+      handover_(shard, deployment.localizer.shards),
       offsets_(tag_offset_options(deployment)),
       learn_anchor_offsets_(deployment.range_model.offset_sigma_m > 0.0),
       anchor_offsets_(learn_anchor_offsets_ ? anchor_offset_options(deployment)
@@ -158,7 +159,7 @@ LocalizerNode::LocalizerNode(dds::Participant& participant, const config::Deploy
     propagated_reader_ = std::make_unique<dds::Reader<msg::AnchorMapPubSubType>>(
         participant, dds::kAnchorsPropagated, [this](const msg::AnchorMap& m) { on_map(m, true); });
   if (shards_ > 1) {
-    auto sharding = std::make_unique<ShardServing>(participant, network_, shard_, shards_, kShardGrace,
+    auto sharding = std::make_unique<ShardServing>(participant, network_, shard_, shards_, kShardGrace, handover_,
                                                    [this](dds::ShardMask alive) { on_shards_alive(alive); });
     std::lock_guard<std::mutex> lock(mutex_);  // on_map() reads sharding_ under it
     sharding_ = std::move(sharding);
@@ -303,7 +304,8 @@ void LocalizerNode::on_ranges(const msg::RangeArray& r) {
   // catch up with a change of the shards alive); those are theirs.
   uint64_t not_served = 0;
   for (auto it = by_tag.begin(); it != by_tag.end();) {
-    if (serves(it->first)) {
+    const builtin_interfaces::msg::Time& t = it->second.front()->stamp();  // as on_tag_update() takes it
+    if (serves(it->first, dds::to_seconds(t.sec() != 0 || t.nanosec() != 0 ? t : r.header().stamp()))) {
       ++it;
       continue;
     }

@@ -11,8 +11,12 @@
 #pragma once
 
 #include <chrono>
+#include <functional>
+#include <map>
 #include <memory>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "uwb/dds/participant.hpp"
 #include "uwb/dds/tag_shards.hpp"
@@ -23,16 +27,22 @@ namespace uwb::dds {
 class Presence {
  public:
   using Clock = std::chrono::steady_clock;
+  // Key-value pairs an announcement carries besides the member's number (what the member says).
+  using Values = std::vector<std::pair<std::string, std::string>>;
+  // `on_heard`, when given, is called (on a DDS thread, nothing held) after each announcement of
+  // another member arrived.
   Presence(Participant& participant, const TopicSpec& topic, const std::string& group, int member, int members,
-           Clock::duration lease);
+           Clock::duration lease, std::function<void()> on_heard = {});
   ~Presence();
   Presence(const Presence&) = delete;
   Presence& operator=(const Presence&) = delete;
 
-  // Says this member is there; call it at least twice per lease while the member serves.
-  void announce();
+  // Says this member is there (with `values`); call it at least twice per lease while it serves.
+  void announce(const Values& values = {});
   // The other members heard from within the lease.
   ShardMask others_alive(Clock::time_point now) const;
+  // The same, each with the values of its last announcement.
+  std::map<int, Values> others_heard(Clock::time_point now) const;
 
  private:
   class Impl;

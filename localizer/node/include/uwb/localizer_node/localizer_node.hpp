@@ -32,6 +32,7 @@
 #include "uwb/localization/localizer.hpp"
 #include "uwb/localization/tag_offset_tracker.hpp"
 #include "uwb/dds/tag_shards.hpp"
+#include "uwb/localizer_node/shard_handover.hpp"
 #include "uwb/localizer_node/shard_serving.hpp"
 #include "uwb/localizer_node/tag_pose_writers.hpp"
 #include "uwb/localizer_node/tag_tf.hpp"
@@ -99,9 +100,7 @@ class LocalizerNode {
   std::vector<dds::Diagnostic> diagnostics();  // on the diagnostics publisher's thread
   // Sharded: the range reader's filter and the log follow the shards alive.
   void on_shards_alive(dds::ShardMask alive);
-  bool serves(uint16_t tag) const {
-    return shards_ == 1 || dds::shard_of(tag, shards_alive_.load(std::memory_order_relaxed)) == shard_;
-  }
+  bool serves(uint16_t tag, double stamp_s) { return shards_ == 1 || handover_.serves(tag, stamp_s); }
 
   dds::Participant& participant_;
   const std::string network_;
@@ -109,6 +108,7 @@ class LocalizerNode {
   const int shard_;
   const int shards_;
   std::atomic<dds::ShardMask> shards_alive_;
+  ShardHandover handover_;  // sharded: which updates are ours (ShardServing keeps it current)
   static constexpr double kOffsetLogPeriodS = 30.0;  // log each tag's offset estimate this often
   std::mutex offset_mutex_;  // guards offsets_, anchor_offsets_ and the log stamps
   localization::TagOffsetTracker offsets_;           // per tag: the metres its ranges read long
