@@ -5,7 +5,7 @@ JOBS ?= $(shell nproc)
 CMAKE ?= cmake
 BUILD := build
 
-.PHONY: all setup setup-demo configure configure-demo build build-demo demo test test-faults-kill test-sanitize test-tsan bench fuzz clean
+.PHONY: all setup setup-demo configure configure-demo build build-demo demo test test-faults-kill test-sanitize test-tsan bench fuzz clean soak
 
 all: build
 
@@ -40,6 +40,12 @@ demo: build-demo
 test: build
 	@bash scripts/fuzz_smoke.sh
 	@ctest --preset default
+
+# The soak: the simulated deployment with 3 localizer shards under a seeded schedule of faults
+# (kill -9 of each participant in turn, devices vanishing, garbage and truncated lines, operator
+# START/ABORT) for SOAK_MINUTES (default 10); writes build/soak/report.json (docs/reliability.md).
+soak: build-demo
+	@bash scripts/soak.sh
 
 # kill -9 of every participant under uwb_launch, 10 times each (part of `make test` too).
 test-faults-kill: build

@@ -34,12 +34,21 @@ std::string format_fix(const msg::TagFix& f) {
 
 std::string format_ranges(const msg::RangeArray& r) {
   std::string line = fmt::format("{} ranges round {} n {}:", stamp_text(r.header().stamp()), r.round(), r.ranges().size());
+  std::string stamps;  // the tags whose ranges carry a stamp of their own (a bridge's sample of several updates)
+  int last_tag = -1;
   for (const auto& x : r.ranges()) {
-    if (x.kind() == msg::Range_Constants::KIND_ANCHOR_TAG)
+    if (x.kind() == msg::Range_Constants::KIND_ANCHOR_TAG) {
       line += fmt::format(" {:04x}->{} {:.3f}", x.initiator(), x.responder(), x.distance());
-    else
+      const bool own = x.stamp().sec() != 0 || x.stamp().nanosec() != 0;
+      if (own && (x.stamp().sec() != r.header().stamp().sec() || x.stamp().nanosec() != r.header().stamp().nanosec()) &&
+          x.initiator() != last_tag)
+        stamps += fmt::format(" {:04x}@{}", x.initiator(), stamp_text(x.stamp()));
+      last_tag = x.initiator();
+    } else {
       line += fmt::format(" {}->{} {:.3f}", x.initiator(), x.responder(), x.distance());
+    }
   }
+  if (!stamps.empty()) line += " | stamps" + stamps;
   return line;
 }
 

@@ -48,6 +48,7 @@ inline constexpr int kFaultsBridgeCommands = 172;
 inline constexpr int kFaultsKill = 173;
 inline constexpr int kFaultsCalibratorCommands = 174;
 inline constexpr int kFaultsStateFile = 175;
+inline constexpr int kSoak = 176;  // scripts/soak.py (make soak)
 // bench/scale (bench range 91-99): bench_scale's default domain (make bench, make bench-load).
 inline constexpr int kBenchScale = 97;
 // tests/security (160-169): DDS Security.
