@@ -9,8 +9,13 @@ on loopback. The soak watches the wire through `uwb_ctl echo` (ranges, tags, anc
   - a device vanishing and coming back (uwb_sim --control), bursts of garbage and truncated lines;
   - operator requests (`uwb_ctl calibrate`) at random instants, some right after a round's SOLVING
     status, some interrupted (Ctrl-C: ABORT).
-Network partitions and clock steps need network/time namespaces of several hosts: not in this
-loopback run (the report says so).
+With --hosts netns (the default where network namespaces can be made: root, iproute2), each
+participant runs on a host of its own, a network namespace without multicast on one bridge, with a
+Fast DDS Discovery Server on another (h1 devices: uwb_sim and the bridges; h2 the calibrator; h3-h5
+the shards; h6 the Discovery Server; h7 the soak's own uwb_ctl), and the schedule also cuts one
+host off for 5 s (link down) in turn. Otherwise everything runs on loopback, without partitions.
+A clock step needs a host with a clock of its own (time namespaces do not move the wall clock):
+not done (the report says so).
 
 Invariants, in build/soak/report.json (docs/reliability.md has the fields):
   - every operator request ends DONE or FAILED (or is aborted by the operator) within its timeout;
@@ -42,12 +47,23 @@ SHARDS = 3
 PERIOD_S = 4
 ROUND_TIMEOUT_S = 6
 REQUEST_TIMEOUT_S = 30
+PARTITION_S = 5.0
+PARTITIONED = ["shard1", "calibrator", "devices", "shard0", "shard2"]
 PARTICIPANTS = (["calibrator"] + [f"localizer_shard{k}" for k in range(SHARDS)] +
                 [f"bridge_anchor{i}" for i in range(1, 5)] + ["bridge_tags"])
 
 
-def deployment(domain, run):
+def deployment(domain, run, hosts=None, bindir=None):
+    """The deployment file; with `hosts` (role -> network namespace) each process runs in its host's
+    namespace (`ip netns exec`, the program's own pid: uwb_launch kills and restarts it as usual)."""
     restart = ", wait_for_ports: true, max_restarts: 100000, max_backoff_s: 0.5"
+
+    def proc(name, exe, args, host, extra):
+        if not hosts:
+            a = f", args: [{', '.join(args)}]" if args else ""
+            return f"    - {{name: {name}, executable: {exe}{a}{extra}}}"
+        argv = ["netns", "exec", hosts[host], os.path.join(bindir, exe), "--config", f"{run}/deploy.yaml"] + args
+        return (f"    - {{name: {name}, executable: {IP}, args: [{', '.join(argv)}], pass_config: false{extra}}}")
     y = [f"domain_id: {domain}", "network: soak", "anchors:"]
     y += [f"  - {{id: {i}, height: 0.3}}" for i in range(1, 5)]
     y += [f"calibrator: {{dimensions: 2, measurements_per_pair: 5, period_s: {PERIOD_S}, "
@@ -70,16 +86,86 @@ def deployment(domain, run):
           "    tags: {sigma: 0.04, sigma_per_m: 0.001, quantum: 0.001}",
           "  pans: {max_anchors: 4, anchor_positions: initial}",
           "launch:", "  grace_s: 3", "  processes:",
-          f"    - {{name: sim, executable: uwb_sim, args: [--control, {run}/sim_control], restart: never, "
-          "ends_launch: true}"]
+          proc("sim", "uwb_sim", ["--control", f"{run}/sim_control"], "devices", ", restart: never, ends_launch: true")]
     for i in range(1, 5):
-        y.append(f"    - {{name: bridge_anchor{i}, executable: uwb_bridge, args: [--device, {run}/anchor{i}]{restart}}}")
-    devices = ", ".join(f"--device, {run}/tag{n}" for n in range(1, len(TAGS) + 1))
-    y.append(f"    - {{name: bridge_tags, executable: uwb_bridge, args: [{devices}]{restart}}}")
-    y.append(f"    - {{name: calibrator, executable: uwb_calibrator{restart}}}")
+        y.append(proc(f"bridge_anchor{i}", "uwb_bridge", ["--device", f"{run}/anchor{i}"], "devices", restart))
+    devices = [x for n in range(1, len(TAGS) + 1) for x in ("--device", f"{run}/tag{n}")]
+    y.append(proc("bridge_tags", "uwb_bridge", devices, "devices", restart))
+    y.append(proc("calibrator", "uwb_calibrator", [], "calibrator", restart))
     for k in range(SHARDS):
-        y.append(f"    - {{name: localizer_shard{k}, executable: uwb_localizer, args: [--shard, '{k}']{restart}}}")
+        y.append(proc(f"localizer_shard{k}", "uwb_localizer", ["--shard", f"'{k}'"], f"shard{k}", restart))
     return "\n".join(y) + "\n"
+
+
+IP = "/usr/sbin/ip" if os.path.exists("/usr/sbin/ip") else "/sbin/ip"
+HOSTS = ["devices", "calibrator"] + [f"shard{k}" for k in range(SHARDS)] + ["discovery", "soak"]
+
+
+def sh(*argv):
+    subprocess.run(argv, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+
+
+class Hosts:
+    """Network namespaces <tag>h1..h7 on a bridge in <tag>br, 10.78.0.<i>/24, multicast off: only
+    unicast reaches another host, so participants find each other through the Discovery Server."""
+
+    def __init__(self):
+        self.tag = f"uwbsoak{os.getpid()}"
+        self.made = []
+        self.ns = {role: f"{self.tag}h{i}" for i, role in enumerate(HOSTS, 1)}
+
+    def ip_of(self, role):
+        return f"10.78.0.{HOSTS.index(role) + 1}"
+
+    def make(self):
+        br = f"{self.tag}br"
+        sh(IP, "netns", "add", br)
+        self.made.append(br)
+        sh(IP, "-n", br, "link", "add", "br0", "type", "bridge")
+        sh(IP, "-n", br, "link", "set", "br0", "up")
+        for i, role in enumerate(HOSTS, 1):
+            ns = self.ns[role]
+            sh(IP, "netns", "add", ns)
+            self.made.append(ns)
+            sh(IP, "-n", ns, "link", "set", "lo", "up")
+            sh(IP, "-n", br, "link", "add", f"v{i}", "type", "veth", "peer", "name", "eth0", "netns", ns)
+            sh(IP, "-n", br, "link", "set", f"v{i}", "master", "br0")
+            sh(IP, "-n", br, "link", "set", f"v{i}", "up")
+            sh(IP, "-n", ns, "addr", "add", f"10.78.0.{i}/24", "dev", "eth0")
+            sh(IP, "-n", ns, "link", "set", "eth0", "multicast", "off")
+            sh(IP, "-n", ns, "link", "set", "eth0", "up")
+
+    def link(self, role, up):
+        sh(IP, "-n", self.ns[role], "link", "set", "eth0", "up" if up else "down")
+
+    def remove(self):
+        for ns in self.made:
+            pids = subprocess.run([IP, "netns", "pids", ns], capture_output=True, text=True).stdout.split()
+            for p in pids:
+                try:
+                    os.kill(int(p), signal.SIGKILL)
+                except (OSError, ValueError):
+                    pass
+        time.sleep(0.5)
+        for ns in self.made:
+            subprocess.run([IP, "netns", "delete", ns], capture_output=True)
+
+    @staticmethod
+    def possible():
+        if os.geteuid() != 0 or not os.path.exists(IP) or not shutil_which("fastdds"):
+            return False
+        probe = f"uwbsoakprobe{os.getpid()}"
+        ok = subprocess.run([IP, "netns", "add", probe], capture_output=True).returncode == 0
+        if ok:
+            ok = subprocess.run([IP, "-n", probe, "link", "add", "p0", "type", "veth", "peer", "name", "p1"],
+                                capture_output=True).returncode == 0
+            subprocess.run([IP, "netns", "delete", probe], capture_output=True)
+        return ok
+
+
+def shutil_which(name):
+    import shutil
+    return shutil.which(name)
 
 
 class Lines(threading.Thread):
@@ -172,7 +258,8 @@ class Soak:
         return p
 
     def ctl(self, *argv):
-        return [os.path.join(self.a.bin, "uwb_ctl"), "--config", self.cfg, *argv]
+        cmd = [os.path.join(self.a.bin, "uwb_ctl"), "--config", self.cfg, *argv]
+        return [IP, "netns", "exec", self.hosts.ns["soak"], *cmd] if self.hosts else cmd
 
     # ---- /proc ------------------------------------------------------------------------------
     def sample_proc(self):
@@ -270,6 +357,16 @@ class Soak:
             # shell again; a burst garbles the lines of a second or so.
             self.window(f"{kind} {port}", t, amount + 8.0 if kind == "vanish" else 2.0)
 
+    def partition(self, role):
+        """Host `role` cut off (link down) for PARTITION_S."""
+        t = time.time()
+        self.hosts.link(role, False)
+        time.sleep(PARTITION_S)
+        self.hosts.link(role, True)
+        self.faults.append({"kind": "partition", "target": role, "at": round(t, 3), "length_s": PARTITION_S})
+        if role in ("devices",) or role.startswith("shard"):
+            self.window(f"partition of host {role} ({PARTITION_S:g} s)", t, PARTITION_S + 1.0)
+
     def request(self, after_solving, abort_after):
         """One operator request: uwb_ctl calibrate, perhaps interrupted (ABORT)."""
         if after_solving:
@@ -296,7 +393,9 @@ class Soak:
             r["exit"] = p.returncode
             m = re.search(r"START sent, request (\d+)", out)
             r["request"] = int(m.group(1)) if m else None
-            if "ABORT sent" in out:
+            if r["aborted"] and not m:
+                r["outcome"] = "interrupted before its START"  # Ctrl-C while uwb_ctl was still discovering
+            elif "ABORT sent" in out:
                 r["outcome"] = "aborted"
             elif p.returncode == 0:
                 r["outcome"] = "done"
@@ -314,14 +413,36 @@ class Soak:
 
     # ---- the run ----------------------------------------------------------------------------
     def run_soak(self):
+        self.hosts = None
+        if self.a.hosts == "netns" or (self.a.hosts == "auto" and Hosts.possible()):
+            self.hosts = Hosts()
+        try:
+            return self.run_on_hosts()
+        finally:
+            if self.hosts:
+                self.hosts.remove()
+
+    def run_on_hosts(self):
         self.run = tempfile.mkdtemp(prefix="uwb_soak_")
         os.makedirs(os.path.join(self.run, "state"))
         self.cfg = os.path.join(self.run, "deploy.yaml")
-        with open(self.cfg, "w") as f:
-            f.write(deployment(self.a.domain, self.run))
         self.env = dict(os.environ, ROS_DOMAIN_ID=str(self.a.domain), UWB_RUN_DIR=self.run)
         self.env.pop("ROS_DISCOVERY_SERVER", None)
-        print(f"soak: seed {self.a.seed}, {self.a.minutes} min, domain {self.a.domain}, run folder {self.run}",
+        self.discovery = None
+        if self.hosts:
+            self.hosts.make()
+            server = f"{self.hosts.ip_of('discovery')}:11811"
+            self.env.update(ROS_DISCOVERY_SERVER=server, UWB_PARTICIPANT_PROFILE="udp_only")
+            self.discovery = subprocess.Popen(
+                [IP, "netns", "exec", self.hosts.ns["discovery"], "fastdds", "discovery", "-i", "0", "-l",
+                 self.hosts.ip_of("discovery"), "-p", "11811"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                start_new_session=True)
+            time.sleep(1.0)
+        with open(self.cfg, "w") as f:
+            f.write(deployment(self.a.domain, self.run, self.hosts.ns if self.hosts else None, self.a.bin))
+        where = (f"{len(HOSTS)} hosts (network namespaces {self.hosts.tag}h1..), Discovery Server {server}"
+                 if self.hosts else "loopback")
+        print(f"soak: seed {self.a.seed}, {self.a.minutes} min, domain {self.a.domain}, {where}, run folder {self.run}",
               flush=True)
         observers = [self.spawn(self.ctl("echo", topic), sink) for topic, sink in
                      [("ranges", self.on_ranges), ("tags", self.on_tags), ("anchors", self.on_anchors),
@@ -361,12 +482,14 @@ class Soak:
                 next_state = now + 2.0
             if now >= next_request:
                 after_solving = self.rng.random() < 0.3
-                abort = self.rng.uniform(0.2, 2.5) if self.rng.random() < 0.25 else None
+                abort = self.rng.uniform(1.0, 4.0) if self.rng.random() < 0.25 else None
                 threads.append(self.request(after_solving, abort))
                 next_request = time.time() + self.rng.uniform(6, 16)
             if now >= next_fault:
                 if turn % 2 == 0:
                     self.kill(PARTICIPANTS[(turn // 2) % len(PARTICIPANTS)])
+                elif self.hosts and turn % 6 == 3:
+                    self.partition(PARTITIONED[(turn // 6) % len(PARTITIONED)])
                 else:
                     self.device_fault()
                 turn += 1
@@ -395,10 +518,17 @@ class Soak:
                 p.wait(5)
             except subprocess.TimeoutExpired:
                 p.kill()
+        if self.discovery:
+            self.discovery.terminate()
+            try:
+                self.discovery.wait(5)
+            except subprocess.TimeoutExpired:
+                self.discovery.kill()
 
     # ---- the report -------------------------------------------------------------------------
     def in_window(self, stamp):
-        return any(w["start"] <= stamp <= w["start"] + w["length"] for w in self.windows)
+        """The first window holding `stamp`, or None."""
+        return next((w for w in self.windows if w["start"] <= stamp <= w["start"] + w["length"]), None)
 
     def report(self):
         begin, end = self.begin, self.begin + 60.0 * self.a.minutes - 3.0
@@ -408,9 +538,12 @@ class Soak:
             if n < 3 or not begin <= stamp < end:
                 continue
             fixes = self.fixes.get(key, 0)
-            if self.in_window(stamp):
+            w = self.in_window(stamp)
+            if w is not None:
                 missing_in += fixes == 0
                 twice_in += fixes > 1
+                w["missing"] = w.get("missing", 0) + (fixes == 0)
+                w["fixed_twice"] = w.get("fixed_twice", 0) + (fixes > 1)
                 continue
             due_out += 1
             missing_out += fixes == 0
@@ -424,19 +557,22 @@ class Soak:
         rss, fds = self.slopes()
         unexpected = [{"at": round(t, 3), "process": n, "pid": p, "how": how} for t, n, p, how in self.ended
                       if p not in self.killed and t < begin + 60.0 * self.a.minutes]
-        answered = [r for r in self.requests if r.get("outcome") in ("done", "failed", "aborted")]
+        sent = [r for r in self.requests if r.get("outcome") != "interrupted before its START"]
+        answered = [r for r in sent if r.get("outcome") in ("done", "failed", "aborted")]
         r = {
-            "seed": self.a.seed, "minutes": self.a.minutes, "hosts": "loopback (one host)",
-            "not_run": ["network partition of a host (needs network namespaces)",
-                        "clock step on a host (needs a host of its own clock)"],
+            "seed": self.a.seed, "minutes": self.a.minutes,
+            "hosts": (f"{len(HOSTS)} network namespaces, Discovery Server" if self.hosts else "loopback (one host)"),
+            "not_run": ([] if self.hosts else ["network partition of a host (needs network namespaces)"]) +
+                       ["clock step on a host (needs a host of its own clock)"],
             "faults": len(self.faults),
             "faults_by_kind": {k: sum(1 for f in self.faults if f["kind"] == k) for k in
                                sorted({f["kind"] for f in self.faults})},
-            "requests": len(self.requests),
+            "requests": len(sent),
+            "requests_interrupted_before_start": len(self.requests) - len(sent),
             "requests_done": sum(1 for x in self.requests if x.get("outcome") == "done"),
             "requests_failed": sum(1 for x in self.requests if x.get("outcome") == "failed"),
             "requests_aborted": sum(1 for x in self.requests if x.get("outcome") == "aborted"),
-            "requests_unanswered": len(self.requests) - len(answered),
+            "requests_unanswered": len(sent) - len(answered),
             "maps": len(self.maps), "maps_out_of_order": len(out_of_order),
             "state_file_reads": len(self.state_ids), "state_file_errors": len(self.state_errors),
             "updates_due": due_out, "missing_outside_windows": missing_out,
@@ -494,6 +630,8 @@ def main():
     ap.add_argument("--domain", type=int, default=176)  # tests/support/domains.hpp: kSoak
     ap.add_argument("--bin", default="build/bin")
     ap.add_argument("--out", default="build/soak")
+    ap.add_argument("--hosts", choices=["auto", "netns", "loopback"], default=os.environ.get("SOAK_HOSTS", "auto"),
+                    help="network-namespace hosts (auto: where they can be made), or loopback")
     a = ap.parse_args()
     a.bin = os.path.abspath(a.bin)
     for exe in ("uwb_launch", "uwb_ctl", "uwb_sim", "uwb_bridge", "uwb_calibrator", "uwb_localizer"):
