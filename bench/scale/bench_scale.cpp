@@ -320,6 +320,7 @@ int run(const Options& o, const std::string& command) {
     r.per_tag_min = std::min(r.per_tag_min, t.in_window);
     if (t.in_window + 1 < r.per_tag_due) ++r.tags_short;
   }
+  r.takeover_windows = tally.takeover_counts();
   r.delivered_ratio = static_cast<double>(r.fixes_delivered) / static_cast<double>(r.fixes_due);
   r.per_tag_min_ratio = static_cast<double>(r.per_tag_min) / static_cast<double>(r.per_tag_due);
   r.latency = tally.latency();
@@ -359,6 +360,10 @@ int run(const Options& o, const std::string& command) {
               static_cast<unsigned long long>(r.fixes_due), static_cast<unsigned long long>(r.fixes_delivered),
               r.delivered_ratio, static_cast<unsigned long long>(r.per_tag_min),
               static_cast<unsigned long long>(r.per_tag_due), static_cast<unsigned long long>(r.fixes_missing_gaps));
+  for (std::size_t i = 0; i < r.takeover_windows.size(); ++i)
+    std::printf("takeover window %zu (%s): missing %llu, fixed twice %llu\n", i, i == 0 ? "kill" : "hand-back",
+                static_cast<unsigned long long>(r.takeover_windows[i].first),
+                static_cast<unsigned long long>(r.takeover_windows[i].second));
   std::printf("fixed twice: %llu; in the takeover windows: missing %llu, fixed twice %llu\n",
               static_cast<unsigned long long>(r.fixes_repeated), static_cast<unsigned long long>(r.fixes_missing_in_takeover),
               static_cast<unsigned long long>(r.fixes_repeated_in_takeover));

@@ -19,11 +19,20 @@ void FixTally::set_window(double begin_s, double end_s) {
 void FixTally::add_takeover_window(double begin_s, double end_s) {
   std::lock_guard<std::mutex> lock(mutex_);
   takeovers_.emplace_back(begin_s, end_s);
+  takeover_counts_.emplace_back(0, 0);
 }
 
-bool FixTally::in_takeover(double from_s, double to_s) const {
-  return std::any_of(takeovers_.begin(), takeovers_.end(),
-                     [&](const auto& w) { return from_s < w.second && to_s >= w.first; });
+bool FixTally::in_takeover(double from_s, double to_s) const { return takeover_index(from_s, to_s) >= 0; }
+
+int FixTally::takeover_index(double from_s, double to_s) const {
+  for (std::size_t i = 0; i < takeovers_.size(); ++i)
+    if (from_s < takeovers_[i].second && to_s >= takeovers_[i].first) return static_cast<int>(i);
+  return -1;
+}
+
+std::vector<std::pair<uint64_t, uint64_t>> FixTally::takeover_counts() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return takeover_counts_;
 }
 
 void FixTally::add(uint16_t tag, double stamp_s, double received_s) {
@@ -45,11 +54,18 @@ void FixTally::add(uint16_t tag, double stamp_s, double received_s) {
     if (t.last_stamp_s > 0 && gap > 1.5 * period_s_) {
       const auto n = static_cast<uint64_t>(std::llround(gap / period_s_)) - 1;
       t.missing += n;
-      if (in_takeover(from, stamp_s)) t.missing_in_takeover += n;
+      if (const int w = takeover_index(from, stamp_s); w >= 0) {
+        t.missing_in_takeover += n;
+        takeover_counts_[static_cast<std::size_t>(w)].first += n;
+      }
     }
     if (t.last_stamp_s > 0 && stamp_s <= t.last_stamp_s) {
-      if (in_takeover(stamp_s, stamp_s)) ++t.repeated_in_takeover;
-      else ++t.repeated;
+      if (const int w = takeover_index(stamp_s, stamp_s); w >= 0) {
+        ++t.repeated_in_takeover;
+        ++takeover_counts_[static_cast<std::size_t>(w)].second;
+      } else {
+        ++t.repeated;
+      }
     }
     const double ms = std::max(0.0, (received_s - stamp_s) * 1e3);
     latency_bins_[std::min(kBins - 1, static_cast<std::size_t>(ms / kBinMs))]++;

@@ -40,6 +40,9 @@ class FixTally {
   // One fix of `tag` stamped `stamp_s`, received at `received_s` (both Unix seconds).
   void add(uint16_t tag, double stamp_s, double received_s);
 
+  // Per takeover window, in the order added: (missing, repeated) counted in it (a gap touching
+  // several counts in the first).
+  std::vector<std::pair<uint64_t, uint64_t>> takeover_counts() const;
   uint64_t unknown_tags() const;
   std::size_t tags_seen() const;            // tags with at least one fix
   std::vector<TagTally> per_tag() const;    // in the order of the constructor's tags
@@ -52,6 +55,8 @@ class FixTally {
   mutable std::mutex mutex_;
   double period_s_;
   bool in_takeover(double from_s, double to_s) const;  // [from, to] touches a takeover window
+  int takeover_index(double from_s, double to_s) const;  // the first it touches, -1: none
+  std::vector<std::pair<uint64_t, uint64_t>> takeover_counts_;
   double begin_s_ = 1e300, end_s_ = 1e300;
   std::vector<std::pair<double, double>> takeovers_;
   std::unordered_map<uint16_t, std::size_t> index_;

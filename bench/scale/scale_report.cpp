@@ -72,6 +72,13 @@ void write_json(const ScaleResult& r, const std::string& file) {
                      {"returned_at_s", r.returned_at_s},
                      {"missing_in_windows", r.fixes_missing_in_takeover},
                      {"repeated_in_windows", r.fixes_repeated_in_takeover}};
+  if (r.kill_shard >= 0) {
+    nlohmann::json windows = nlohmann::json::array();
+    for (std::size_t i = 0; i < r.takeover_windows.size(); ++i)
+      windows.push_back({{"cause", i == 0 ? "kill" : "hand-back"}, {"missing", r.takeover_windows[i].first},
+                         {"repeated", r.takeover_windows[i].second}});
+    j["takeover"]["windows"] = windows;
+  }
   j["per_tag"] = {{"due", r.per_tag_due}, {"min", r.per_tag_min}, {"min_ratio", r.per_tag_min_ratio},
                   {"tags_short", r.tags_short}};
   j["latency_ms"] = {{"n", r.latency.n}, {"p50", r.latency.p50_ms}, {"p99", r.latency.p99_ms},

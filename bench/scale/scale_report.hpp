@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "fix_tally.hpp"
@@ -30,6 +31,8 @@ struct ScaleResult {
   uint64_t fixes_due = 0, fixes_delivered = 0, fixes_missing_gaps = 0;
   // Takeover (--kill-shard): fixes of an update already fixed, and what the takeover windows hold.
   uint64_t fixes_repeated = 0, fixes_missing_in_takeover = 0, fixes_repeated_in_takeover = 0;
+  // Per takeover window (the kill's, then the hand-back's): (missing, fixed twice) in it.
+  std::vector<std::pair<uint64_t, uint64_t>> takeover_windows;
   int kill_shard = -1;
   bool netns = false;  // the processes ran in network namespaces (hosts), not all on loopback
   double killed_at_s = 0, restarted_at_s = 0;  // into the window
