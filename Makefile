@@ -44,7 +44,11 @@ test: build
 # The soak: the simulated deployment with 3 localizer shards under a seeded schedule of faults
 # (kill -9 of each participant in turn, devices vanishing, garbage and truncated lines, operator
 # START/ABORT) for SOAK_MINUTES (default 10); writes build/soak/report.json (docs/reliability.md).
-soak: build-demo
+# Builds only the executables (uwb_demo), in build/ as it is configured (or as make demo would);
+# the full package set: fastdds-tools and iproute2 give the network-namespace hosts.
+soak: setup
+	@test -f $(BUILD)/CMakeCache.txt || $(CMAKE) --preset default -DUWB_BUILD_TESTS=OFF -DUWB_BUILD_BENCH=OFF >/dev/null
+	@$(CMAKE) --build --preset default -j $(JOBS) --target uwb_demo
 	@bash scripts/soak.sh
 
 # kill -9 of every participant under uwb_launch, 10 times each (part of `make test` too).
