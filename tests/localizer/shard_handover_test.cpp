@@ -132,6 +132,29 @@ TEST(ShardHandover, AStartingShardLeavesTheOthersTheirOwnTags) {
   EXPECT_FALSE(x[1].serves(own, back + 0.001, 29.3));
 }
 
+// Shard 1, restarted, hears shard 2 but not yet shard 0 (discovery is not symmetric): shard 2's
+// word says it hears 0, so shard 1 keeps counting 0 alive past its grace (ShardServing adds the
+// reported shards to the view) and takes none of 0's tags; once 0 is gone for everyone it does.
+TEST(ShardHandover, AShardHeardByTheOthersIsNotTakenForGone) {
+  Shards x;
+  x.settle(kAll, 10.0);
+  std::map<int, ShardHandover::Word> heard{{2, x[2].word()}};
+  EXPECT_EQ(x[2].word().heard, kAll);
+  EXPECT_EQ(ShardHandover::reported(heard) & ~ShardMask{0b010}, 0b101u);
+  const uint16_t of0 = tag_of(0, 1);
+  x.start(1, 20.0);
+  x.hear(1, 0b100, 0b010 | 0b100 | (ShardHandover::reported(heard) & ~ShardMask{0b010}), 22.0);
+  EXPECT_EQ(x[1].alive(), kAll);
+  EXPECT_FALSE(x[1].serves(of0, 22.1, 22.1));
+  EXPECT_TRUE(x[0].serves(of0, 22.1, 22.1));
+  // Shard 0 killed: 2 no longer hears it, and says so; 1 drops it and takes its part.
+  x.settle(0b110, 23.0);
+  heard = {{2, x[2].word()}};
+  EXPECT_EQ(ShardHandover::reported(heard), 0b110u);
+  x.hear(1, 0b100, 0b110, 23.1);
+  EXPECT_TRUE(x[1].serves(of0, 23.2, 23.2));
+}
+
 TEST(ShardHandover, TheHandOverStampIsNotBeforeTheNewestUpdateServed) {
   Shards x;
   x.settle(kAll, 10.0);
@@ -203,17 +226,20 @@ TEST(ShardHandover, WordsGoOnTheWireAndBack) {
   ShardHandover::Word w;
   w.incarnation = 0xfeedbeef01234567ull;
   w.alive = 0b101;
+  w.heard = 0b100;
   w.handed_over[2] = {0x42, 1767225600.123456};
   w.handed_over[0] = {0xffffffffffffffffull, 5.5};
   const ShardHandover::Values v = ShardHandover::encode(w);
-  ASSERT_EQ(v.size(), 4u);
+  ASSERT_EQ(v.size(), 5u);
   EXPECT_EQ(v[0], (std::pair<std::string, std::string>{"incarnation", "feedbeef01234567"}));
   EXPECT_EQ(v[1], (std::pair<std::string, std::string>{"alive", "0000000000000005"}));
-  EXPECT_EQ(v[3], (std::pair<std::string, std::string>{"handed_over.2", "0000000000000042 1767225600.123456"}));
+  EXPECT_EQ(v[2], (std::pair<std::string, std::string>{"heard", "0000000000000004"}));
+  EXPECT_EQ(v[4], (std::pair<std::string, std::string>{"handed_over.2", "0000000000000042 1767225600.123456"}));
   const auto back = ShardHandover::decode(v);
   ASSERT_TRUE(back);
   EXPECT_EQ(back->incarnation, w.incarnation);
   EXPECT_EQ(back->alive, 0b101u);
+  EXPECT_EQ(back->heard, 0b100u);
   ASSERT_EQ(back->handed_over.size(), 2u);
   EXPECT_EQ(back->handed_over.at(2).incarnation, 0x42u);
   EXPECT_NEAR(back->handed_over.at(2).stamp_s, 1767225600.123456, 1e-6);

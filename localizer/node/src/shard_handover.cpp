@@ -40,6 +40,7 @@ ShardHandover::Values ShardHandover::encode(const Word& word) {
   Values v;
   v.emplace_back("incarnation", fmt::format("{:016x}", word.incarnation));
   v.emplace_back("alive", dds::mask_parameter(word.alive));
+  v.emplace_back("heard", dds::mask_parameter(word.heard));
   for (const auto& [shard, h] : word.handed_over)
     v.emplace_back(kHandedOver + std::to_string(shard), fmt::format("{:016x} {:.6f}", h.incarnation, h.stamp_s));
   return v;
@@ -54,6 +55,8 @@ std::optional<ShardHandover::Word> ShardHandover::decode(const Values& values) {
       w.incarnation = *inc;
     } else if (key == "alive") {
       w.alive = dds::parse_mask_parameter(value).value_or(0);
+    } else if (key == "heard") {
+      w.heard = dds::parse_mask_parameter(value).value_or(0);
     } else if (key.rfind(kHandedOver, 0) == 0) {
       char* end = nullptr;
       const std::string number = key.substr(std::char_traits<char>::length(kHandedOver));
@@ -70,6 +73,12 @@ std::optional<ShardHandover::Word> ShardHandover::decode(const Values& values) {
   }
   if (w.incarnation == 0) return std::nullopt;
   return w;
+}
+
+dds::ShardMask ShardHandover::reported(const std::map<int, Word>& heard) {
+  dds::ShardMask m = 0;
+  for (const auto& [k, w] : heard) m |= w.heard;
+  return m;
 }
 
 ShardHandover::ShardHandover(int shard, int shards)
@@ -113,6 +122,9 @@ bool ShardHandover::update(dds::ShardMask alive, const std::map<int, Word>& hear
   const dds::ShardMask before = alive_;
   alive_ = alive;
   bool changed = false;
+  heard_ = bit(shard_);
+  for (const auto& [k, w] : heard)
+    if (k >= 0 && k < shards_) heard_ |= bit(k);
   for (const auto& [k, w] : heard) {
     if (k == shard_ || k < 0 || k >= shards_ || w.incarnation == 0) continue;
     const auto it = given_.find(k);
@@ -158,6 +170,7 @@ ShardHandover::Word ShardHandover::word() const {
   Word w;
   w.incarnation = incarnation_;
   w.alive = alive_;
+  w.heard = heard_;
   // What it had not taken it never served: handed over from the start (stamp 0).
   for (const auto& [k, g] : given_) w.handed_over[k] = {g.incarnation, g.took_over ? g.stamp_s : 0.0};
   return w;

@@ -50,7 +50,8 @@ void ShardServing::run() {
       others |= dds::ShardMask{1} << member;
       words[member] = ShardHandover::decode(values).value_or(ShardHandover::Word{});
     }
-    view_.set_others_alive(others);
+    // Alive: the shards heard, and those the shards heard hear (not yet heard here).
+    view_.set_others_alive(others | (ShardHandover::reported(words) & ~(dds::ShardMask{1} << shard_)));
     const ShardHandover::Word before = handover_.word();
     const std::map<int, double> received_before = handover_.received();
     const bool handed = handover_.update(view_.alive(now), words, wall);

@@ -51,6 +51,7 @@ class ShardHandover {
   struct Word {
     uint64_t incarnation = 0;
     dds::ShardMask alive = 0;             // the shards it counts as alive (it serves none of their tags)
+    dds::ShardMask heard = 0;             // itself and the shards it heard within the lease
     std::map<int, HandOver> handed_over;  // shard -> to which incarnation of it, from when
   };
   using Values = std::vector<std::pair<std::string, std::string>>;
@@ -58,6 +59,11 @@ class ShardHandover {
   // nullopt when the values name no incarnation (an older shard's announcement: then it hands
   // nothing over, and its tags are taken as before, at once).
   static std::optional<Word> decode(const Values& values);
+  // The shards that the shards heard say they hear (their `heard`): a shard that cannot hear
+  // another yet (discovery is not symmetric: seconds apart on a loaded host) counts it alive while
+  // the others hear it, instead of taking its tags. A shard gone is dropped by all once each has
+  // noticed it (within the lease and one word).
+  static dds::ShardMask reported(const std::map<int, Word>& heard);
 
   // `shard` of `shards`, a new incarnation (random) started now, or the one given, started at
   // `start_s` (wall clock). No validation: ShardView refuses a bad shard.
@@ -100,6 +106,7 @@ class ShardHandover {
   mutable std::mutex mutex_;
   bool started_ = false;
   dds::ShardMask alive_;
+  dds::ShardMask heard_ = 0;           // itself and the shards heard at the last update
   double newest_served_s_ = 0.0;       // the newest stamp fixed here
   std::map<int, Given> given_;         // shard -> what this shard handed over to it
   std::map<int, double> received_;     // shard -> the stamp it handed this incarnation its tags from
