@@ -155,6 +155,34 @@ TEST(ShardHandover, AShardHeardByTheOthersIsNotTakenForGone) {
   EXPECT_TRUE(x[1].serves(of0, 23.2, 23.2));
 }
 
+// Shard 0 hears the restarted shard 1, which does not hear shard 0 yet: shard 1 could not learn
+// of a hand-over, so shard 0 keeps its tags (its word says -1) until shard 1's word says it hears 0.
+TEST(ShardHandover, TheTagsAreHandedBackOnlyOnceTheShardComingBackHearsUs) {
+  Shards x;
+  x.settle(kAll, 10.0);
+  x.settle(0b101, 20.0);
+  const uint16_t via0 = tag_of(1, 0);
+  x.start(1, 25.0);
+  x.hear(1, 0b100, kAll, 25.1);  // it hears shard 2 only
+  EXPECT_FALSE(x.hear(0, 0b110, kAll, 25.2) && x[0].word().handed_over.at(1).stamp_s >= 0.0);
+  EXPECT_EQ(x[0].word().handed_over.at(1).stamp_s, -1.0);
+  EXPECT_EQ(x[0].filter_view(26.0), 0b101u);  // its reader still gets them
+  EXPECT_TRUE(x[0].serves(via0, 26.0, 26.0));
+  x.hear(1, 0b100, kAll, 26.0);
+  EXPECT_FALSE(x[1].serves(via0, 26.0, 26.0));
+  // It hears shard 0 at 26.5 s: shard 0 hands over at its next word.
+  x.hear(1, 0b101, kAll, 26.5);
+  EXPECT_FALSE(x[1].serves(via0, 26.6, 26.6));
+  EXPECT_TRUE(x.hear(0, 0b110, kAll, 26.6));
+  const double handed = 26.6 + ShardHandover::kLead;
+  EXPECT_EQ(x[0].word().handed_over.at(1).stamp_s, handed);
+  x.hear(1, 0b101, kAll, 26.61);
+  EXPECT_FALSE(x[0].serves(via0, handed + 0.01, 26.7));
+  EXPECT_TRUE(x[1].serves(via0, handed + 0.01, 26.7));
+  EXPECT_TRUE(x[0].serves(via0, handed, 26.7));
+  EXPECT_FALSE(x[1].serves(via0, handed, 26.7));
+}
+
 TEST(ShardHandover, TheHandOverStampIsNotBeforeTheNewestUpdateServed) {
   Shards x;
   x.settle(kAll, 10.0);
@@ -162,6 +190,7 @@ TEST(ShardHandover, TheHandOverStampIsNotBeforeTheNewestUpdateServed) {
   const uint16_t via0 = tag_of(1, 0);
   EXPECT_TRUE(x[0].serves(via0, 30.2, 30.0));  // the bridges' clock runs 0.2 s ahead
   x.start(1, 29.9);
+  x.hear(1, 0b101, kAll, 29.95);
   x.hear(0, 0b110, kAll, 30.0);
   EXPECT_EQ(x[0].word().handed_over.at(1).stamp_s, 30.2 + ShardHandover::kLead);
 }
@@ -201,6 +230,7 @@ TEST(ShardHandover, TheFilterKeepsAShardsTagsComingUntilPastItsHandOver) {
   x.settle(0b101, 20.0);
   EXPECT_EQ(x[0].filter_view(20.0), 0b101u);
   x.start(1, 29.9);
+  x.hear(1, 0b101, kAll, 29.95);
   x.hear(0, 0b110, kAll, 30.0);
   EXPECT_EQ(x[0].alive(), kAll);
   const double until = 30.0 + ShardHandover::kLead + ShardHandover::kFilterDelay;

@@ -110,7 +110,8 @@ bool ShardHandover::serves(uint16_t tag, double stamp_s, double wall_now_s) {
   } else if (owner >= 0) {
     // A shard back whose tag was ours while it was gone: ours up to the hand-over stamp.
     const auto it = given_.find(owner);
-    ok = it != given_.end() && it->second.took_over && stamp_s > 0.0 && stamp_s <= it->second.stamp_s &&
+    ok = it != given_.end() && it->second.took_over &&
+         (it->second.pending || (stamp_s > 0.0 && stamp_s <= it->second.stamp_s)) &&
          dds::shard_of(tag, alive_ & ~bit(owner)) == shard_;
   }
   if (ok && stamp_s > newest_served_s_) newest_served_s_ = stamp_s;
@@ -125,19 +126,28 @@ bool ShardHandover::update(dds::ShardMask alive, const std::map<int, Word>& hear
   heard_ = bit(shard_);
   for (const auto& [k, w] : heard)
     if (k >= 0 && k < shards_) heard_ |= bit(k);
+  double from = wall_now_s;  // a hand-over now: from the later of the clock and the newest stamp fixed
+  if (newest_served_s_ > from && !dds::clock_set_back(newest_served_s_, wall_now_s)) from = newest_served_s_;
   for (const auto& [k, w] : heard) {
     if (k == shard_ || k < 0 || k >= shards_ || w.incarnation == 0) continue;
-    const auto it = given_.find(k);
-    if (it != given_.end() && it->second.incarnation == w.incarnation) continue;
-    // A start or a restart that this shard hears first now: hand its tags over at once.
-    double from = wall_now_s;
-    if (newest_served_s_ > from && !dds::clock_set_back(newest_served_s_, wall_now_s)) from = newest_served_s_;
-    Given g;
-    g.incarnation = w.incarnation;
-    g.stamp_s = from + kLead;
-    g.took_over = (before & bit(k)) == 0;
-    given_[k] = g;
-    changed = true;
+    auto it = given_.find(k);
+    if (it == given_.end() || it->second.incarnation != w.incarnation) {
+      // A start or a restart that this shard hears first now.
+      Given g;
+      g.incarnation = w.incarnation;
+      g.took_over = (before & bit(k)) == 0;
+      g.pending = g.took_over;
+      it = given_.insert_or_assign(k, g).first;
+      changed = true;
+    }
+    // Its tags were ours: handed over at once once it hears us (its word could not reach it
+    // before); until then we keep serving them.
+    Given& g = it->second;
+    if (g.pending && (w.heard & bit(shard_)) != 0) {
+      g.pending = false;
+      g.stamp_s = from + kLead;
+      changed = true;
+    }
   }
   for (auto it = given_.begin(); it != given_.end();) {
     if (heard.count(it->first) != 0) {
@@ -156,8 +166,9 @@ bool ShardHandover::update(dds::ShardMask alive, const std::map<int, Word>& hear
     }
     const auto h = w.handed_over.find(shard_);
     if (h != w.handed_over.end()) {
-      // To this incarnation: from its stamp on. To an earlier one: not yet to this one.
-      if (h->second.incarnation == incarnation_) received_[k] = h->second.stamp_s;
+      // To this incarnation: from its stamp on (< 0: not yet, it waits to be heard). To an
+      // earlier one: not yet to this one.
+      if (h->second.incarnation == incarnation_ && h->second.stamp_s >= 0.0) received_[k] = h->second.stamp_s;
     } else if ((w.alive & bit(shard_)) != 0) {
       received_[k] = 0.0;  // it counts us alive unheard (its grace): it never served our tags
     }
@@ -172,7 +183,9 @@ ShardHandover::Word ShardHandover::word() const {
   w.alive = alive_;
   w.heard = heard_;
   // What it had not taken it never served: handed over from the start (stamp 0).
-  for (const auto& [k, g] : given_) w.handed_over[k] = {g.incarnation, g.took_over ? g.stamp_s : 0.0};
+  // Not yet heard by it: -1.
+  for (const auto& [k, g] : given_)
+    w.handed_over[k] = {g.incarnation, g.pending ? -1.0 : g.took_over ? g.stamp_s : 0.0};
   return w;
 }
 
@@ -185,7 +198,8 @@ dds::ShardMask ShardHandover::filter_view(double wall_now_s) const {
   std::lock_guard<std::mutex> lock(mutex_);
   dds::ShardMask m = alive_;
   for (const auto& [k, g] : given_)
-    if (g.took_over && wall_now_s < g.stamp_s + kFilterDelay && !dds::clock_set_back(g.stamp_s, wall_now_s))
+    if (g.took_over &&
+        (g.pending || (wall_now_s < g.stamp_s + kFilterDelay && !dds::clock_set_back(g.stamp_s, wall_now_s))))
       m &= ~bit(k);
   return m;
 }

@@ -3,8 +3,9 @@
 // stamps, so that an update is fixed once even while a shard comes back.
 //
 // Each start of a shard is an incarnation (a random number). A shard that hears another's
-// incarnation for the first time hands over to it at once: when it had taken that one's tags (it
-// was gone), it takes a hand-over stamp (its wall clock, or the newest stamp it has fixed if that
+// incarnation for the first time hands over to it as soon as that one hears it too (its word's
+// `heard`; until then it could not learn of the hand-over, so its tags stay here, `handed_over.K`
+// says -1): when it had taken that one's tags (it was gone), it takes a hand-over stamp (its wall clock, or the newest stamp it has fixed if that
 // is later, plus kLead), else 0, and says it on /uwb/localizer/shards (`handed_over.K`:
 // incarnation and stamp). A shard never fixes an update stamped before its own start (a writer's
 // history replayed to its new reader: its last incarnation's, or another's). From then on:
@@ -95,6 +96,7 @@ class ShardHandover {
  private:
   struct Given : HandOver {
     bool took_over = false;  // the shard was gone here before: its tags were ours until the stamp
+    bool pending = false;    // ... and still are: it does not hear us yet (no stamp yet)
   };
   bool handed_to_me(int by, double stamp_s, double wall_now_s) const;
   bool after_start(double stamp_s, double wall_now_s) const;
