@@ -533,6 +533,7 @@ class Soak:
     def report(self):
         begin, end = self.begin, self.begin + 60.0 * self.a.minutes - 3.0
         due_out = missing_out = twice_out = missing_in = twice_in = 0
+        outside = []  # the first updates outside the windows not fixed exactly once
         for key, n in self.due.items():
             stamp = float(key[1])
             if n < 3 or not begin <= stamp < end:
@@ -548,6 +549,11 @@ class Soak:
             due_out += 1
             missing_out += fixes == 0
             twice_out += fixes > 1
+            if fixes != 1 and len(outside) < 50:
+                before = [f for f in self.faults if f["at"] <= stamp]
+                outside.append({"tag": f"{key[0]:04x}", "stamp": stamp, "fixes": fixes,
+                                "last_fault": f"{before[-1]['kind']} {before[-1]['target']} "
+                                              f"{stamp - before[-1]['at']:.1f} s before" if before else None})
         unmatched = sum(1 for k in self.fixes if k not in self.due and begin <= float(k[1]) < end)
         top, out_of_order = 0, []
         for t, cid in self.maps:
@@ -584,6 +590,7 @@ class Soak:
             "unexpected_exits": len(unexpected),
             "details": {"fault_list": self.faults, "request_list": self.requests, "maps_out_of_order": out_of_order,
                         "state_file_errors": self.state_errors, "unexpected_exits": unexpected,
+                        "outside_windows_not_once": outside,
                         "slope_from_s": self.slope_from - begin},
         }
         os.makedirs(self.a.out, exist_ok=True)
