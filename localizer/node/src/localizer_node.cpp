@@ -128,6 +128,7 @@ LocalizerNode::LocalizerNode(dds::Participant& participant, const config::Deploy
       shard_(shard),
       shards_(deployment.localizer.shards),
       shards_alive_(dds::all_shards(deployment.localizer.shards)),
+      handover_(shard, deployment.localizer.shards),
       pipeline_(pipeline_options(deployment)),
       fix_writer_(participant, dds::kTags),
       pose_writers_(participant),
@@ -141,7 +142,7 @@ LocalizerNode::LocalizerNode(dds::Participant& participant, const config::Deploy
     propagated_reader_ = std::make_unique<dds::Reader<msg::AnchorMapPubSubType>>(
         participant, dds::kAnchorsPropagated, [this](const msg::AnchorMap& m) { on_map(m, true); });
   if (shards_ > 1) {
-    auto sharding = std::make_unique<ShardServing>(participant, network_, shard_, shards_, kShardGrace,
+    auto sharding = std::make_unique<ShardServing>(participant, network_, shard_, shards_, kShardGrace, handover_,
                                                    [this](dds::ShardMask alive) { on_shards_alive(alive); });
     std::lock_guard<std::mutex> lock(mutex_);  // on_map() reads sharding_ under it
     sharding_ = std::move(sharding);
@@ -219,7 +220,7 @@ void LocalizerNode::on_ranges(const msg::RangeArray& r) {
   for (std::size_t i = 0; i < updates_.size(); ++i) {
     // Sharded: a sample may hold other shards' tags too (or reach us while the writers' filters
     // catch up with a change of the shards alive); those are theirs.
-    if (!serves(updates_[i].tag)) {
+    if (!serves(updates_[i].tag, updates_[i].stamp_s)) {
       ++not_served;
       continue;
     }

@@ -29,6 +29,7 @@
 #include "uwb/dds/writer.hpp"
 #include "uwb/localization/tag_pipeline.hpp"
 #include "uwb/dds/tag_shards.hpp"
+#include "uwb/localizer_node/shard_handover.hpp"
 #include "uwb/localizer_node/shard_serving.hpp"
 #include "uwb/localizer_node/tag_pose_writers.hpp"
 #include "uwb/localizer_node/tag_tf.hpp"
@@ -62,15 +63,14 @@ class LocalizerNode {
   std::vector<dds::Diagnostic> diagnostics();  // on the diagnostics publisher's thread
   // Sharded: the range reader's filter and the log follow the shards alive.
   void on_shards_alive(dds::ShardMask alive);
-  bool serves(uint16_t tag) const {
-    return shards_ == 1 || dds::shard_of(tag, shards_alive_.load(std::memory_order_relaxed)) == shard_;
-  }
+  bool serves(uint16_t tag, double stamp_s) { return shards_ == 1 || handover_.serves(tag, stamp_s); }
 
   dds::Participant& participant_;
   const std::string network_;
   const int shard_;
   const int shards_;
   std::atomic<dds::ShardMask> shards_alive_;
+  ShardHandover handover_;  // sharded: which updates are ours (ShardServing keeps it current)
 
   // Maps arrive on the map readers' threads, ranges on the range reader's: one mutex around the
   // pipeline (held for one update's solve, not while publishing).
