@@ -117,15 +117,16 @@ KeeperStats MapKeeper::stats() const {
   return stats_;
 }
 
-// With a belief, its offsets at the round's stamp (its random walk run that far, once); without
-// one (refinement off), the map's offsets carried over the time since it was made.
+// With a belief, its offsets at the round's stamp (its random walk run that far, once; the carry's
+// floor still applies: a round must not take a device's offset as better known than 2 cm);
+// without one (refinement off), the map's offsets carried over the time since it was made.
 RoundPrior MapKeeper::round_prior(double round_stamp_s, double wall_s) const {
   std::lock_guard<std::mutex> lock(mutex_);
   RoundPrior prior;
   if (!current_) return prior;
   for (const auto& a : current_->anchors) prior.positions.push_back({a.id, a.position});
   if (refines() && refiner_.has_map()) {
-    prior.offsets = refiner_.carried_offsets_at(round_stamp_s);
+    prior.offsets = calibration::carry_offsets(refiner_.carried_offsets_at(round_stamp_s), 0.0);
   } else {
     prior.offsets = calibration::carry_offsets(current_->anchors, std::max(0.0, wall_s - current_->stamp_s));
   }
