@@ -15,7 +15,13 @@ endfunction()
 if(TARGET uwb_localizer)
   uwb_integration_test(test_localizer_e2e localizer_e2e_test.cpp)
   add_dependencies(test_localizer_e2e uwb_localizer)
-  uwb_integration_test(test_localizer_shards localizer_shards_test.cpp)
+  # Run alone (RUN_SERIAL, about 16 s in all): the hand-back is bounded at 10 updates missing at
+  # 600 updates/s (17 ms of traffic), and with three other tests on the 2 cores the restarted
+  # shard's discovery alone can take longer (15 missing measured so).
+  add_executable(test_localizer_shards localizer_shards_test.cpp)
+  target_link_libraries(test_localizer_shards PRIVATE uwb_dds uwb_test_support GTest::gtest_main)
+  uwb_warnings(test_localizer_shards)
+  gtest_discover_tests(test_localizer_shards DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration TIMEOUT 120 RUN_SERIAL TRUE)
   add_dependencies(test_localizer_shards uwb_localizer)
 endif()
 
