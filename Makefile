@@ -37,6 +37,10 @@ demo: build-demo
 	@$(BUILD)/bin/uwb_launch deploy/demo.yaml --report $(BUILD)/demo
 
 # Every test: unit, integration over loopback DDS, interop with Cyclone DDS, fuzz smoke runs.
+# The default test preset runs a failed test once more (repeat until-pass:2) and ctest lists it:
+# a few multi-process tests depend on timing that a loaded 2-core machine does not always give
+# (Fast DDS 2.9's security handshake between two participants now and then never completes: one
+# of 613 in a fresh-clone run, 0 of 6 alone); a test that fails both times fails the run.
 test: build
 	@bash scripts/fuzz_smoke.sh
 	@ctest --preset default
