@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <limits>
+#include <mutex>
+#include <thread>
 #include <random>
 #include <vector>
 
@@ -393,6 +395,40 @@ TEST(TagPipeline, ReportsAreDueOncePerPeriod) {
   EXPECT_EQ(tag_reports, 3);  // at 0, 30 and 60 s
   EXPECT_EQ(anchor_reports, 3);
   EXPECT_EQ(p.anchor_offset_report(stamp).size(), 6u);
+}
+
+// As the node uses it: maps (prepared outside the lock) on one thread, tag updates on another,
+// one mutex around the pipeline. Every update is fixed on one of the maps, and counted once.
+TEST(TagPipeline, MapsAndUpdatesFromTwoThreadsUnderOneMutex) {
+  TagPipeline p(planar_options());
+  std::mutex mutex;
+  p.take_map(six_anchor_map(1), false);
+  const int kUpdates = 2000;
+  std::thread maps([&] {
+    for (std::uint32_t id = 2; id < 200; ++id) {
+      AnchorMap m = six_anchor_map(id);
+      m.anchors[id % 6].range_offset_m = 0.01 * (id % 5);  // other offsets: re-expressed, not dropped
+      if (id % 50 == 0) m.anchors.pop_back();              // now and then another anchor set
+      PreparedMap prepared = TagPipeline::prepare_map(m);
+      std::lock_guard<std::mutex> lock(mutex);
+      p.take_map(std::move(prepared), id % 3 == 0);
+    }
+  });
+  UpdateResult r;
+  int fixed = 0;
+  for (int k = 0; k < kUpdates; ++k) {
+    const TagUpdate u = update_at(six_anchor_map(1), static_cast<std::uint16_t>(k % 4), kNow + 0.01 * k, kTag);
+    std::lock_guard<std::mutex> lock(mutex);
+    p.update(u, kNow, r);
+    if (r.outcome == Outcome::kFixed) {
+      ++fixed;
+      p.learn_from(u, r);
+    }
+  }
+  maps.join();
+  EXPECT_EQ(fixed, kUpdates);
+  EXPECT_EQ(p.stats().tag_updates, static_cast<std::uint64_t>(kUpdates));
+  EXPECT_EQ(p.stats().maps + p.stats().propagated_maps, 199u);
 }
 
 TEST(TagPipeline, RefusesUnusableOptions) {
