@@ -225,8 +225,9 @@ StoredMap MapKeeper::publish(std::vector<calibration::AnchorEstimate> anchors, E
 // a robot moved them, and tags must not pull them back.
 std::vector<uint16_t> MapKeeper::moved_since(const std::vector<calibration::AnchorEstimate>& map) const {
   std::vector<uint16_t> moved = on_robots_;
+  const std::vector<calibration::AnchorEstimate> belief = refiner_.map();  // once: it is computed
   for (const auto& a : map)
-    for (const auto& b : refiner_.map())
+    for (const auto& b : belief)
       if (a.id == b.id) {
         const double var = (a.covariance + b.covariance).trace() + 1e-6;
         if ((a.position - b.position).squaredNorm() > 9.0 * var) moved.push_back(a.id);
